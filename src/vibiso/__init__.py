@@ -1,0 +1,54 @@
+"""vibiso: machinery vibration isolation by the generalised matrix method.
+
+Rigid bodies (machines, rafts, the intermediate masses of two-stage mounts)
+joined to each other and to a rigid foundation by isolators of arbitrary
+location, orientation, stiffness and damping.
+
+>>> import vibiso
+>>> system = vibiso.load("examples/paper_two_stage.toml")    # doctest: +SKIP
+>>> system.modes().frequencies_hz[:3].round(2)                # doctest: +SKIP
+array([3.46, 4.93, 7.55])
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+from .assembly import Matrices, assemble
+from .builders import rafted, single_stage, two_stage, two_stage_isolator
+from .errors import (AnalysisError, ModelError, RigidBodyModeWarning, VibisoError,
+                     VibisoWarning)
+from .io import load
+from .modal import Modes, solve_modes
+from .model import GROUND, Isolator, RigidBody, System, isolator_axes
+from .response import FrequencyResponse, TransmittedForces, frf, transmitted_forces
+
+try:
+    __version__ = version("vibiso")
+except PackageNotFoundError:  # running from a source tree without installing
+    __version__ = "0+unknown"
+
+__all__ = [
+    "__version__",
+    "load",
+    "System",
+    "RigidBody",
+    "Isolator",
+    "GROUND",
+    "isolator_axes",
+    "single_stage",
+    "two_stage",
+    "two_stage_isolator",
+    "rafted",
+    "Matrices",
+    "assemble",
+    "Modes",
+    "solve_modes",
+    "FrequencyResponse",
+    "TransmittedForces",
+    "frf",
+    "transmitted_forces",
+    "VibisoError",
+    "ModelError",
+    "AnalysisError",
+    "VibisoWarning",
+    "RigidBodyModeWarning",
+]

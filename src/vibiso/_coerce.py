@@ -1,0 +1,132 @@
+"""The one place where user values become validated float arrays.
+
+Each helper names the key it is checking, so the :class:`ModelError` it
+raises says what was expected and what came.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .errors import ModelError
+
+
+def _describe(value: object) -> str:
+    arr = np.asarray(value, dtype=object)
+    if arr.ndim == 0:
+        return f"a scalar ({value!r})"
+    if arr.ndim == 1:
+        return f"{arr.shape[0]} values"
+    return "an array of shape " + "x".join(str(n) for n in arr.shape)
+
+
+def as_float_array(value: object, key: str) -> NDArray[np.float64]:
+    """Any numeric array, checked for numbers and finiteness."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ModelError(f"expected numbers, got {value!r}", key=key) from None
+    if not np.all(np.isfinite(arr)):
+        raise ModelError(f"values must be finite, got {value!r}", key=key)
+    return arr
+
+
+def as_scalar(value: object, key: str, *, minimum: float | None = None,
+              strict: bool = False) -> float:
+    """A finite float, optionally ``>= minimum`` (``> minimum`` if strict)."""
+    arr = as_float_array(value, key)
+    if arr.ndim != 0:
+        raise ModelError(f"expected one number, got {_describe(value)}", key=key)
+    out = float(arr)
+    if minimum is not None:
+        if strict and not out > minimum:
+            raise ModelError(f"must be > {minimum:g}, got {out:g}", key=key)
+        if not strict and not out >= minimum:
+            raise ModelError(f"must be >= {minimum:g}, got {out:g}", key=key)
+    return out
+
+
+def as_vector(value: object, key: str, length: int = 3) -> NDArray[np.float64]:
+    """A finite vector of the given length."""
+    arr = as_float_array(value, key)
+    if arr.shape != (length,):
+        raise ModelError(f"expected {length} values, got {_describe(value)}", key=key)
+    return arr
+
+
+def as_six_by_six(value: object, key: str, what: str) -> NDArray[np.float64]:
+    """6 non-negative diagonal values or a symmetric positive semi-definite 6x6.
+
+    ``what`` names the quantity in the message ("stiffness", "damping").
+    """
+    arr = as_float_array(value, key)
+    if arr.shape == (6,):
+        if np.any(arr < 0):
+            bad = ", ".join(f"{v:g}" for v in arr[arr < 0])
+            raise ModelError(f"{what} must be >= 0 along every axis, got {bad}", key=key)
+        return np.diag(arr)
+    if arr.shape == (6, 6):
+        scale = max(np.abs(arr).max(), 1.0)
+        if not np.allclose(arr, arr.T, rtol=0.0, atol=1e-12 * scale):
+            raise ModelError(f"a 6x6 {what} matrix must be symmetric", key=key)
+        sym = 0.5 * (arr + arr.T)
+        lowest = np.linalg.eigvalsh(sym).min()
+        if lowest < -1e-12 * scale:
+            raise ModelError(
+                f"a 6x6 {what} matrix must be positive semi-definite "
+                f"(its lowest eigenvalue is {lowest:g})", key=key)
+        return sym
+    raise ModelError(f"expected 6 values or a 6x6 matrix, got {_describe(value)}", key=key)
+
+
+def as_inertia(value: object, key: str = "inertia") -> NDArray[np.float64]:
+    """An inertia tensor from [Ixx, Iyy, Izz], [Ixx, Iyy, Izz, Ixy, Iyz, Ixz] or 3x3.
+
+    The six-value form takes products of inertia ``Ixy = integral of x*y dm``,
+    so the tensor holds ``-Ixy``.  The tensor must be symmetric positive
+    definite and its principal moments must satisfy the triangle inequality
+    (no moment exceeds the sum of the other two), as every real body does.
+    """
+    arr = as_float_array(value, key)
+    if arr.shape == (3,):
+        tensor = np.diag(arr)
+    elif arr.shape == (6,):
+        ixx, iyy, izz, ixy, iyz, ixz = arr
+        tensor = np.array([[ixx, -ixy, -ixz], [-ixy, iyy, -iyz], [-ixz, -iyz, izz]])
+    elif arr.shape == (3, 3):
+        scale = max(np.abs(arr).max(), 1e-300)
+        if not np.allclose(arr, arr.T, rtol=0.0, atol=1e-12 * scale):
+            raise ModelError("a 3x3 inertia tensor must be symmetric", key=key)
+        tensor = 0.5 * (arr + arr.T)
+    else:
+        raise ModelError(
+            "expected [Ixx, Iyy, Izz], [Ixx, Iyy, Izz, Ixy, Iyz, Ixz] or a 3x3 tensor, "
+            f"got {_describe(value)}", key=key)
+    principal = np.linalg.eigvalsh(tensor)
+    if principal.min() <= 0:
+        raise ModelError(
+            "the inertia tensor must be positive definite "
+            f"(principal moments {', '.join(f'{p:g}' for p in principal)})", key=key)
+    slack = 1e-9 * principal.sum()
+    if principal[2] > principal[0] + principal[1] + slack:
+        raise ModelError(
+            "principal moments violate the triangle inequality "
+            f"({principal[2]:g} > {principal[0]:g} + {principal[1]:g}): no rigid body "
+            "has them (Ixx + Iyy >= Izz and its permutations)", key=key)
+    return tensor
+
+
+def as_axes(value: object, key: str) -> NDArray[np.float64]:
+    """A 3x3 orthonormal right-handed matrix (columns p, q, r)."""
+    arr = as_float_array(value, key)
+    if arr.shape != (3, 3):
+        raise ModelError(f"expected a 3x3 matrix, got {_describe(value)}", key=key)
+    if not np.allclose(arr.T @ arr, np.eye(3), rtol=0.0, atol=1e-6):
+        raise ModelError(
+            "the axes matrix must be orthonormal (columns p, q, r of unit length "
+            "and mutually perpendicular)", key=key)
+    if np.linalg.det(arr) < 0:
+        raise ModelError("the axes must be right-handed (p x q = r); these are left-handed",
+                         key=key)
+    return arr

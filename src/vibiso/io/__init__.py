@@ -1,0 +1,5 @@
+"""Reading and writing models: the TOML model file and its schema."""
+
+from .model_file import load, load_dict
+
+__all__ = ["load", "load_dict"]

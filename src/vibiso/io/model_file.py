@@ -1,0 +1,185 @@
+"""Load a model from a TOML file or a dict, reporting every mistake in place.
+
+The file format is described in ``docs/model-file.md``.  Errors name the file,
+the element (``isolators[3] "I4"``) and the key, and nothing is built from a
+model that failed to validate.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Mapping
+from os import PathLike
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel, ValidationError
+
+from ..builders import two_stage_isolator
+from ..errors import ModelError, did_you_mean
+from ..model import GROUND, Isolator, RigidBody, System, isolator_axes
+from .schema import IsolatorEntry, ModelFile
+
+__all__ = ["load", "load_dict"]
+
+
+def load(source: str | PathLike[str] | Mapping[str, Any]) -> System:
+    """Build a :class:`~vibiso.model.System` from a TOML model file or a dict.
+
+    Parameters
+    ----------
+    source : path or mapping
+        A path to a ``.toml`` model file, or the same content as a dict.
+
+    Returns
+    -------
+    System
+
+    Raises
+    ------
+    ModelError
+        Naming the file, element and key of the first mistake.
+    """
+    if isinstance(source, Mapping):
+        return load_dict(source)
+    path = Path(source)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as err:
+        raise ModelError(f"cannot read the model file: {err.strerror}", file=str(path)) from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise ModelError(f"TOML syntax error: {err}", file=str(path)) from None
+    return load_dict(data, file=str(path))
+
+
+def load_dict(data: Mapping[str, Any], file: str | None = None) -> System:
+    """Build a :class:`~vibiso.model.System` from a model-file dict.
+
+    Parameters
+    ----------
+    data : mapping
+        The parsed model file.
+    file : str, optional
+        The file it came from, for error messages.
+    """
+    try:
+        parsed = ModelFile.model_validate(dict(data))
+    except ValidationError as err:
+        raise _schema_error(err, data, file) from None
+    try:
+        return _build(parsed)
+    except ModelError as err:
+        raise err.located(file=file) from None
+
+
+def _build(model: ModelFile) -> System:
+    _check_names(model)
+    bodies = []
+    for n, entry in enumerate(model.bodies):
+        try:
+            bodies.append(RigidBody(name=entry.name, mass=entry.mass, inertia=entry.inertia,
+                                    cog=entry.cog))
+        except ModelError as err:
+            raise err.located(element=f'bodies[{n}] "{entry.name}"') from None
+    intermediates, springs = [], []
+    for n, entry in enumerate(model.isolators):
+        try:
+            built = _isolator(entry)
+        except ModelError as err:
+            raise err.located(element=f'isolators[{n}] "{entry.name}"') from None
+        if isinstance(built, Isolator):
+            springs.append(built)
+        else:
+            mass, upper, lower = built
+            intermediates.append(mass)
+            springs += [upper, lower]
+    # DOF order: bodies in file order, then intermediate masses in isolator order.
+    return System(bodies=(*bodies, *intermediates), isolators=tuple(springs), name=model.name)
+
+
+def _isolator(entry: IsolatorEntry) -> Isolator | tuple[RigidBody, Isolator, Isolator]:
+    orient = entry.orientation
+    axes = isolator_axes(rotations_deg=orient.rotations_deg, axes=orient.axes,
+                         matrix=orient.matrix) if orient else isolator_axes()
+    common = dict(body_b=entry.body_b, point_b=entry.point_b, axes=axes,
+                  loss_factor=entry.loss_factor,
+                  damping=np.zeros(6) if entry.damping is None else entry.damping)
+    if entry.intermediate is None:
+        for key in ("lower_stiffness", "lower_loss_factor", "lower_damping"):
+            if getattr(entry, key) is not None:
+                raise ModelError("only a two-stage isolator (one with an intermediate mass) "
+                                 "has a lower spring", key=key)
+        return Isolator(name=entry.name, body_a=entry.body_a, point_a=entry.point_a,
+                        stiffness=entry.stiffness, **common)
+    mid = entry.intermediate
+    return two_stage_isolator(
+        entry.name, entry.body_a, entry.point_a, entry.stiffness, mass=mid.mass,
+        inertia=mid.inertia, cog=mid.cog, lower_stiffness=entry.lower_stiffness,
+        lower_loss_factor=entry.lower_loss_factor, lower_damping=entry.lower_damping,
+        **common)
+
+
+def _check_names(model: ModelFile) -> None:
+    """Duplicate and unknown names, with the indices the user wrote."""
+    for key, entries in (("bodies", model.bodies), ("isolators", model.isolators)):
+        seen: dict[str, int] = {}
+        for n, entry in enumerate(entries):
+            if entry.name in seen:
+                raise ModelError(f'duplicate name "{entry.name}" (also {key}[{seen[entry.name]}])',
+                                 element=f'{key}[{n}] "{entry.name}"', key="name")
+            seen[entry.name] = n
+    known = [body.name for body in model.bodies]
+    for n, entry in enumerate(model.isolators):
+        for key in ("body_a", "body_b"):
+            target = getattr(entry, key)
+            if target != GROUND and target not in known:
+                raise ModelError(
+                    f'unknown body "{target}"{did_you_mean(target, [*known, GROUND])}; '
+                    f"bodies are: {', '.join(known)}, or {GROUND}",
+                    element=f'isolators[{n}] "{entry.name}"', key=key)
+
+
+def _schema_error(err: ValidationError, data: Mapping[str, Any], file: str | None) -> ModelError:
+    """The first schema violation as a ModelError with element and key."""
+    first = err.errors()[0]
+    loc = list(first["loc"])
+    element = None
+    if len(loc) >= 2 and loc[0] in ("bodies", "isolators") and isinstance(loc[1], int):
+        entries = data.get(loc[0])
+        name = entries[loc[1]].get("name") if isinstance(entries, list) and isinstance(
+            entries[loc[1]], Mapping) else None
+        element = f"{loc[0]}[{loc[1]}]" + (f' "{name}"' if isinstance(name, str) else "")
+        loc = loc[2:]
+    key = "".join(f"[{part}]" if isinstance(part, int) else f".{part}" for part in loc)
+    key = key.lstrip(".") or None
+    kind = first["type"]
+    if kind == "extra_forbidden":
+        allowed = _allowed_keys(first["loc"])
+        message = (f"unknown key{did_you_mean(str(loc[-1]), allowed)}; allowed keys: "
+                   f"{', '.join(allowed)}")
+    elif kind == "missing":
+        message = "missing required key"
+    else:
+        message = f"{first['msg'][0].lower()}{first['msg'][1:]}, got {first['input']!r}"
+    return ModelError(message, file=file, element=element, key=key)
+
+
+def _allowed_keys(loc: tuple[Any, ...]) -> list[str]:
+    """The keys allowed where ``loc`` points, walking the schema classes."""
+    schema: type[BaseModel] = ModelFile
+    for part in loc[:-1]:
+        if isinstance(part, int):
+            continue
+        annotation = schema.model_fields[part].annotation
+        inner = [t for t in getattr(annotation, "__args__", (annotation,))
+                 if isinstance(t, type) and issubclass(t, BaseModel)]
+        for arg in getattr(annotation, "__args__", ()):
+            inner += [t for t in getattr(arg, "__args__", ())
+                      if isinstance(t, type) and issubclass(t, BaseModel)]
+        if not inner:
+            break
+        schema = inner[0]
+    return list(schema.model_fields)

@@ -1,0 +1,60 @@
+"""The model file's schema: which keys exist, which are required, their types.
+
+It checks structure only (unknown and missing keys, strings versus numbers,
+finite scalars); the physics of the values (array shapes, positive mass,
+valid inertia and orientation) is checked once, by the core types in
+:mod:`vibiso.model`, whichever way a model is built.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field
+
+__all__ = ["ModelFile", "BodyEntry", "IsolatorEntry", "OrientationEntry", "IntermediateEntry"]
+
+
+class _Entry(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
+
+
+class BodyEntry(_Entry):
+    name: str
+    mass: float
+    inertia: list[Any]
+    cog: list[Any] = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+
+
+class OrientationEntry(_Entry):
+    rotations_deg: list[Any] | None = None
+    axes: dict[str, Any] | None = None
+    matrix: list[Any] | None = None
+
+
+class IntermediateEntry(_Entry):
+    mass: float
+    inertia: list[Any]
+    cog: list[Any] | None = None
+
+
+class IsolatorEntry(_Entry):
+    name: str
+    body_a: str
+    point_a: list[Any]
+    body_b: str = "ground"
+    point_b: list[Any] | None = None
+    stiffness: list[Any]
+    orientation: OrientationEntry | None = None
+    loss_factor: float = 0.0
+    damping: list[Any] | None = None
+    intermediate: IntermediateEntry | None = None
+    lower_stiffness: list[Any] | None = None
+    lower_loss_factor: float | None = None
+    lower_damping: list[Any] | None = None
+
+
+class ModelFile(_Entry):
+    name: str = ""
+    bodies: list[BodyEntry] = Field(min_length=1)
+    isolators: list[IsolatorEntry] = Field(default_factory=list)

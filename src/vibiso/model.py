@@ -1,0 +1,301 @@
+"""The model's value types: rigid bodies, isolators and the system they form.
+
+All are frozen dataclasses, validated and coerced on construction; a changed
+copy is ``dataclasses.replace(obj, ...)``.  Units are SI throughout.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _coerce
+from .errors import ModelError, did_you_mean
+from .geometry import compose_rotations
+
+if TYPE_CHECKING:
+    from collections.abc import Mapping, Sequence
+
+    from .assembly import Matrices
+    from .modal import Modes
+    from .response import FrequencyResponse, TransmittedForces
+
+__all__ = ["GROUND", "DOF_NAMES", "LOAD_NAMES", "DEFAULT_AXES", "RigidBody",
+           "Isolator", "System", "isolator_axes"]
+
+GROUND = "ground"
+DOF_NAMES = ("x", "y", "z", "rx", "ry", "rz")
+LOAD_NAMES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
+#: Unrotated isolator axes, columns p, q, r: p = global z, q = global x, r = global y.
+DEFAULT_AXES = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
+
+
+def _check_name(name: object, what: str) -> str:
+    if not isinstance(name, str) or not name.strip():
+        raise ModelError(f"{what} name must be a non-empty string, got {name!r}", key="name")
+    if name == GROUND:
+        raise ModelError(f'"{GROUND}" is reserved for the rigid foundation', key="name")
+    return name
+
+
+@dataclass(frozen=True, eq=False)
+class RigidBody:
+    """A rigid body with six DOF: CoG translations x, y, z and rotations rx, ry, rz.
+
+    Parameters
+    ----------
+    name : str
+        Unique in the system; ``"ground"`` is reserved.
+    mass : float
+        kg, > 0.
+    inertia : (3,) or (6,) or (3, 3) array_like
+        About the CoG, along the global axes (kg m^2): ``[Ixx, Iyy, Izz]``,
+        ``[Ixx, Iyy, Izz, Ixy, Iyz, Ixz]`` with ``Ixy = integral of x*y dm``, or
+        the tensor.  Stored as the (3, 3) tensor.
+    cog : (3,) array_like
+        Global position of the CoG (m).
+    intermediate_of : str, optional
+        The isolator this body is the intermediate mass of, if any.
+    """
+
+    name: str
+    mass: float
+    inertia: NDArray[np.float64]
+    cog: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
+    intermediate_of: str | None = None
+
+    def __post_init__(self) -> None:
+        try:
+            _check_name(self.name, "a body")
+            object.__setattr__(self, "mass", _coerce.as_scalar(self.mass, "mass", minimum=0.0,
+                                                               strict=True))
+            object.__setattr__(self, "inertia", _coerce.as_inertia(self.inertia))
+            object.__setattr__(self, "cog", _coerce.as_vector(self.cog, "cog"))
+        except ModelError as err:
+            raise err.located(element=f'body "{self.name}"') from None
+
+    @property
+    def mass_matrix(self) -> NDArray[np.float64]:
+        """(6, 6) mass matrix about the CoG: ``blockdiag(m I, inertia)``."""
+        out = np.zeros((6, 6))
+        out[:3, :3] = self.mass * np.eye(3)
+        out[3:, 3:] = self.inertia
+        return out
+
+
+def isolator_axes(
+    *,
+    rotations_deg: Sequence[tuple[str, float]] | None = None,
+    axes: Mapping[str, ArrayLike] | None = None,
+    matrix: ArrayLike | None = None,
+) -> NDArray[np.float64]:
+    """An isolator's local axes (columns p, q, r) from one way of giving them.
+
+    Parameters
+    ----------
+    rotations_deg : list of (axis, angle_deg), optional
+        Successive rotations about the fixed global axes, applied in order to
+        the unrotated frame (p = z, q = x, r = y).
+    axes : {"p": (3,), "q": (3,)}, optional
+        Directions of p and q (any length, perpendicular); r = p x q.
+    matrix : (3, 3) array_like, optional
+        Columns p, q, r in global coordinates; orthonormal and right-handed.
+
+    Exactly one must be given (none gives the unrotated frame).
+    """
+    given = [k for k, v in (("rotations_deg", rotations_deg), ("axes", axes),
+                            ("matrix", matrix)) if v is not None]
+    if len(given) > 1:
+        raise ModelError(f"give exactly one of rotations_deg, axes, matrix; got {', '.join(given)}",
+                         key="orientation")
+    if rotations_deg is not None:
+        steps = []
+        for n, step in enumerate(rotations_deg):
+            key = f"orientation.rotations_deg[{n}]"
+            if (not isinstance(step, (list, tuple)) or len(step) != 2
+                    or step[0] not in ("x", "y", "z")):
+                raise ModelError(f'expected ["x"|"y"|"z", angle_deg], got {step!r}', key=key)
+            steps.append((step[0], _coerce.as_scalar(step[1], key)))
+        return compose_rotations(steps) @ DEFAULT_AXES
+    if axes is not None:
+        if set(axes) != {"p", "q"}:
+            raise ModelError(f"expected the keys p and q, got {', '.join(sorted(axes)) or 'none'}",
+                             key="orientation.axes")
+        p = _coerce.as_vector(axes["p"], "orientation.axes.p")
+        q = _coerce.as_vector(axes["q"], "orientation.axes.q")
+        for name, vec in (("p", p), ("q", q)):
+            if np.linalg.norm(vec) == 0:
+                raise ModelError("must not be the zero vector", key=f"orientation.axes.{name}")
+        p, q = p / np.linalg.norm(p), q / np.linalg.norm(q)
+        if abs(p @ q) > 1e-6:
+            angle = np.degrees(np.arccos(np.clip(p @ q, -1, 1)))
+            raise ModelError(f"p and q must be perpendicular; they are {angle:.4g} deg apart",
+                             key="orientation.axes")
+        return np.column_stack([p, q, np.cross(p, q)])
+    if matrix is not None:
+        return _coerce.as_axes(matrix, "orientation.matrix")
+    return DEFAULT_AXES.copy()
+
+
+@dataclass(frozen=True, eq=False)
+class Isolator:
+    """One resilient element joining two bodies, or a body and the ground.
+
+    Its deflection is the motion of ``body_a`` at ``point_a`` minus that of
+    ``body_b`` at ``point_b`` (zero for the ground), each point moving with
+    its own body (the paper's eqs. 39-54, also when the points differ).
+
+    Parameters
+    ----------
+    name : str
+    body_a : str
+        Name of a body.
+    point_a : (3,) array_like
+        Global position of the attachment on ``body_a`` (m).
+    body_b : str
+        Name of a body, or ``"ground"`` (default).
+    point_b : (3,) array_like, optional
+        Global position of the attachment on ``body_b``; default ``point_a``.
+    stiffness : (6,) or (6, 6) array_like
+        Local stiffness along p, q, r (N/m) then about p, q, r (N m/rad).
+    axes : (3, 3) array_like
+        Local axes, columns p, q, r in global coordinates
+        (see :func:`isolator_axes`); default p = z, q = x, r = y.
+    loss_factor : float
+        Structural damping: the stiffness becomes ``K (1 + i eta)``.
+    damping : (6,) or (6, 6) array_like
+        Viscous damping in the same local axes (N s/m, N m s/rad).
+    """
+
+    name: str
+    body_a: str
+    point_a: NDArray[np.float64]
+    stiffness: NDArray[np.float64]
+    body_b: str = GROUND
+    point_b: NDArray[np.float64] | None = None
+    axes: NDArray[np.float64] = field(default_factory=lambda: DEFAULT_AXES.copy())
+    loss_factor: float = 0.0
+    damping: NDArray[np.float64] = field(default_factory=lambda: np.zeros(6))
+
+    def __post_init__(self) -> None:
+        try:
+            _check_name(self.name, "an isolator")
+            for key in ("body_a", "body_b"):
+                value = getattr(self, key)
+                if not isinstance(value, str) or not value:
+                    raise ModelError(f"expected a body name, got {value!r}", key=key)
+            if self.body_a == GROUND:
+                raise ModelError('must be a body; the ground goes on body_b', key="body_a")
+            if self.body_a == self.body_b:
+                raise ModelError(f'joins body "{self.body_a}" to itself', key="body_b")
+            point_a = _coerce.as_vector(self.point_a, "point_a")
+            point_b = point_a if self.point_b is None else _coerce.as_vector(self.point_b,
+                                                                            "point_b")
+            object.__setattr__(self, "point_a", point_a)
+            object.__setattr__(self, "point_b", point_b.copy())
+            object.__setattr__(self, "stiffness",
+                               _coerce.as_six_by_six(self.stiffness, "stiffness", "stiffness"))
+            object.__setattr__(self, "damping",
+                               _coerce.as_six_by_six(self.damping, "damping", "damping"))
+            object.__setattr__(self, "axes", _coerce.as_axes(self.axes, "orientation"))
+            object.__setattr__(self, "loss_factor",
+                               _coerce.as_scalar(self.loss_factor, "loss_factor", minimum=0.0))
+        except ModelError as err:
+            raise err.located(element=f'isolator "{self.name}"') from None
+
+    @property
+    def grounded(self) -> bool:
+        """True when the isolator's ``body_b`` is the foundation."""
+        return self.body_b == GROUND
+
+
+@dataclass(frozen=True, eq=False)
+class System:
+    """Rigid bodies joined to each other and to a rigid foundation by isolators.
+
+    Parameters
+    ----------
+    bodies : sequence of RigidBody
+        In DOF order: each contributes ``[x, y, z, rx, ry, rz]``.
+    isolators : sequence of Isolator
+    name : str
+    """
+
+    bodies: tuple[RigidBody, ...]
+    isolators: tuple[Isolator, ...]
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "bodies", tuple(self.bodies))
+        object.__setattr__(self, "isolators", tuple(self.isolators))
+        if not self.bodies:
+            raise ModelError("a system needs at least one body", key="bodies")
+        _unique([b.name for b in self.bodies], "bodies", "body")
+        _unique([i.name for i in self.isolators], "isolators", "isolator")
+        known = {b.name for b in self.bodies}
+        for n, iso in enumerate(self.isolators):
+            for key in ("body_a", "body_b"):
+                target = getattr(iso, key)
+                if target != GROUND and target not in known:
+                    raise ModelError(
+                        f'unknown body "{target}"{did_you_mean(target, [*known, GROUND])}; '
+                        f"bodies are: {', '.join(sorted(known))}, or {GROUND}",
+                        element=f'isolators[{n}] "{iso.name}"', key=key)
+
+    @cached_property
+    def dof_labels(self) -> tuple[str, ...]:
+        """``"<body>.<dof>"`` for every DOF, in matrix order."""
+        return tuple(f"{b.name}.{d}" for b in self.bodies for d in DOF_NAMES)
+
+    @property
+    def ndof(self) -> int:
+        return 6 * len(self.bodies)
+
+    @cached_property
+    def body_index(self) -> dict[str, int]:
+        """Position of each body in :attr:`bodies` by name."""
+        return {b.name: n for n, b in enumerate(self.bodies)}
+
+    def body(self, name: str) -> RigidBody:
+        """The body called ``name``."""
+        return self.bodies[self.body_index[name]]
+
+    @cached_property
+    def matrices(self) -> Matrices:
+        """The assembled mass, stiffness and damping matrices (computed once)."""
+        from .assembly import assemble
+        return assemble(self)
+
+    @property
+    def total_mass(self) -> float:
+        return float(sum(b.mass for b in self.bodies))
+
+    def modes(self) -> Modes:
+        """Undamped natural frequencies and mass-normalised mode shapes."""
+        from .modal import solve_modes
+        return solve_modes(self)
+
+    def frf(self, frequencies_hz: ArrayLike, inputs: Sequence[str], outputs: Sequence[str],
+            kind: str = "receptance") -> FrequencyResponse:
+        """Frequency response between unit loads and DOFs; see :func:`vibiso.response.frf`."""
+        from .response import frf
+        return frf(self, frequencies_hz, inputs, outputs, kind)
+
+    def transmitted_forces(self, frequencies_hz: ArrayLike,
+                           input: str | Mapping[str, complex]) -> TransmittedForces:
+        """Forces on the foundation; see :func:`vibiso.response.transmitted_forces`."""
+        from .response import transmitted_forces
+        return transmitted_forces(self, frequencies_hz, input)
+
+
+def _unique(names: list[str], key: str, what: str) -> None:
+    seen: dict[str, int] = {}
+    for n, name in enumerate(names):
+        if name in seen:
+            raise ModelError(f'duplicate {what} name "{name}" (also {key}[{seen[name]}])',
+                             element=f'{key}[{n}] "{name}"', key="name")
+        seen[name] = n

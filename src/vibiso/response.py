@@ -1,0 +1,246 @@
+"""Forced response: FRFs and the forces transmitted to the foundation.
+
+Everything is computed from the dynamic stiffness
+``Z(w) = K (1 + i eta) + i w C - w^2 M`` at each frequency, batched over the
+frequency grid (``(nfreq, ndof, ndof)``) and solved only for the loads asked
+for (the paper's eq. 68 without forming the inverse).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+import scipy.linalg
+from numpy.typing import ArrayLike, NDArray
+
+from .assembly import deflection_map, global_element
+from .errors import AnalysisError, did_you_mean
+from .modal import RIGID_TOLERANCE
+from .model import DOF_NAMES, LOAD_NAMES
+
+if TYPE_CHECKING:
+    from .model import System
+
+__all__ = ["FrequencyResponse", "TransmittedForces", "frf", "transmitted_forces",
+           "load_vector", "KINDS"]
+
+#: Power of ``i w`` that turns a receptance into each kind of FRF.
+KINDS = {"receptance": 0, "mobility": 1, "accelerance": 2}
+#: Complex entries per frequency chunk of dynamic stiffness (bounds memory).
+_CHUNK_ENTRIES = 4_000_000
+
+
+@dataclass(frozen=True, eq=False)
+class FrequencyResponse:
+    """FRFs between unit loads and DOFs.
+
+    Attributes
+    ----------
+    frequencies_hz : (nfreq,) ndarray
+    values : (nfreq, noutputs, ninputs) complex ndarray
+        m/N (or rad/N, m/(N m), rad/(N m)) for receptance; times ``i w`` for
+        mobility, ``-w^2`` for accelerance.
+    outputs, inputs : tuple of str
+        DOF labels and load labels, in the order of ``values``' axes.
+    kind : {"receptance", "mobility", "accelerance"}
+    """
+
+    frequencies_hz: NDArray[np.float64]
+    values: NDArray[np.complex128]
+    outputs: tuple[str, ...]
+    inputs: tuple[str, ...]
+    kind: str
+
+    def select(self, output: str, input: str) -> NDArray[np.complex128]:
+        """``(nfreq,)`` FRF from load ``input`` to DOF ``output``."""
+        return self.values[:, _index(self.outputs, output, "output"),
+                           _index(self.inputs, input, "input")]
+
+
+@dataclass(frozen=True, eq=False)
+class TransmittedForces:
+    """Forces and moments that grounded isolators apply to the foundation.
+
+    Attributes
+    ----------
+    frequencies_hz : (nfreq,) ndarray
+    values : (nfreq, nisolators, 6) complex ndarray
+        Fx, Fy, Fz (N) and Mx, My, Mz (N m) at each isolator's ground
+        attachment point, global axes, per unit of the excitation.
+    isolators : tuple of str
+    points : (nisolators, 3) ndarray
+        The ground attachment points.
+    excitation : dict of str to complex
+        The load case: load label to complex amplitude.
+    """
+
+    frequencies_hz: NDArray[np.float64]
+    values: NDArray[np.complex128]
+    isolators: tuple[str, ...]
+    points: NDArray[np.float64]
+    excitation: dict[str, complex]
+
+    components = LOAD_NAMES
+
+    def component(self, name: str) -> NDArray[np.complex128]:
+        """``(nfreq, nisolators)`` one component, e.g. ``"Fz"``."""
+        return self.values[:, :, _index(self.components, name, "component")]
+
+    def summed_magnitude(self, name: str = "Fz") -> NDArray[np.float64]:
+        """``(nfreq,)`` sum over isolators of ``|component|``: the paper's Figures 9 and 10."""
+        return np.abs(self.component(name)).sum(axis=1)
+
+    def resultant(self, about: ArrayLike = (0.0, 0.0, 0.0)) -> NDArray[np.complex128]:
+        """``(nfreq, 6)`` total force and moment on the foundation about the point ``about``."""
+        arms = self.points - np.asarray(about, dtype=float)
+        forces, moments = self.values[..., :3], self.values[..., 3:]
+        total_moment = (moments + np.cross(arms[None], forces)).sum(axis=1)
+        return np.concatenate([forces.sum(axis=1), total_moment], axis=1)
+
+
+def _index(labels: Sequence[str], label: str, what: str) -> int:
+    try:
+        return list(labels).index(label)
+    except ValueError:
+        raise AnalysisError(f'unknown {what} "{label}"{did_you_mean(label, labels)}; '
+                            f"known: {', '.join(labels)}") from None
+
+
+def load_vector(system: System, label: str) -> NDArray[np.float64]:
+    """``(ndof,)`` generalised load of a unit load ``"<body>.Fx|Fy|Fz|Mx|My|Mz"`` at a CoG."""
+    body, _, load = label.rpartition(".")
+    if body not in system.body_index or load not in LOAD_NAMES:
+        known = [f"{b.name}.{name}" for b in system.bodies for name in LOAD_NAMES]
+        raise AnalysisError(
+            f'unknown input "{label}"{did_you_mean(label, known)}: an input is '
+            f"<body>.Fx|Fy|Fz|Mx|My|Mz with a body of {', '.join(system.body_index)}")
+    out = np.zeros(system.ndof)
+    out[6 * system.body_index[body] + LOAD_NAMES.index(load)] = 1.0
+    return out
+
+
+def _frequencies(frequencies_hz: ArrayLike) -> NDArray[np.float64]:
+    freq = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
+    if freq.ndim != 1:
+        raise AnalysisError(f"frequencies must be a 1-D array, got shape {freq.shape}")
+    if not np.all(np.isfinite(freq)) or np.any(freq < 0):
+        raise AnalysisError("frequencies must be finite and >= 0 Hz")
+    return freq
+
+
+def _check_static(system: System, freq: NDArray[np.float64]) -> None:
+    if not np.any(freq == 0):
+        return
+    mats = system.matrices
+    eigenvalues = scipy.linalg.eigh(mats.stiffness, mats.mass, eigvals_only=True)
+    if eigenvalues.min() < RIGID_TOLERANCE * max(eigenvalues.max(), 0.0):
+        raise AnalysisError(
+            "the response at 0 Hz is undefined: the model has rigid-body modes "
+            "(some motion meets no spring), so its stiffness matrix is singular")
+
+
+def solve_displacements(system: System, frequencies_hz: NDArray[np.float64],
+                        loads: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """``(nfreq, ndof, nloads)`` receptance response of all DOFs to the load columns.
+
+    Parameters
+    ----------
+    system : System
+    frequencies_hz : (nfreq,) ndarray
+    loads : (ndof, nloads) array_like
+    """
+    mats = system.matrices
+    omega = 2 * np.pi * frequencies_hz
+    out = np.empty((len(omega), system.ndof, loads.shape[1]), dtype=complex)
+    chunk = max(1, _CHUNK_ENTRIES // system.ndof**2)
+    for start in range(0, len(omega), chunk):
+        part = slice(start, start + chunk)
+        z = mats.dynamic_stiffness(omega[part])
+        out[part] = np.linalg.solve(z, np.broadcast_to(loads, (len(z), *loads.shape)))
+    return out
+
+
+def frf(system: System, frequencies_hz: ArrayLike, inputs: Sequence[str],
+        outputs: Sequence[str], kind: str = "receptance") -> FrequencyResponse:
+    """Frequency response functions between unit loads at CoGs and DOFs.
+
+    Parameters
+    ----------
+    system : System
+    frequencies_hz : (nfreq,) array_like
+        Hz, >= 0 (0 Hz gives the static flexibility; an error for a model
+        with rigid-body modes).
+    inputs : sequence of str
+        Unit loads ``"<body>.Fx"`` ... ``"<body>.Mz"`` at the body's CoG.
+    outputs : sequence of str
+        DOF labels, e.g. ``"machine.z"``, ``"I1.mass.rx"``.
+    kind : {"receptance", "mobility", "accelerance"}
+
+    Returns
+    -------
+    FrequencyResponse
+    """
+    if kind not in KINDS:
+        raise AnalysisError(f'unknown kind "{kind}"{did_you_mean(kind, KINDS)}; '
+                            f"use one of {', '.join(KINDS)}")
+    inputs, outputs = _labels(inputs, "inputs"), _labels(outputs, "outputs")
+    rows = [_index(system.dof_labels, label, "output") for label in outputs]
+    loads = np.column_stack([load_vector(system, label) for label in inputs])
+    freq = _frequencies(frequencies_hz)
+    _check_static(system, freq)
+    response = solve_displacements(system, freq, loads)[:, rows, :]
+    response *= ((2j * np.pi * freq) ** KINDS[kind])[:, None, None]
+    return FrequencyResponse(frequencies_hz=freq, values=response, outputs=outputs,
+                             inputs=inputs, kind=kind)
+
+
+def _labels(labels: Sequence[str] | str, what: str) -> tuple[str, ...]:
+    out = (labels,) if isinstance(labels, str) else tuple(labels)
+    if not out:
+        raise AnalysisError(f"give at least one of {what}")
+    return out
+
+
+def transmitted_forces(system: System, frequencies_hz: ArrayLike,
+                       input: str | Mapping[str, complex]) -> TransmittedForces:
+    """Forces and moments that each grounded isolator applies to the foundation.
+
+    Parameters
+    ----------
+    system : System
+    frequencies_hz : (nfreq,) array_like
+    input : str or mapping of str to complex
+        A unit load label (``"machine.Fz"``), or a load case: labels with
+        complex amplitudes, e.g. ``{"machine.Fz": 1.0, "machine.Mx": 0.5j}``.
+
+    Returns
+    -------
+    TransmittedForces
+        For each isolator whose ``body_b`` is the ground: ``Z_e(w) d``, its
+        complex stiffness ``K (1 + i eta) + i w C`` times its deflection.
+    """
+    excitation = {input: 1.0 + 0j} if isinstance(input, str) else \
+        {label: complex(amp) for label, amp in input.items()}
+    if not excitation:
+        raise AnalysisError("give at least one input")
+    load = sum(amp * load_vector(system, label) for label, amp in excitation.items())
+    grounded = [iso for iso in system.isolators if iso.grounded]
+    if not grounded:
+        raise AnalysisError("the model has no isolator to the ground (body_b = \"ground\")")
+    freq = _frequencies(frequencies_hz)
+    _check_static(system, freq)
+    q = solve_displacements(system, freq, np.asarray(load, dtype=complex)[:, None])[..., 0]
+    omega = 2 * np.pi * freq
+    values = np.empty((len(freq), len(grounded), len(DOF_NAMES)), dtype=complex)
+    for n, iso in enumerate(grounded):
+        deflection = q @ deflection_map(system, iso).T  # (nfreq, 6)
+        k = global_element(iso.stiffness, iso.axes) * (1 + 1j * iso.loss_factor)
+        c = global_element(iso.damping, iso.axes)
+        values[:, n] = deflection @ k.T + 1j * omega[:, None] * (deflection @ c.T)
+    return TransmittedForces(frequencies_hz=freq, values=values,
+                             isolators=tuple(iso.name for iso in grounded),
+                             points=np.array([iso.point_b for iso in grounded]),
+                             excitation=excitation)
