@@ -1,0 +1,176 @@
+"""The ``vibiso`` command: one small handler per subcommand.
+
+    vibiso modes FILE [--json]
+    vibiso frf FILE --input machine.Fz --output machine.z --freq 1:100:500 [--log]
+               [--kind receptance|mobility|accelerance] [--json | --csv]
+    vibiso transmitted FILE --input machine.Fz --freq 1:100:500 [--log] [--json | --csv]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+import warnings
+from collections.abc import Sequence
+
+import numpy as np
+
+from . import __version__
+from .errors import VibisoError, VibisoWarning
+from .io import load
+from .response import KINDS
+
+__all__ = ["main"]
+
+
+def _frequencies(text: str, log: bool) -> np.ndarray:
+    """``START:STOP:N`` as a frequency grid (log-spaced with ``--log``)."""
+    parts = text.split(":")
+    try:
+        start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
+        if len(parts) != 3:
+            raise ValueError
+    except (ValueError, IndexError):
+        raise VibisoError(f'--freq: expected START:STOP:N (e.g. 1:200:400), got "{text}"') from None
+    if count < 1 or stop < start or start < 0:
+        raise VibisoError(f"--freq: need 0 <= START <= STOP and N >= 1, got {text}")
+    if log:
+        if start <= 0:
+            raise VibisoError("--freq with --log: START must be > 0 Hz")
+        return np.geomspace(start, stop, count)
+    return np.linspace(start, stop, count)
+
+
+def _cmd_modes(args: argparse.Namespace) -> None:
+    modes = load(args.file).modes()
+    if args.json:
+        json.dump({
+            "frequencies_hz": modes.frequencies_hz.tolist(),
+            "dof_labels": list(modes.dof_labels),
+            "descriptions": list(modes.descriptions),
+            "dominant_dofs": [[[label, share] for label, share in modes.dominant_dofs(k)]
+                              for k in range(len(modes))],
+            "kinetic_energy": modes.kinetic_energy.tolist(),
+            "shapes": modes.shapes.tolist(),
+        }, sys.stdout, indent=1)
+        print()
+        return
+    print(f"{'mode':>4}  {'f (Hz)':>9}  {'dominant DOFs (kinetic energy)':<44}  description")
+    for k in range(len(modes)):
+        dominant = ", ".join(f"{label} {100 * share:.0f}%"
+                             for label, share in modes.dominant_dofs(k)[:3])
+        print(f"{k + 1:>4}  {modes.frequencies_hz[k]:>9.2f}  {dominant:<44}  "
+              f"{modes.descriptions[k]}")
+
+
+def _cmd_frf(args: argparse.Namespace) -> None:
+    freq = _frequencies(args.freq, args.log)
+    result = load(args.file).frf(freq, inputs=args.input, outputs=args.output, kind=args.kind)
+    pairs = [(o, i) for o in range(len(result.outputs)) for i in range(len(result.inputs))]
+    names = [f"{result.outputs[o]}/{result.inputs[i]}" for o, i in pairs]
+    if args.json:
+        json.dump({"kind": result.kind, "frequencies_hz": freq.tolist(),
+                   "outputs": list(result.outputs), "inputs": list(result.inputs),
+                   "real": result.values.real.tolist(), "imag": result.values.imag.tolist()},
+                  sys.stdout)
+        print()
+    elif args.csv:
+        writer = csv.writer(sys.stdout, lineterminator="\n")
+        writer.writerow(["frequency_hz", *[f"{n}.{part}" for n in names for part in ("re", "im")]])
+        for f, row in zip(freq, result.values):
+            writer.writerow([repr(f), *[repr(float(v)) for o, i in pairs
+                                        for v in (row[o, i].real, row[o, i].imag)]])
+    else:
+        print(f"{result.kind}; columns: |H| and phase (deg)")
+        print(f"{'f (Hz)':>11}  " + "  ".join(f"{n:>30}" for n in names))
+        for f, row in zip(freq, result.values):
+            cells = [f"{abs(row[o, i]):>18.6e} {np.degrees(np.angle(row[o, i])):>+11.2f}"
+                     for o, i in pairs]
+            print(f"{f:>11.4f}  " + "  ".join(cells))
+
+
+def _cmd_transmitted(args: argparse.Namespace) -> None:
+    freq = _frequencies(args.freq, args.log)
+    excitation = dict.fromkeys(args.input, 1.0)
+    result = load(args.file).transmitted_forces(freq, excitation)
+    summed = {name: result.summed_magnitude(name) for name in result.components}
+    if args.json:
+        json.dump({"frequencies_hz": freq.tolist(), "input": args.input,
+                   "isolators": list(result.isolators), "components": list(result.components),
+                   "real": result.values.real.tolist(), "imag": result.values.imag.tolist(),
+                   "summed_magnitude": {k: v.tolist() for k, v in summed.items()}}, sys.stdout)
+        print()
+    elif args.csv:
+        writer = csv.writer(sys.stdout, lineterminator="\n")
+        columns = [f"{iso}.{c}.{part}" for iso in result.isolators for c in result.components
+                   for part in ("re", "im")]
+        writer.writerow(["frequency_hz", *[f"sum|{c}|" for c in result.components], *columns])
+        for n, f in enumerate(freq):
+            values = result.values[n]
+            writer.writerow([repr(f), *[repr(float(summed[c][n])) for c in result.components],
+                             *[repr(float(v)) for row in values for z in row
+                               for v in (z.real, z.imag)]])
+    else:
+        print(f"force on the foundation per unit {' + '.join(args.input)}; "
+              f"sum over {len(result.isolators)} grounded isolators of |component|")
+        print(f"{'f (Hz)':>11}  " + "  ".join(f"{'sum|' + c + '|':>12}" for c in result.components))
+        for n, f in enumerate(freq):
+            print(f"{f:>11.4f}  " + "  ".join(f"{summed[c][n]:>12.5e}" for c in result.components))
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="vibiso", description="Machinery vibration isolation by the generalised matrix "
+        "method: modes, FRFs and forces transmitted to the foundation.")
+    parser.add_argument("--version", action="version", version=f"vibiso {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    modes = sub.add_parser("modes", help="natural frequencies and what moves in each mode")
+    modes.add_argument("file", help="TOML model file")
+    modes.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    modes.set_defaults(handler=_cmd_modes)
+
+    def sweep(name: str, help: str) -> argparse.ArgumentParser:
+        cmd = sub.add_parser(name, help=help)
+        cmd.add_argument("file", help="TOML model file")
+        cmd.add_argument("--input", action="append", required=True, metavar="LOAD",
+                         help="unit load <body>.Fx|Fy|Fz|Mx|My|Mz at the body's CoG; repeatable")
+        cmd.add_argument("--freq", required=True, metavar="START:STOP:N",
+                         help="frequency grid in Hz, e.g. 1:200:400")
+        cmd.add_argument("--log", action="store_true", help="log-spaced frequencies")
+        fmt = cmd.add_mutually_exclusive_group()
+        fmt.add_argument("--json", action="store_true", help="print JSON")
+        fmt.add_argument("--csv", action="store_true", help="print CSV")
+        return cmd
+
+    frf = sweep("frf", "frequency response between loads and DOFs")
+    frf.add_argument("--output", action="append", required=True, metavar="DOF",
+                     help="DOF label, e.g. machine.z; repeatable")
+    frf.add_argument("--kind", choices=list(KINDS), default="receptance")
+    frf.set_defaults(handler=_cmd_frf)
+
+    transmitted = sweep("transmitted", "forces on the foundation from the grounded isolators")
+    transmitted.set_defaults(handler=_cmd_transmitted)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``vibiso`` command; returns the exit status."""
+    args = _parser().parse_args(argv)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", VibisoWarning)
+        try:
+            args.handler(args)
+        except VibisoError as err:
+            print(f"vibiso: error: {err}", file=sys.stderr)
+            return 1
+        finally:
+            for warning in caught:
+                print(f"vibiso: warning: {warning.message}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
