@@ -80,7 +80,7 @@ def _cmd_frf(args: argparse.Namespace) -> None:
         writer = csv.writer(sys.stdout, lineterminator="\n")
         writer.writerow(["frequency_hz", *[f"{n}.{part}" for n in names for part in ("re", "im")]])
         for f, row in zip(freq, result.values):
-            writer.writerow([repr(f), *[repr(float(v)) for o, i in pairs
+            writer.writerow([repr(float(f)), *[repr(float(v)) for o, i in pairs
                                         for v in (row[o, i].real, row[o, i].imag)]])
     else:
         print(f"{result.kind}; columns: |H| and phase (deg)")
@@ -109,7 +109,7 @@ def _cmd_transmitted(args: argparse.Namespace) -> None:
         writer.writerow(["frequency_hz", *[f"sum|{c}|" for c in result.components], *columns])
         for n, f in enumerate(freq):
             values = result.values[n]
-            writer.writerow([repr(f), *[repr(float(summed[c][n])) for c in result.components],
+            writer.writerow([repr(float(f)), *[repr(float(summed[c][n])) for c in result.components],
                              *[repr(float(v)) for row in values for z in row
                                for v in (z.real, z.imag)]])
     else:

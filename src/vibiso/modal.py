@@ -22,10 +22,15 @@ from .model import DOF_NAMES
 if TYPE_CHECKING:
     from .model import System
 
-__all__ = ["Modes", "solve_modes", "RIGID_TOLERANCE"]
+__all__ = ["Modes", "solve_modes", "is_rigid", "RIGID_TOLERANCE"]
 
-#: An eigenvalue below this fraction of the largest one is a rigid-body mode.
+#: An eigenvalue at most this fraction of the largest one is a rigid-body mode.
 RIGID_TOLERANCE = 1e-10
+
+
+def is_rigid(eigenvalues: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """Which generalised eigenvalues of (K, M) are rigid-body (zero-frequency) modes."""
+    return eigenvalues <= RIGID_TOLERANCE * max(eigenvalues.max(), 0.0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -94,7 +99,7 @@ def solve_modes(system: System) -> Modes:
     """
     mats = system.matrices
     eigenvalues, shapes = scipy.linalg.eigh(mats.stiffness, mats.mass)
-    rigid = eigenvalues < RIGID_TOLERANCE * max(eigenvalues.max(), 0.0)
+    rigid = is_rigid(eigenvalues)
     if rigid.any():
         shares = np.abs(shapes[:, rigid] * (mats.mass @ shapes[:, rigid])).sum(axis=1)
         moving = [system.dof_labels[j] for j in np.argsort(-shares)[:6] if shares[j] > 1e-6]

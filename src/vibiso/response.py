@@ -18,7 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .assembly import deflection_map, global_element
 from .errors import AnalysisError, did_you_mean
-from .modal import RIGID_TOLERANCE
+from .modal import is_rigid
 from .model import DOF_NAMES, LOAD_NAMES
 
 if TYPE_CHECKING:
@@ -136,7 +136,7 @@ def _check_static(system: System, freq: NDArray[np.float64]) -> None:
         return
     mats = system.matrices
     eigenvalues = scipy.linalg.eigh(mats.stiffness, mats.mass, eigvals_only=True)
-    if eigenvalues.min() < RIGID_TOLERANCE * max(eigenvalues.max(), 0.0):
+    if is_rigid(eigenvalues).any():
         raise AnalysisError(
             "the response at 0 Hz is undefined: the model has rigid-body modes "
             "(some motion meets no spring), so its stiffness matrix is singular")
