@@ -6,6 +6,8 @@ raises says what was expected and what came.
 
 from __future__ import annotations
 
+from numbers import Real
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -21,12 +23,33 @@ def _describe(value: object) -> str:
     return "an array of shape " + "x".join(str(n) for n in arr.shape)
 
 
+def _non_numbers(value: object) -> list[object]:
+    """The entries of a (nested) array that are not real numbers.
+
+    Booleans and strings are not numbers here, although numpy would turn
+    ``True`` into 1.0 and ``"1e6"`` into 1e6: a model file that has them is
+    wrong, and saying so beats computing with a guess.
+    """
+    if isinstance(value, np.ndarray) and value.dtype.kind in "iuf":
+        return []
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return [bad for item in value for bad in _non_numbers(item)]
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, Real):
+        return [value]
+    return []
+
+
 def as_float_array(value: object, key: str) -> NDArray[np.float64]:
-    """Any numeric array, checked for numbers and finiteness."""
+    """Any numeric array, checked for numbers, rectangular shape and finiteness."""
+    bad = _non_numbers(value)
+    if bad:
+        kind = {bool: "a boolean", str: "a string"}.get(type(bad[0]), type(bad[0]).__name__)
+        where = "" if bad[0] is value else f" in {value!r}"
+        raise ModelError(f"expected numbers, got {kind} ({bad[0]!r}){where}", key=key)
     try:
         arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ModelError(f"expected numbers, got {value!r}", key=key) from None
+    except ValueError:
+        raise ModelError(f"expected rows of equal length, got {value!r}", key=key) from None
     if not np.all(np.isfinite(arr)):
         raise ModelError(f"values must be finite, got {value!r}", key=key)
     return arr

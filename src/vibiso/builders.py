@@ -64,6 +64,10 @@ def two_stage_isolator(
         The intermediate mass, the upper spring and the lower spring.
     """
     try:
+        # Neither spring alone joins a body to itself; the element as a whole can.
+        # (body_a = ground is the upper spring's own error.)
+        if body_a == body_b != GROUND:
+            raise ModelError(f'joins body "{body_a}" to itself', key="body_b")
         point_a = _coerce.as_vector(point_a, "point_a")
         point_b = point_a if point_b is None else _coerce.as_vector(point_b, "point_b")
         axes = _coerce.as_axes(axes, "orientation")

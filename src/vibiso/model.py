@@ -116,9 +116,11 @@ def isolator_axes(
         steps = []
         for n, step in enumerate(rotations_deg):
             key = f"orientation.rotations_deg[{n}]"
-            if (not isinstance(step, (list, tuple)) or len(step) != 2
-                    or step[0] not in ("x", "y", "z")):
+            if not isinstance(step, (list, tuple)) or len(step) != 2:
                 raise ModelError(f'expected ["x"|"y"|"z", angle_deg], got {step!r}', key=key)
+            if step[0] not in ("x", "y", "z"):
+                raise ModelError(f'unknown axis "{step[0]}"; the axis is "x", "y" or "z"',
+                                 key=key)
             steps.append((step[0], _coerce.as_scalar(step[1], key)))
         return compose_rotations(steps) @ DEFAULT_AXES
     if axes is not None:

@@ -51,7 +51,12 @@ def load(source: str | PathLike[str] | Mapping[str, Any]) -> System:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
-        raise ModelError(f"TOML syntax error: {err}", file=str(path)) from None
+        message = str(err)
+        # tomllib gives no line for a construct left open at the end; name the last one.
+        last = len(text.rstrip().splitlines())
+        message = message.replace("(at end of document)",
+                                  f"(at end of document, after line {last})")
+        raise ModelError(f"TOML syntax error: {message}", file=str(path)) from None
     return load_dict(data, file=str(path))
 
 
@@ -76,7 +81,6 @@ def load_dict(data: Mapping[str, Any], file: str | None = None) -> System:
 
 
 def _build(model: ModelFile) -> System:
-    _check_names(model)
     bodies = []
     for n, entry in enumerate(model.bodies):
         try:
@@ -84,6 +88,8 @@ def _build(model: ModelFile) -> System:
                                     cog=entry.cog))
         except ModelError as err:
             raise err.located(element=f'bodies[{n}] "{entry.name}"') from None
+    # After the bodies, whose names RigidBody has checked (non-empty, not "ground").
+    _check_names(model)
     intermediates, springs = [], []
     for n, entry in enumerate(model.isolators):
         try:
@@ -102,7 +108,8 @@ def _build(model: ModelFile) -> System:
 
 def _isolator(entry: IsolatorEntry) -> Isolator | tuple[RigidBody, Isolator, Isolator]:
     orient = entry.orientation
-    axes = isolator_axes(rotations_deg=orient.rotations_deg, axes=orient.axes,
+    axes = isolator_axes(rotations_deg=orient.rotations_deg,
+                         axes=orient.axes.model_dump() if orient.axes else None,
                          matrix=orient.matrix) if orient else isolator_axes()
     common = dict(body_b=entry.body_b, point_b=entry.point_b, axes=axes,
                   loss_factor=entry.loss_factor,
@@ -131,6 +138,20 @@ def _check_names(model: ModelFile) -> None:
                 raise ModelError(f'duplicate name "{entry.name}" (also {key}[{seen[entry.name]}])',
                                  element=f'{key}[{n}] "{entry.name}"', key="name")
             seen[entry.name] = n
+    # A two-stage isolator adds the body <name>.mass and the springs <name>.upper and
+    # <name>.lower; a clash with them is reported here, where the file's indices are known.
+    taken = {"bodies": {e.name: n for n, e in enumerate(model.bodies)},
+             "isolators": {e.name: n for n, e in enumerate(model.isolators)}}
+    for n, entry in enumerate(model.isolators):
+        if entry.intermediate is None:
+            continue
+        for key, made in (("bodies", f"{entry.name}.mass"), ("isolators", f"{entry.name}.upper"),
+                          ("isolators", f"{entry.name}.lower")):
+            if made in taken[key]:
+                raise ModelError(
+                    f'a two-stage isolator adds the name "{made}", which {key}[{taken[key][made]}] '
+                    "already has; rename one of them",
+                    element=f'isolators[{n}] "{entry.name}"', key="name")
     known = [body.name for body in model.bodies]
     for n, entry in enumerate(model.isolators):
         for key in ("body_a", "body_b"):
@@ -144,7 +165,10 @@ def _check_names(model: ModelFile) -> None:
 
 def _schema_error(err: ValidationError, data: Mapping[str, Any], file: str | None) -> ModelError:
     """The first schema violation as a ModelError with element and key."""
-    first = err.errors()[0]
+    errors = err.errors()
+    # A misspelt key is both unknown and (the right one) missing: the unknown key's
+    # message suggests the right one, so it goes first.
+    first = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
     loc = list(first["loc"])
     element = None
     if len(loc) >= 2 and loc[0] in ("bodies", "isolators") and isinstance(loc[1], int):
@@ -162,6 +186,11 @@ def _schema_error(err: ValidationError, data: Mapping[str, Any], file: str | Non
                    f"{', '.join(allowed)}")
     elif kind == "missing":
         message = "missing required key"
+    elif kind in ("model_type", "dict_type"):
+        message = f"expected a table (key = value pairs), got {first['input']!r}"
+    elif kind == "too_short":
+        message = (f"needs at least {first['ctx']['min_length']} entry, "
+                   f"got {len(first['input'])}")
     else:
         message = f"{first['msg'][0].lower()}{first['msg'][1:]}, got {first['input']!r}"
     return ModelError(message, file=file, element=element, key=key)

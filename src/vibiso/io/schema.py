@@ -12,7 +12,8 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
-__all__ = ["ModelFile", "BodyEntry", "IsolatorEntry", "OrientationEntry", "IntermediateEntry"]
+__all__ = ["ModelFile", "BodyEntry", "IsolatorEntry", "OrientationEntry", "AxesEntry",
+           "IntermediateEntry"]
 
 
 class _Entry(BaseModel):
@@ -26,9 +27,14 @@ class BodyEntry(_Entry):
     cog: list[Any] = Field(default_factory=lambda: [0.0, 0.0, 0.0])
 
 
+class AxesEntry(_Entry):
+    p: list[Any]
+    q: list[Any]
+
+
 class OrientationEntry(_Entry):
     rotations_deg: list[Any] | None = None
-    axes: dict[str, Any] | None = None
+    axes: AxesEntry | None = None
     matrix: list[Any] | None = None
 
 
