@@ -39,6 +39,10 @@ def two_stage_isolator(
     lower_stiffness: ArrayLike | None = None,
     lower_loss_factor: float | None = None,
     lower_damping: ArrayLike | None = None,
+    rated_load: float | None = None,
+    max_deflection: float | None = None,
+    lower_rated_load: float | None = None,
+    lower_max_deflection: float | None = None,
 ) -> tuple[RigidBody, Isolator, Isolator]:
     """A two-stage isolator: upper spring, intermediate mass, lower spring.
 
@@ -55,7 +59,9 @@ def two_stage_isolator(
         the isolator (the paper's eq. 14).
     cog : (3,) array_like, optional
         Its CoG; default ``point_a``.
-    lower_stiffness, lower_loss_factor, lower_damping : optional
+    rated_load, max_deflection : float, optional
+        The upper spring's ratings (see :class:`~vibiso.model.Isolator`).
+    lower_stiffness, lower_loss_factor, lower_damping, lower_rated_load, lower_max_deflection
         The lower spring's; default the upper spring's.
 
     Returns
@@ -84,13 +90,17 @@ def two_stage_isolator(
         raise ModelError(err.message, element=f'isolator "{name}"',
                          key=f"intermediate.{err.key}") from None
     upper = Isolator(name=f"{name}.upper", body_a=body_a, point_a=point_a, body_b=body.name,
-                     stiffness=stiffness, axes=axes, loss_factor=loss_factor, damping=damping)
+                     stiffness=stiffness, axes=axes, loss_factor=loss_factor, damping=damping,
+                     rated_load=rated_load, max_deflection=max_deflection)
     try:
         lower = Isolator(
             name=f"{name}.lower", body_a=body.name, point_a=point_b, body_b=body_b,
             stiffness=stiffness if lower_stiffness is None else lower_stiffness, axes=axes,
             loss_factor=loss_factor if lower_loss_factor is None else lower_loss_factor,
-            damping=damping if lower_damping is None else lower_damping)
+            damping=damping if lower_damping is None else lower_damping,
+            rated_load=rated_load if lower_rated_load is None else lower_rated_load,
+            max_deflection=max_deflection if lower_max_deflection is None
+            else lower_max_deflection)
     except ModelError as err:
         key = err.key if err.key in ("body_b", "point_b") else f"lower_{err.key}"
         raise ModelError(err.message, element=f'isolator "{name}"', key=key) from None

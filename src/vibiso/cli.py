@@ -4,6 +4,8 @@
     vibiso frf FILE --input machine.Fz --output machine.z --freq 1:100:500 [--log]
                [--kind receptance|mobility|accelerance] [--json | --csv]
     vibiso transmitted FILE --input machine.Fz --freq 1:100:500 [--log] [--json | --csv]
+    vibiso static FILE [--json]
+    vibiso forcing FILE [--json]
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from . import __version__
 from .errors import VibisoError, VibisoWarning
 from .io import load
 from .response import KINDS
+from .static import LOCAL_COMPONENTS
 
 __all__ = ["main"]
 
@@ -120,6 +123,53 @@ def _cmd_transmitted(args: argparse.Namespace) -> None:
             print(f"{f:>11.4f}  " + "  ".join(f"{summed[c][n]:>12.5e}" for c in result.components))
 
 
+def _cmd_static(args: argparse.Namespace) -> None:
+    results = load(args.file).static()
+    if args.json:
+        json.dump({"cases": [{
+            "name": r.case,
+            "displacements": dict(zip(r.dof_labels, r.displacements.tolist())),
+            "applied": r.applied.tolist(),
+            "ground_reaction": r.ground_reaction.tolist(),
+            "isolators": [{"name": iso.name, "axial_load": iso.axial_load,
+                           "forces": dict(zip(LOCAL_COMPONENTS, iso.forces.tolist())),
+                           "deflection": iso.deflection.tolist(), "flags": list(iso.flags)}
+                          for iso in r.isolators]} for r in results]}, sys.stdout, indent=1)
+        print()
+        return
+    for r in results:
+        print(f"load case: {r.case}; total applied force "
+              f"[{', '.join(f'{v:.5g}' for v in r.applied[:3])}] N")
+        print(f"  {'isolator':<12} {'axial (N)':>11} {'Fq (N)':>10} {'Fr (N)':>10} "
+              f"{'defl. (mm)':>10}  flags")
+        for iso in r.isolators:
+            print(f"  {iso.name:<12} {iso.axial_load:>11.5g} {iso.forces[1]:>10.4g} "
+                  f"{iso.forces[2]:>10.4g} {iso.translation * 1e3:>10.4g}  {'; '.join(iso.flags)}")
+        print(f"  {len(r.flagged)} of {len(r.isolators)} isolators flagged\n")
+
+
+def _cmd_forcing(args: argparse.Namespace) -> None:
+    checks = load(args.file).check_forcing()
+    if args.json:
+        json.dump({"forcing": [{
+            "name": c.forcing.name, "frequency_hz": c.forcing.frequency_hz,
+            "nearest": [{"mode": k + 1, "frequency_hz": f, "ratio": r} for k, f, r in c.nearest],
+            "warnings": c.warnings, "transmissibility": c.transmissibility,
+            "isolation_db": c.isolation_db, "transmitted": c.transmitted,
+            "summed_vertical_force": c.summed_vertical_force} for c in checks]},
+            sys.stdout, indent=1)
+        print()
+        return
+    if not checks:
+        print("the model file has no [[forcing]] entries")
+    for c in checks:
+        near = ", ".join(f"mode {k + 1} at {f:.4g} Hz (ratio {r:.3f})" for k, f, r in c.nearest)
+        print(f"{c.forcing.name}: {c.forcing.frequency_hz:.4g} Hz; nearest {near}; "
+              f"isolation {c.isolation_db:.1f} dB")
+        for warning in c.warnings:
+            print(f"  warning: {warning}")
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="vibiso", description="Machinery vibration isolation by the generalised matrix "
@@ -153,6 +203,17 @@ def _parser() -> argparse.ArgumentParser:
 
     transmitted = sweep("transmitted", "forces on the foundation from the grounded isolators")
     transmitted.set_defaults(handler=_cmd_transmitted)
+
+    static = sub.add_parser("static", help="static loads and deflections under gravity and "
+                            "the load cases, with the isolators that fail their ratings")
+    static.add_argument("file", help="TOML model file")
+    static.add_argument("--json", action="store_true", help="print JSON instead of tables")
+    static.set_defaults(handler=_cmd_static)
+
+    forcing = sub.add_parser("forcing", help="the forcing frequencies against the modes")
+    forcing.add_argument("file", help="TOML model file")
+    forcing.add_argument("--json", action="store_true", help="print JSON instead of text")
+    forcing.set_defaults(handler=_cmd_forcing)
     return parser
 
 

@@ -21,8 +21,10 @@ if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
 
     from .assembly import Matrices
+    from .forcing import Forcing, ForcingCheck
     from .modal import Modes
     from .response import FrequencyResponse, TransmittedForces
+    from .static import LoadCase, StaticResult
 
 __all__ = ["GROUND", "DOF_NAMES", "LOAD_NAMES", "DEFAULT_AXES", "RigidBody",
            "Isolator", "System", "isolator_axes"]
@@ -171,6 +173,10 @@ class Isolator:
         Structural damping: the stiffness becomes ``K (1 + i eta)``.
     damping : (6,) or (6, 6) array_like
         Viscous damping in the same local axes (N s/m, N m s/rad).
+    rated_load : float, optional
+        The largest axial (p) compression the isolator is rated for (N).
+    max_deflection : float, optional
+        The largest translational deflection allowed (m).
     """
 
     name: str
@@ -182,10 +188,16 @@ class Isolator:
     axes: NDArray[np.float64] = field(default_factory=lambda: DEFAULT_AXES.copy())
     loss_factor: float = 0.0
     damping: NDArray[np.float64] = field(default_factory=lambda: np.zeros(6))
+    rated_load: float | None = None
+    max_deflection: float | None = None
 
     def __post_init__(self) -> None:
         try:
             _check_name(self.name, "an isolator")
+            for key in ("rated_load", "max_deflection"):
+                if getattr(self, key) is not None:
+                    object.__setattr__(self, key, _coerce.as_scalar(
+                        getattr(self, key), key, minimum=0.0, strict=True))
             for key in ("body_a", "body_b"):
                 value = getattr(self, key)
                 if not isinstance(value, str) or not value:
@@ -225,15 +237,35 @@ class System:
         In DOF order: each contributes ``[x, y, z, rx, ry, rz]``.
     isolators : sequence of Isolator
     name : str
+    gravity : (3,) array_like
+        m/s^2, for the static analysis; default ``[0, 0, -9.81]``.
+    load_cases : sequence of LoadCase
+        Extra quasi-static load cases (:mod:`vibiso.static`).
+    forcing : sequence of Forcing
+        The machine's forcing frequencies (:mod:`vibiso.forcing`).
     """
 
     bodies: tuple[RigidBody, ...]
     isolators: tuple[Isolator, ...]
     name: str = ""
+    gravity: NDArray[np.float64] = field(default_factory=lambda: np.array([0.0, 0.0, -9.81]))
+    load_cases: tuple[LoadCase, ...] = ()
+    forcing: tuple[Forcing, ...] = ()
 
     def __post_init__(self) -> None:
+        from .forcing import Forcing
+        from .static import LoadCase
+
         object.__setattr__(self, "bodies", tuple(self.bodies))
         object.__setattr__(self, "isolators", tuple(self.isolators))
+        object.__setattr__(self, "load_cases", tuple(self.load_cases))
+        object.__setattr__(self, "forcing", tuple(self.forcing))
+        object.__setattr__(self, "gravity", _coerce.as_vector(self.gravity, "gravity"))
+        for key, kind in (("load_cases", LoadCase), ("forcing", Forcing)):
+            for n, item in enumerate(getattr(self, key)):
+                if not isinstance(item, kind):
+                    raise ModelError(f"expected a {kind.__name__}, got {type(item).__name__}",
+                                     key=f"{key}[{n}]")
         if not self.bodies:
             raise ModelError("a system needs at least one body", key="bodies")
         _unique([b.name for b in self.bodies], "bodies", "body")
@@ -286,6 +318,18 @@ class System:
         """Frequency response between unit loads and DOFs; see :func:`vibiso.response.frf`."""
         from .response import frf
         return frf(self, frequencies_hz, inputs, outputs, kind)
+
+    def static(self) -> tuple[StaticResult, ...]:
+        """Static equilibrium under gravity, then each load case; see
+        :func:`vibiso.static.solve_static`."""
+        from .static import solve_static
+        return solve_static(self, self.gravity, self.load_cases)
+
+    def check_forcing(self) -> list[ForcingCheck]:
+        """Each forcing frequency against the modes; see :func:`vibiso.forcing.check_forcing`."""
+        from .forcing import check_forcing
+        modes = self.modes() if self.forcing else None
+        return [check_forcing(self, forcing, modes) for forcing in self.forcing]
 
     def transmitted_forces(self, frequencies_hz: ArrayLike,
                            input: str | Mapping[str, complex]) -> TransmittedForces:

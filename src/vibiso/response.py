@@ -25,7 +25,7 @@ if TYPE_CHECKING:
     from .model import System
 
 __all__ = ["FrequencyResponse", "TransmittedForces", "frf", "transmitted_forces",
-           "load_vector", "KINDS"]
+           "load_vector", "load_resultant", "KINDS"]
 
 #: Power of ``i w`` that turns a receptance into each kind of FRF.
 KINDS = {"receptance": 0, "mobility": 1, "accelerance": 2}
@@ -119,6 +119,18 @@ def load_vector(system: System, label: str) -> NDArray[np.float64]:
             f"<body>.Fx|Fy|Fz|Mx|My|Mz with a body of {', '.join(system.body_index)}")
     out = np.zeros(system.ndof)
     out[6 * system.body_index[body] + LOAD_NAMES.index(load)] = 1.0
+    return out
+
+
+def load_resultant(system: System, load: ArrayLike,
+                   about: ArrayLike = (0.0, 0.0, 0.0)) -> NDArray[np.complex128]:
+    """``(6,)`` total force and moment about ``about`` of a generalised load at the CoGs."""
+    load = np.asarray(load)
+    out = np.zeros(6, dtype=np.result_type(load, float))
+    for n, body in enumerate(system.bodies):
+        force, moment = load[6 * n:6 * n + 3], load[6 * n + 3:6 * n + 6]
+        out[:3] += force
+        out[3:] += moment + np.cross(body.cog - np.asarray(about, dtype=float), force)
     return out
 
 

@@ -16,10 +16,14 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel, ValidationError
 
+from .. import _coerce
 from ..builders import two_stage_isolator
-from ..errors import ModelError, did_you_mean
+from ..errors import AnalysisError, ModelError, did_you_mean
+from ..forcing import Forcing
 from ..model import GROUND, Isolator, RigidBody, System, isolator_axes
-from .schema import IsolatorEntry, ModelFile
+from ..response import load_vector
+from ..static import LoadCase
+from .schema import ForcingEntry, IsolatorEntry, ModelFile
 
 __all__ = ["load", "load_dict"]
 
@@ -102,8 +106,59 @@ def _build(model: ModelFile) -> System:
             mass, upper, lower = built
             intermediates.append(mass)
             springs += [upper, lower]
+    gravity = _coerce.as_vector(model.gravity, "gravity")
+    load_cases = []
+    for n, entry in enumerate(model.load_cases):
+        try:
+            load_cases.append(LoadCase(name=entry.name, acceleration=entry.acceleration,
+                                       loads=entry.loads, gravity=entry.gravity))
+        except ModelError as err:
+            raise err.located(element=f'load_cases[{n}] "{entry.name}"') from None
+    forcing = []
+    for n, entry in enumerate(model.forcing):
+        try:
+            forcing.append(_forcing(entry))
+        except ModelError as err:
+            raise err.located(element=f'forcing[{n}] "{entry.name}"') from None
     # DOF order: bodies in file order, then intermediate masses in isolator order.
-    return System(bodies=(*bodies, *intermediates), isolators=tuple(springs), name=model.name)
+    system = System(bodies=(*bodies, *intermediates), isolators=tuple(springs), name=model.name,
+                    gravity=gravity, load_cases=tuple(load_cases), forcing=tuple(forcing))
+    _check_labels(system, model)
+    return system
+
+
+def _forcing(entry: ForcingEntry) -> Forcing:
+    if (entry.frequency_hz is None) == (entry.rpm is None):
+        raise ModelError("give exactly one of frequency_hz, or rpm (with an optional order)",
+                         key="frequency_hz")
+    if entry.order is not None and entry.rpm is None:
+        raise ModelError("order goes with rpm: the frequency is rpm * order / 60", key="order")
+    if entry.frequency_hz is not None:
+        frequency = entry.frequency_hz
+    else:
+        rpm = _coerce.as_scalar(entry.rpm, "rpm", minimum=0.0, strict=True)
+        order = 1.0 if entry.order is None else _coerce.as_scalar(entry.order, "order",
+                                                                   minimum=0.0, strict=True)
+        frequency = rpm * order / 60.0
+    return Forcing(name=entry.name, frequency_hz=frequency, input=entry.input,
+                   amplitude=entry.amplitude,
+                   **({} if entry.band is None else {"band": entry.band}))
+
+
+def _check_labels(system: System, model: ModelFile) -> None:
+    """Every load label in load cases and forcing names a body and a load."""
+    places = [(f'load_cases[{n}] "{e.name}"', f"loads.{label}", label)
+              for n, e in enumerate(model.load_cases) for label in e.loads]
+    for n, e in enumerate(model.forcing):
+        labels = [e.input] if isinstance(e.input, str) else list(e.input)
+        places += [(f'forcing[{n}] "{e.name}"',
+                    "input" if isinstance(e.input, str) else f"input.{label}", label)
+                   for label in labels]
+    for element, key, label in places:
+        try:
+            load_vector(system, label)
+        except AnalysisError as err:
+            raise ModelError(str(err), element=element, key=key) from None
 
 
 def _isolator(entry: IsolatorEntry) -> Isolator | tuple[RigidBody, Isolator, Isolator]:
@@ -113,9 +168,11 @@ def _isolator(entry: IsolatorEntry) -> Isolator | tuple[RigidBody, Isolator, Iso
                          matrix=orient.matrix) if orient else isolator_axes()
     common = dict(body_b=entry.body_b, point_b=entry.point_b, axes=axes,
                   loss_factor=entry.loss_factor,
-                  damping=np.zeros(6) if entry.damping is None else entry.damping)
+                  damping=np.zeros(6) if entry.damping is None else entry.damping,
+                  rated_load=entry.rated_load, max_deflection=entry.max_deflection)
     if entry.intermediate is None:
-        for key in ("lower_stiffness", "lower_loss_factor", "lower_damping"):
+        for key in ("lower_stiffness", "lower_loss_factor", "lower_damping", "lower_rated_load",
+                    "lower_max_deflection"):
             if getattr(entry, key) is not None:
                 raise ModelError("only a two-stage isolator (one with an intermediate mass) "
                                  "has a lower spring", key=key)
@@ -126,6 +183,7 @@ def _isolator(entry: IsolatorEntry) -> Isolator | tuple[RigidBody, Isolator, Iso
         entry.name, entry.body_a, entry.point_a, entry.stiffness, mass=mid.mass,
         inertia=mid.inertia, cog=mid.cog, lower_stiffness=entry.lower_stiffness,
         lower_loss_factor=entry.lower_loss_factor, lower_damping=entry.lower_damping,
+        lower_rated_load=entry.lower_rated_load, lower_max_deflection=entry.lower_max_deflection,
         **common)
 
 

@@ -13,7 +13,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field
 
 __all__ = ["ModelFile", "BodyEntry", "IsolatorEntry", "OrientationEntry", "AxesEntry",
-           "IntermediateEntry"]
+           "IntermediateEntry", "LoadCaseEntry", "ForcingEntry"]
 
 
 class _Entry(BaseModel):
@@ -58,9 +58,33 @@ class IsolatorEntry(_Entry):
     lower_stiffness: list[Any] | None = None
     lower_loss_factor: float | None = None
     lower_damping: list[Any] | None = None
+    rated_load: float | None = None
+    max_deflection: float | None = None
+    lower_rated_load: float | None = None
+    lower_max_deflection: float | None = None
+
+
+class LoadCaseEntry(_Entry):
+    name: str
+    acceleration: list[Any] = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    loads: dict[str, float] = Field(default_factory=dict)
+    gravity: bool = True
+
+
+class ForcingEntry(_Entry):
+    name: str
+    frequency_hz: float | None = None
+    rpm: float | None = None
+    order: float | None = None
+    input: str | dict[str, float]
+    amplitude: float = 1.0
+    band: list[Any] | None = None
 
 
 class ModelFile(_Entry):
     name: str = ""
     bodies: list[BodyEntry] = Field(min_length=1)
     isolators: list[IsolatorEntry] = Field(default_factory=list)
+    gravity: list[Any] = Field(default_factory=lambda: [0.0, 0.0, -9.81])
+    load_cases: list[LoadCaseEntry] = Field(default_factory=list)
+    forcing: list[ForcingEntry] = Field(default_factory=list)

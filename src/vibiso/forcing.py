@@ -1,0 +1,169 @@
+"""Forcing frequencies: how close each lies to a natural frequency whose mode
+it excites, and how well the mounting isolates it."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _coerce
+from .errors import ModelError
+from .model import LOAD_NAMES
+from .response import load_resultant, load_vector
+
+if TYPE_CHECKING:
+    from .modal import Modes
+    from .model import System
+
+__all__ = ["Forcing", "ForcingCheck", "check_forcing", "DEFAULT_BAND", "EXCITED_SHARE"]
+
+#: Frequency ratios (forcing / natural) inside which a resonance is flagged.
+DEFAULT_BAND = (1 / np.sqrt(2), np.sqrt(2))
+#: A mode is excited when its modal force is at least this fraction of the largest.
+EXCITED_SHARE = 1e-3
+
+
+@dataclass(frozen=True, eq=False)
+class Forcing:
+    """A forcing frequency of the machine and the load it applies.
+
+    Parameters
+    ----------
+    name : str
+    frequency_hz : float
+        > 0.  From a shaft speed: ``rpm * order / 60``.
+    input : str or mapping of str to complex
+        A load label such as ``"machine.Fz"``, or a load case of labels with
+        complex amplitudes (a moment and a force in phase, say).
+    amplitude : float
+        Scales ``input`` (N or N m); default 1.
+    band : (2,) array_like
+        Frequency ratios (forcing / natural) that count as near resonance.
+    """
+
+    name: str
+    frequency_hz: float
+    input: str | Mapping[str, complex]
+    amplitude: float = 1.0
+    band: tuple[float, float] = DEFAULT_BAND
+
+    def __post_init__(self) -> None:
+        try:
+            object.__setattr__(self, "frequency_hz", _coerce.as_scalar(
+                self.frequency_hz, "frequency_hz", minimum=0.0, strict=True))
+            object.__setattr__(self, "amplitude", _coerce.as_scalar(self.amplitude, "amplitude"))
+            band = _coerce.as_vector(self.band, "band", length=2)
+            if not 0 < band[0] < 1 < band[1]:
+                raise ModelError(f"expected [low, high] with 0 < low < 1 < high, got {band.tolist()}",
+                                 key="band")
+            object.__setattr__(self, "band", (float(band[0]), float(band[1])))
+            if not isinstance(self.input, (str, Mapping)) or not self.input:
+                raise ModelError('expected a load label such as "machine.Fz" or a table of '
+                                 f"labels and amplitudes, got {self.input!r}", key="input")
+        except ModelError as err:
+            raise err.located(element=f'forcing "{self.name}"') from None
+
+    @property
+    def excitation(self) -> dict[str, complex]:
+        """The load case, amplitudes included."""
+        if isinstance(self.input, str):
+            return {self.input: complex(self.amplitude)}
+        return {label: complex(value) * self.amplitude for label, value in self.input.items()}
+
+
+@dataclass(frozen=True, eq=False)
+class ForcingCheck:
+    """One forcing frequency checked against the modes.
+
+    Attributes
+    ----------
+    forcing : Forcing
+    nearest : list of (mode, frequency_hz, ratio)
+        The natural frequencies just below and just above the forcing
+        frequency (either may be missing), ``ratio = forcing / natural``.
+    resonant : list of (mode, frequency_hz, ratio, description)
+        Excited modes whose ratio lies inside the band: each a warning.
+    transmitted : float
+        Magnitude of the resultant the foundation receives, of the same kind
+        as the input (force for forces, moment about the input body's CoG for
+        moments), per the excitation as given.
+    transmissibility : float
+        ``transmitted`` over the excitation's magnitude.
+    isolation_db : float
+        ``-20 log10(transmissibility)``: positive when the mounting isolates.
+    summed_vertical_force : float
+        Sum over grounded isolators of ``|Fz|`` (N), the paper's Figure 9 quantity.
+    """
+
+    forcing: Forcing
+    nearest: list[tuple[int, float, float]]
+    resonant: list[tuple[int, float, float, str]]
+    transmitted: float
+    transmissibility: float
+    isolation_db: float
+    summed_vertical_force: float
+
+    @property
+    def warnings(self) -> list[str]:
+        f = self.forcing
+        return [f'{f.name} at {f.frequency_hz:.4g} Hz is near mode {mode + 1} at {fn:.4g} Hz '
+                f"(ratio {ratio:.3f}), which it excites: {description}"
+                for mode, fn, ratio, description in self.resonant]
+
+
+def _excited(modes: Modes, load: NDArray[np.complex128]) -> NDArray[np.bool_]:
+    modal_force = np.abs(modes.shapes.T @ load)
+    return modal_force >= EXCITED_SHARE * max(modal_force.max(), 1e-300)
+
+
+def check_forcing(system: System, forcing: Forcing, modes: Modes | None = None) -> ForcingCheck:
+    """Check one forcing frequency: nearby excited modes and the isolation achieved.
+
+    Parameters
+    ----------
+    system : System
+    forcing : Forcing
+    modes : Modes, optional
+        The system's modes, if already computed.
+
+    Returns
+    -------
+    ForcingCheck
+    """
+    modes = system.modes() if modes is None else modes
+    excitation = forcing.excitation
+    load = sum(amp * load_vector(system, label) for label, amp in excitation.items())
+    freq = modes.frequencies_hz
+    ratio = np.divide(forcing.frequency_hz, freq, out=np.full(len(freq), np.inf),
+                      where=freq > 0)
+    below = np.flatnonzero(freq <= forcing.frequency_hz)
+    above = np.flatnonzero(freq > forcing.frequency_hz)
+    nearest = [(int(k), float(freq[k]), float(ratio[k]))
+               for k in ([below[-1]] if below.size else []) + ([above[0]] if above.size else [])]
+    inside = (ratio >= forcing.band[0]) & (ratio <= forcing.band[1]) & _excited(modes, load)
+    resonant = [(int(k), float(freq[k]), float(ratio[k]), modes.descriptions[k])
+                for k in np.flatnonzero(inside)]
+
+    result = system.transmitted_forces([forcing.frequency_hz], excitation)
+    bodies = {label.rpartition(".")[0] for label in excitation}
+    kinds = {label.rpartition(".")[2] for label in excitation}
+    moments = kinds <= set(LOAD_NAMES[3:])
+    if moments and len(bodies) == 1:
+        about = system.body(bodies.pop()).cog
+    else:
+        about = np.zeros(3)
+    rows = slice(3, 6) if moments else slice(0, 3)
+    transmitted = float(np.linalg.norm(result.resultant(about)[0, rows]))
+    magnitude = float(np.linalg.norm(load_resultant(system, load, about)[rows]))
+    transmissibility = transmitted / magnitude if magnitude else np.nan
+    with np.errstate(divide="ignore"):
+        isolation = float(-20 * np.log10(transmissibility))
+    return ForcingCheck(forcing=forcing, nearest=nearest, resonant=resonant,
+                        transmitted=transmitted, transmissibility=transmissibility,
+                        isolation_db=isolation,
+                        summed_vertical_force=float(result.summed_magnitude("Fz")[0]))
+

@@ -1,0 +1,213 @@
+"""Static analysis: displacements under gravity and quasi-static g-loads, and
+the load, moment and deflection every isolator carries.
+
+An isolator is rejected before any dynamics matter when it is overloaded, in
+tension or deflects too much; :func:`solve_static` flags each.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+import numpy as np
+import scipy.linalg
+from numpy.typing import ArrayLike, NDArray
+
+from . import _coerce
+from .assembly import deflection_map
+from .errors import AnalysisError, ModelError
+from .geometry import block_rotation
+from .modal import is_rigid
+from .response import load_resultant, load_vector
+
+if TYPE_CHECKING:
+    from .model import Isolator, System
+
+__all__ = ["STANDARD_GRAVITY", "LOCAL_COMPONENTS", "LoadCase", "IsolatorLoads", "StaticResult",
+           "solve_static"]
+
+STANDARD_GRAVITY = 9.80665
+LOCAL_COMPONENTS = ("Fp", "Fq", "Fr", "Mp", "Mq", "Mr")
+
+
+@dataclass(frozen=True, eq=False)
+class LoadCase:
+    """A quasi-static load case, applied on top of gravity.
+
+    Parameters
+    ----------
+    name : str
+    acceleration : (3,) array_like
+        An extra acceleration field (m/s^2) acting on every body like gravity
+        does (each body feels ``m * acceleration`` at its CoG): e.g. a ship's
+        3 g lateral design load is ``[0, 3 * 9.81, 0]``.
+    loads : mapping of str to float
+        Constant loads at body CoGs, ``{"machine.Mx": 2.5e3}`` (N, N m): a
+        reaction torque, say.
+    gravity : bool
+        Whether the case includes the model's gravity (default True).
+    """
+
+    name: str
+    acceleration: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
+    loads: Mapping[str, float] = field(default_factory=dict)
+    gravity: bool = True
+
+    def __post_init__(self) -> None:
+        try:
+            if not isinstance(self.name, str) or not self.name:
+                raise ModelError(f"expected a non-empty name, got {self.name!r}", key="name")
+            object.__setattr__(self, "acceleration",
+                               _coerce.as_vector(self.acceleration, "acceleration"))
+            object.__setattr__(self, "loads", {
+                str(label): _coerce.as_scalar(value, f"loads.{label}")
+                for label, value in dict(self.loads).items()})
+        except ModelError as err:
+            raise err.located(element=f'load case "{self.name}"') from None
+
+
+@dataclass(frozen=True, eq=False)
+class IsolatorLoads:
+    """What one isolator carries in one load case, in its local p, q, r axes.
+
+    Attributes
+    ----------
+    name : str
+    forces : (6,) ndarray
+        Fp, Fq, Fr (N) and Mp, Mq, Mr (N m) that the isolator applies to
+        ``body_a`` (the supported side) at its attachment point.
+    deflection : (6,) ndarray
+        Local deflection (m, rad): ``body_a``'s motion at its point minus
+        ``body_b``'s, along and about p, q, r.
+    axial_load : float
+        Compression along p (N), positive when the isolator pushes ``body_a``
+        along +p (p pointing from ``body_b`` to ``body_a``, as usual);
+        negative is tension.
+    flags : tuple of str
+        Why the isolator is rejected, empty when it is not.
+    """
+
+    name: str
+    forces: NDArray[np.float64]
+    deflection: NDArray[np.float64]
+    axial_load: float
+    flags: tuple[str, ...]
+
+    @property
+    def translation(self) -> float:
+        """Magnitude of the translational deflection (m)."""
+        return float(np.linalg.norm(self.deflection[:3]))
+
+
+@dataclass(frozen=True, eq=False)
+class StaticResult:
+    """The static equilibrium of one load case.
+
+    Attributes
+    ----------
+    case : str
+    displacements : (ndof,) ndarray
+        Each body's CoG translation (m) and rotation (rad), in DOF order.
+    dof_labels : tuple of str
+    isolators : tuple of IsolatorLoads
+        In the system's isolator order.
+    ground_reaction : (6,) ndarray
+        Total force and moment (about the global origin) the isolators apply
+        to the foundation; it balances the applied loads.
+    applied : (6,) ndarray
+        Total applied force and moment about the global origin.
+    """
+
+    case: str
+    displacements: NDArray[np.float64]
+    dof_labels: tuple[str, ...]
+    isolators: tuple[IsolatorLoads, ...]
+    ground_reaction: NDArray[np.float64]
+    applied: NDArray[np.float64]
+
+    @property
+    def flagged(self) -> tuple[IsolatorLoads, ...]:
+        """The isolators with at least one flag."""
+        return tuple(iso for iso in self.isolators if iso.flags)
+
+    def isolator(self, name: str) -> IsolatorLoads:
+        for iso in self.isolators:
+            if iso.name == name:
+                return iso
+        raise AnalysisError(f'no isolator "{name}"')
+
+
+def _load_vector(system: System, acceleration: NDArray[np.float64],
+                 loads: Mapping[str, float]) -> NDArray[np.float64]:
+    out = np.zeros(system.ndof)
+    for n, body in enumerate(system.bodies):
+        out[6 * n:6 * n + 3] = body.mass * acceleration
+    for label, value in loads.items():
+        out += value * load_vector(system, label)
+    return out
+
+
+def solve_static(system: System, gravity: ArrayLike = (0.0, 0.0, -STANDARD_GRAVITY),
+                 load_cases: Sequence[LoadCase] = ()) -> tuple[StaticResult, ...]:
+    """Static equilibrium ``K u = f`` under gravity and each load case.
+
+    Parameters
+    ----------
+    system : System
+    gravity : (3,) array_like
+        m/s^2; default standard gravity along -z.
+    load_cases : sequence of LoadCase
+        Solved after the gravity case, which is always first and named "gravity".
+
+    Returns
+    -------
+    tuple of StaticResult
+    """
+    gravity = _coerce.as_vector(gravity, "gravity")
+    mats = system.matrices
+    if is_rigid(scipy.linalg.eigh(mats.stiffness, mats.mass, eigvals_only=True)).any():
+        raise AnalysisError("no static equilibrium: the model has rigid-body modes "
+                            "(some motion meets no spring)")
+    cases = [("gravity", gravity, {})] + [
+        (case.name, case.acceleration + (gravity if case.gravity else 0.0), case.loads)
+        for case in load_cases]
+    rhs = np.column_stack([_load_vector(system, acc, loads) for _, acc, loads in cases])
+    displacements = scipy.linalg.solve(mats.stiffness, rhs, assume_a="sym")
+    maps = [deflection_map(system, iso) for iso in system.isolators]
+    results = []
+    for n, (name, _, _) in enumerate(cases):
+        u = displacements[:, n]
+        reaction = np.zeros(6)
+        per_isolator = []
+        for iso, lmap in zip(system.isolators, maps):
+            rotate = block_rotation(iso.axes)
+            local = rotate.T @ (lmap @ u)
+            forces = -iso.stiffness @ local  # on body_a: the spring resists its deflection
+            per_isolator.append(IsolatorLoads(name=iso.name, forces=forces, deflection=local,
+                                              axial_load=float(forces[0]),
+                                              flags=_flags(iso, forces[0], local)))
+            if iso.grounded:
+                on_ground = -(rotate @ forces)
+                reaction[:3] += on_ground[:3]
+                reaction[3:] += on_ground[3:] + np.cross(iso.point_b, on_ground[:3])
+        applied = load_resultant(system, rhs[:, n])
+        results.append(StaticResult(case=name, displacements=u, dof_labels=system.dof_labels,
+                                    isolators=tuple(per_isolator), ground_reaction=reaction,
+                                    applied=applied))
+    return tuple(results)
+
+
+def _flags(iso: Isolator, axial: float, local: NDArray[np.float64]) -> tuple[str, ...]:
+    flags = []
+    if axial < 0:
+        flags.append(f"in tension along p ({axial:.4g} N)")
+    if iso.rated_load is not None and axial > iso.rated_load:
+        flags.append(f"overloaded: {axial:.4g} N > rated {iso.rated_load:.4g} N")
+    deflection = float(np.linalg.norm(local[:3]))
+    if iso.max_deflection is not None and deflection > iso.max_deflection:
+        flags.append(f"deflects {deflection * 1e3:.3g} mm > limit "
+                     f"{iso.max_deflection * 1e3:.3g} mm")
+    return tuple(flags)
+
