@@ -15,14 +15,17 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 
+from .assembly import deflection_map, global_element
 from .describe import describe_mode
 from .errors import RigidBodyModeWarning
+from .geometry import point_transfer
 from .model import DOF_NAMES
 
 if TYPE_CHECKING:
     from .model import System
 
-__all__ = ["Modes", "solve_modes", "is_rigid", "RIGID_TOLERANCE"]
+__all__ = ["Modes", "solve_modes", "is_rigid", "RIGID_TOLERANCE", "EffectiveMass",
+           "effective_mass", "strain_energy"]
 
 #: An eigenvalue at most this fraction of the largest one is a rigid-body mode.
 RIGID_TOLERANCE = 1e-10
@@ -121,3 +124,72 @@ def solve_modes(system: System) -> Modes:
                  body_energy=body_energy, descriptions=descriptions,
                  dof_labels=system.dof_labels,
                  body_names=tuple(b.name for b in system.bodies))
+
+
+@dataclass(frozen=True, eq=False)
+class EffectiveMass:
+    """Effective modal masses for base motion along and about the global axes.
+
+    Attributes
+    ----------
+    values : (nmodes, 6) ndarray
+        kg for x, y, z; kg m^2 for rx, ry, rz about :attr:`about`.
+    totals : (6,) ndarray
+        What each column sums to over all modes of a model without
+        rigid-body modes: the total mass, and the total rotary inertia about
+        :attr:`about` (bodies' own inertias plus their parallel-axis terms).
+    about : (3,) ndarray
+        The reference point of the rotations.
+    """
+
+    values: NDArray[np.float64]
+    totals: NDArray[np.float64]
+    about: NDArray[np.float64]
+
+    @property
+    def fractions(self) -> NDArray[np.float64]:
+        """``(nmodes, 6)`` each mode's effective mass as a fraction of the total."""
+        return self.values / self.totals
+
+
+def effective_mass(system: System, modes: Modes,
+                   about: NDArray[np.float64] | None = None) -> EffectiveMass:
+    """Effective modal masses of ``modes`` for base motion in the six directions.
+
+    The base-motion influence vectors ``R`` (ndof, 6) move every body rigidly
+    with a unit translation or rotation of the foundation about ``about``;
+    mode k's participation is ``phi_k^T M R`` and its effective mass the
+    square of that (shapes are mass-normalised).
+
+    Parameters
+    ----------
+    system : System
+    modes : Modes
+        The system's modes (all of them, for the sums to reach the totals).
+    about : (3,) array_like, optional
+        Reference point for the rotations; default the system's CoG.
+    """
+    mats = system.matrices
+    bodies = system.bodies
+    if about is None:
+        about = sum(b.mass * b.cog for b in bodies) / system.total_mass
+    about = np.asarray(about, dtype=float)
+    influence = np.vstack([point_transfer(b.cog - about) for b in bodies])
+    participation = modes.shapes.T @ mats.mass @ influence
+    totals = np.diag(influence.T @ mats.mass @ influence).copy()
+    return EffectiveMass(values=participation**2, totals=totals, about=about)
+
+
+def strain_energy(system: System, modes: Modes) -> NDArray[np.float64]:
+    """``(nisolators, nmodes)`` share of each mode's strain energy in each isolator.
+
+    Each column sums to 1 for a mode with non-zero frequency (the isolators'
+    energies ``d^T K_e d / 2`` add up to the mode's ``omega^2 / 2``); a
+    rigid-body mode's column is zero.
+    """
+    energy = np.empty((len(system.isolators), len(modes)))
+    for n, iso in enumerate(system.isolators):
+        d = deflection_map(system, iso) @ modes.shapes
+        energy[n] = np.einsum("ik,ij,jk->k", d, global_element(iso.stiffness, iso.axes), d)
+    total = energy.sum(axis=0)
+    return np.divide(energy, total, out=np.zeros_like(energy), where=total > 0)
