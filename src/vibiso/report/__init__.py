@@ -1,0 +1,129 @@
+"""The design report: one self-contained HTML file that works offline.
+
+    >>> from vibiso.report import write_report
+    >>> write_report(vibiso.load("model.toml"), "report.html", source="model.toml")  # doctest: +SKIP
+
+Needs the ``report`` extra (plotly for its JavaScript, jinja2 for the page):
+``pip install "vibiso[report]"``.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from importlib.resources import files
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from . import figures
+from .data import STEPS, ReportData, collect
+
+if TYPE_CHECKING:
+    from ..model import System
+
+__all__ = ["write_report", "render_report", "collect", "ReportData", "STEPS"]
+
+
+def _script_json(value: Any) -> str:
+    """JSON safe inside a <script> element (no "</" can close it early)."""
+    return json.dumps(value, allow_nan=False, separators=(",", ":")).replace("</", "<\\/")
+
+
+def _vector(values: np.ndarray, digits: int = 4) -> str:
+    return ", ".join(f"{v:.{digits}g}" for v in values)
+
+
+def _inertia_entries(tensor: np.ndarray) -> list[float]:
+    """[Ixx, Iyy, Izz, Ixy, Iyz, Ixz] with products of inertia as in the model file."""
+    return [tensor[0, 0], tensor[1, 1], tensor[2, 2], -tensor[0, 1], -tensor[1, 2], -tensor[0, 2]]
+
+
+def render_report(data: ReportData) -> str:
+    """The report page for already computed :class:`ReportData`, as HTML text."""
+    try:
+        import jinja2
+        from markupsafe import Markup
+        from plotly.offline import get_plotlyjs
+    except ImportError as err:  # pragma: no cover - depends on the environment
+        raise ImportError('the report needs the "report" extra: pip install "vibiso[report]"'
+                          ) from err
+    system, modes = data.system, data.modes
+    figs = {"fig-energy": figures.energy_heatmap(data), "fig-strain": figures.strain_heatmap(data),
+            "fig-bars": figures.mode_bars(data)}
+    transmitted_ids, frf_ids = [], []
+    for n, body in enumerate(data.main_bodies):
+        if data.transmitted:
+            transmitted_ids.append(f"fig-transmitted-{n}")
+            figs[transmitted_ids[-1]] = figures.transmitted_figure(data, body)
+        frf_ids.append(f"fig-frf-{n}")
+        figs[frf_ids[-1]] = figures.frf_figure(data, body)
+    fractions = data.effective_mass.fractions
+    context = {
+        "title": system.name or data.source_name,
+        "version": data.version, "source_name": data.source_name,
+        "source_sha256": data.source_sha256, "ndof": system.ndof,
+        "total_mass": system.total_mass,
+        "intermediate_count": sum(b.intermediate_of is not None for b in system.bodies),
+        "bodies": [{"name": b.name, "mass": b.mass, "inertia": _inertia_entries(b.inertia),
+                    "cog": b.cog} for b in system.bodies],
+        "isolators": [{"name": i.name, "body_a": i.body_a, "body_b": i.body_b,
+                       "point_a": _vector(i.point_a), "point_b": _vector(i.point_b),
+                       "p": _vector(i.axes[:, 0], 3), "stiffness": np.diag(i.stiffness),
+                       "loss_factor": i.loss_factor} for i in system.isolators],
+        "static_error": data.static_error,
+        "static": [{"name": case.case, "applied": _vector(case.applied[:3], 6),
+                    "flagged": len(case.flagged),
+                    "rows": [{"name": r.name, "forces": r.forces,
+                              "deflection_mm": r.translation * 1e3,
+                              "flags": "; ".join(r.flags)} for r in case.isolators]}
+                   for case in (data.static or ())],
+        "mode_rows": [{"number": k + 1, "frequency": modes.frequencies_hz[k],
+                       "description": modes.descriptions[k],
+                       "dominant": ", ".join(f"{label} {100 * share:.0f}%" for label, share
+                                             in modes.dominant_dofs(k)[:4]),
+                       "effective": fractions[k]} for k in range(len(modes))],
+        "about": _vector(data.effective_mass.about),
+        "forcing": [{"name": c.forcing.name, "frequency": c.forcing.frequency_hz,
+                     "nearest": "; ".join(f"mode {k + 1} at {f:.4g} Hz ({r:.3f})"
+                                          for k, f, r in c.nearest),
+                     "transmissibility": c.transmissibility, "isolation_db": c.isolation_db,
+                     "summed_vertical_force": c.summed_vertical_force, "warnings": c.warnings}
+                    for c in data.forcing],
+        "transmitted_ids": transmitted_ids, "frf_ids": frf_ids,
+        "plotly_js": Markup(get_plotlyjs().replace("</script", "<\\/script")),
+        "viewer_js": Markup((files(__package__) / "viewer.js").read_text(encoding="utf-8")),
+        "geometry_json": Markup(_script_json(figures.view3d_geometry(data))),
+        "figures_json": Markup(_script_json(figs)),
+    }
+    env = jinja2.Environment(autoescape=True, undefined=jinja2.StrictUndefined,
+                             keep_trailing_newline=True)
+    template = env.from_string((files(__package__) / "template.html.j2").read_text(
+        encoding="utf-8"))
+    return template.render(**context)
+
+
+def write_report(system: System, path: str | Path, *, source: str | Path | None = None,
+                 on_step: Callable[[str], None] | None = None) -> Path:
+    """Compute every analysis and write the report to ``path``.
+
+    Parameters
+    ----------
+    system : System
+    path : path
+        The HTML file to write.
+    source : path, optional
+        The model file, whose name and SHA-256 the report shows.
+    on_step : callable, optional
+        Progress hook, called with each of :data:`STEPS` as it completes.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
+    data = collect(system, source=source, on_step=on_step)
+    out = Path(path)
+    out.write_text(render_report(data), encoding="utf-8")
+    return out

@@ -1,0 +1,204 @@
+"""The report's figures as plotly figure dicts (data + layout), built from
+:class:`~vibiso.report.data.ReportData` with no recomputation: curves are the
+engine's arrays, put in dB where the axis says so."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..model import DOF_NAMES, LOAD_NAMES
+from .data import ReportData
+
+__all__ = ["db", "mode_labels", "view3d_geometry", "mode_bars", "energy_heatmap",
+           "strain_heatmap", "transmitted_figure", "frf_figure", "box_size"]
+
+Figure = dict[str, Any]
+#: Curves below this fraction of their panel's peak everywhere are roundoff of a zero.
+ZERO_SHARE = 1e-9
+_FONT = {"family": "system-ui, -apple-system, Segoe UI, Roboto, sans-serif", "size": 12}
+
+
+def db(values: NDArray[np.float64]) -> list[float | None]:
+    """``20 log10(values)`` as a list, with ``None`` (a gap) where it is not finite."""
+    with np.errstate(divide="ignore"):
+        out = 20 * np.log10(np.asarray(values, dtype=float))
+    return [float(v) if np.isfinite(v) else None for v in out]
+
+
+def mode_labels(data: ReportData) -> list[str]:
+    return [f"{k + 1}: {f:.2f} Hz" for k, f in enumerate(data.modes.frequencies_hz)]
+
+
+def box_size(mass: float, inertia: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
+    """Edge lengths and axes of the uniform box with this mass and inertia.
+
+    ``I_1 = m (b^2 + c^2) / 12`` and its permutations give
+    ``a^2 = 6 (I_2 + I_3 - I_1) / m``; the triangle inequality keeps it >= 0.
+    """
+    principal, axes = np.linalg.eigh(inertia)
+    total = principal.sum()
+    edges = np.sqrt(np.clip(6 * (total - 2 * principal) / mass, 0.0, None))
+    return edges, axes
+
+
+def _layout(title: str, **extra: Any) -> dict[str, Any]:
+    return {"title": {"text": title, "x": 0.01}, "font": _FONT,
+            "margin": {"l": 60, "r": 20, "t": 50, "b": 50}, **extra}
+
+
+def view3d_geometry(data: ReportData) -> dict[str, Any]:
+    """What the 3D view and its animation need: boxes, isolators, mode motions."""
+    system, modes = data.system, data.modes
+    bodies, extent_points = [], []
+    for body in system.bodies:
+        edges, axes = box_size(body.mass, body.inertia)
+        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+        vertices = body.cog + (signs * edges / 2) @ axes.T
+        extent_points.append(vertices)
+        bodies.append({"name": body.name, "cog": body.cog.tolist(),
+                       "vertices": vertices.tolist(),
+                       "intermediate": body.intermediate_of is not None})
+    points = np.vstack(extent_points + [np.array([iso.point_a for iso in system.isolators]
+                                                 or np.zeros((0, 3)))])
+    extent = float(np.ptp(points, axis=0).max()) or 1.0
+    index = system.body_index
+    isolators = []
+    for iso in system.isolators:
+        p = iso.axes[:, 0]
+        gap = float(np.linalg.norm(iso.point_a - iso.point_b))
+        half = max(gap, 0.12 * extent) / 2
+        middle = (iso.point_a + iso.point_b) / 2
+        isolators.append({
+            "name": iso.name,
+            "top": {"body": index[iso.body_a], "point": (middle + half * p).tolist()},
+            "bottom": {"body": index.get(iso.body_b), "point": (middle - half * p).tolist()},
+        })
+    motions, scales = [], []
+    for k in range(len(modes)):
+        motion = modes.shapes[:, k].reshape(len(system.bodies), 6)
+        largest = 0.0
+        for body, verts, m in zip(system.bodies, extent_points, motion):
+            moved = m[:3] + np.cross(m[3:], verts - body.cog)
+            largest = max(largest, float(np.linalg.norm(moved, axis=1).max()))
+        motions.append(motion.tolist())
+        scales.append(0.1 * extent / largest if largest > 0 else 0.0)
+    return {"bodies": bodies, "isolators": isolators, "motions": motions, "scales": scales,
+            "labels": [f"{label}: {text}" for label, text in
+                       zip(mode_labels(data), modes.descriptions)]}
+
+
+def mode_bars(data: ReportData) -> Figure:
+    """Eigenvector components per DOF, one mode at a time (the paper's Figures 7, 8)."""
+    modes, labels = data.modes, mode_labels(data)
+    buttons = [{"label": label, "method": "update",
+                "args": [{"y": [modes.shapes[:, k].tolist()]},
+                         {"title.text": f"Mode {label}: {modes.descriptions[k]}"}]}
+               for k, label in enumerate(labels)]
+    return {
+        "data": [{"type": "bar", "x": list(modes.dof_labels), "y": modes.shapes[:, 0].tolist(),
+                  "marker": {"color": "#3b6ea5"}, "name": "mode shape"}],
+        "layout": _layout(f"Mode {labels[0]}: {modes.descriptions[0]}",
+                          yaxis={"title": {"text": "mass-normalised component"}},
+                          xaxis={"tickangle": -60},
+                          updatemenus=[{"buttons": buttons, "x": 1.0, "xanchor": "right",
+                                        "y": 1.15, "yanchor": "top"}],
+                          height=420),
+    }
+
+
+def energy_heatmap(data: ReportData, by_dof: bool | None = None) -> Figure:
+    """Kinetic-energy decoupling matrix: share of each mode's energy per DOF (or body)."""
+    modes = data.modes
+    by_dof = len(modes.dof_labels) <= 60 if by_dof is None else by_dof
+    values, rows = ((modes.kinetic_energy, list(modes.dof_labels)) if by_dof
+                    else (modes.body_energy, list(modes.body_names)))
+    return _heatmap(values, rows, mode_labels(data),
+                    "Kinetic energy by " + ("DOF" if by_dof else "body") + " and mode")
+
+
+def strain_heatmap(data: ReportData) -> Figure:
+    """Share of each mode's strain energy in each isolator: which mounts work in which mode."""
+    return _heatmap(data.strain_energy, [iso.name for iso in data.system.isolators],
+                    mode_labels(data), "Strain energy by isolator and mode")
+
+
+def _heatmap(values: NDArray[np.float64], rows: list[str], columns: list[str],
+             title: str) -> Figure:
+    return {
+        "data": [{"type": "heatmap", "z": np.clip(values, 0, None).tolist(), "x": columns,
+                  "y": rows, "zmin": 0, "zmax": 1, "colorscale": "Blues",
+                  "colorbar": {"title": {"text": "share"}},
+                  "hovertemplate": "%{y} in mode %{x}: %{z:.3f}<extra></extra>"}],
+        "layout": _layout(title, height=max(320, 16 * len(rows) + 140),
+                          xaxis={"tickangle": -60}, yaxis={"autorange": "reversed"}),
+    }
+
+
+def _forcing_lines(data: ReportData, axis: str) -> list[dict[str, Any]]:
+    return [{"type": "line", "xref": axis, "yref": f"{axis.replace('x', 'y')} domain",
+             "x0": c.forcing.frequency_hz, "x1": c.forcing.frequency_hz, "y0": 0, "y1": 1,
+             "line": {"dash": "dash", "color": "#c0392b", "width": 1}}
+            for c in data.forcing]
+
+
+def transmitted_figure(data: ReportData, body: str) -> Figure:
+    """Summed magnitude of each ground-force component for the body's six unit loads.
+
+    One panel per load; the Fz curve of the Fz load and of the Mx load are the
+    paper's Figures 9 and 10.  A component that stays below :data:`ZERO_SHARE`
+    of its panel's largest value is zero by symmetry and is not drawn.
+    """
+    traces, layout = [], _layout(f"Force on the foundation per unit load on {body} "
+                                 "(sum over grounded isolators of |F|, dB re 1 N per N "
+                                 "or per N m)", height=640, showlegend=True)
+    colours = {"Fx": "#1f77b4", "Fy": "#2ca02c", "Fz": "#d62728"}
+    annotations, shapes = [], []
+    shown: set[str] = set()
+    for n, load in enumerate(LOAD_NAMES):
+        result = data.transmitted[f"{body}.{load}"]
+        row, col = divmod(n, 3)
+        suffix = "" if n == 0 else str(n + 1)
+        x0, y0 = col / 3 + 0.04, (1 - row) * 0.53
+        layout[f"xaxis{suffix}"] = {"type": "log", "domain": [x0, x0 + 0.27],
+                                    "anchor": f"y{suffix}",
+                                    "title": {"text": "frequency (Hz)"}}
+        layout[f"yaxis{suffix}"] = {"domain": [y0, y0 + 0.4], "anchor": f"x{suffix}",
+                                    "title": {"text": "dB"}}
+        annotations.append({"text": f"unit {load}", "xref": f"x{suffix} domain",
+                            "yref": f"y{suffix} domain", "x": 0.5, "y": 1.08,
+                            "showarrow": False})
+        shapes += _forcing_lines(data, f"x{suffix}")
+        curves = {c: result.summed_magnitude(c) for c in ("Fx", "Fy", "Fz")}
+        peak = max(curve.max() for curve in curves.values())
+        for component, curve in curves.items():
+            if curve.max() <= ZERO_SHARE * peak:
+                continue  # zero by symmetry: what is left is roundoff
+            traces.append({
+                "type": "scatter", "mode": "lines", "x": result.frequencies_hz.tolist(),
+                "y": db(curve), "name": f"sum |{component}|",
+                "legendgroup": component, "showlegend": component not in shown,
+                "line": {"color": colours[component], "width": 1.5},
+                "xaxis": f"x{suffix}", "yaxis": f"y{suffix}",
+                "meta": {"input": f"{body}.{load}", "component": component}})
+            shown.add(component)
+    layout["annotations"], layout["shapes"] = annotations, shapes
+    return {"data": traces, "layout": layout}
+
+
+def frf_figure(data: ReportData, body: str) -> Figure:
+    """The body's six driving-point receptances in dB."""
+    result = data.frf[body]
+    traces = []
+    for n, (dof, load) in enumerate(zip(DOF_NAMES, LOAD_NAMES)):
+        output, input = f"{body}.{dof}", f"{body}.{load}"
+        traces.append({"type": "scatter", "mode": "lines",
+                       "x": result.frequencies_hz.tolist(),
+                       "y": db(np.abs(result.select(output, input))),
+                       "name": f"{output} / {input}", "meta": {"output": output, "input": input}})
+    return {"data": traces, "layout": _layout(
+        f"Driving-point receptance of {body} (dB re 1 m/N, or rad/(N m) for rotations)",
+        height=420, xaxis={"type": "log", "title": {"text": "frequency (Hz)"}},
+        yaxis={"title": {"text": "dB"}}, shapes=_forcing_lines(data, "x"))}

@@ -1,0 +1,93 @@
+// The report's 3D view: bodies as boxes, isolators as struts along p, and the
+// picked mode's shape animated. Geometry and mode motions come from Python
+// (view3d_geometry); this only moves points rigidly: u = x + alpha x (p - cog).
+(function () {
+  "use strict";
+  const G = JSON.parse(document.getElementById("view3d-data").textContent);
+  const div = document.getElementById("view3d");
+  const select = document.getElementById("mode-select");
+  const pause = document.getElementById("mode-pause");
+  const caption = document.getElementById("mode-caption");
+  // Box faces as triangles over vertices indexed 4*ix + 2*iy + iz.
+  const FACES = [[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
+                 [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]];
+  const EDGES = [[0, 1], [1, 3], [3, 2], [2, 0], [4, 5], [5, 7], [7, 6], [6, 4],
+                 [0, 4], [1, 5], [2, 6], [3, 7]];
+  let mode = 0, phase = Math.PI / 2, running = true;
+
+  function move(point, bodyIndex, scale) {
+    if (bodyIndex === null || bodyIndex === undefined) return point;
+    const m = G.motions[mode][bodyIndex], c = G.bodies[bodyIndex].cog;
+    const r = [point[0] - c[0], point[1] - c[1], point[2] - c[2]];
+    const a = [m[3], m[4], m[5]];
+    const turn = [a[1] * r[2] - a[2] * r[1], a[2] * r[0] - a[0] * r[2], a[0] * r[1] - a[1] * r[0]];
+    return [0, 1, 2].map((i) => point[i] + scale * (m[i] + turn[i]));
+  }
+
+  function geometry() {
+    const scale = G.scales[mode] * Math.sin(phase);
+    const boxes = G.bodies.map((b, n) => b.vertices.map((v) => move(v, n, scale)));
+    const edges = { x: [], y: [], z: [] };
+    boxes.forEach((v) => EDGES.forEach(([i, j]) => {
+      for (const k of [i, j]) { edges.x.push(v[k][0]); edges.y.push(v[k][1]); edges.z.push(v[k][2]); }
+      edges.x.push(null); edges.y.push(null); edges.z.push(null);
+    }));
+    const struts = { x: [], y: [], z: [] }, tops = { x: [], y: [], z: [] };
+    G.isolators.forEach((iso) => {
+      const top = move(iso.top.point, iso.top.body, scale);
+      const bottom = move(iso.bottom.point, iso.bottom.body, scale);
+      struts.x.push(bottom[0], top[0], null); struts.y.push(bottom[1], top[1], null);
+      struts.z.push(bottom[2], top[2], null);
+      tops.x.push(top[0]); tops.y.push(top[1]); tops.z.push(top[2]);
+    });
+    return { boxes, edges, struts, tops };
+  }
+
+  function traces() {
+    const g = geometry();
+    const out = G.bodies.map((b, n) => ({
+      type: "mesh3d", name: b.name, hovertext: b.name, hoverinfo: "text",
+      x: g.boxes[n].map((v) => v[0]), y: g.boxes[n].map((v) => v[1]), z: g.boxes[n].map((v) => v[2]),
+      i: FACES.map((f) => f[0]), j: FACES.map((f) => f[1]), k: FACES.map((f) => f[2]),
+      color: b.intermediate ? "#e67e22" : "#3b6ea5", opacity: 0.45, flatshading: true,
+    }));
+    out.push({ type: "scatter3d", mode: "lines", name: "edges", x: g.edges.x, y: g.edges.y,
+               z: g.edges.z, line: { color: "#1b2631", width: 2 }, hoverinfo: "skip" });
+    out.push({ type: "scatter3d", mode: "lines", name: "isolators (p axis)", x: g.struts.x,
+               y: g.struts.y, z: g.struts.z, line: { color: "#c0392b", width: 5 }, hoverinfo: "skip" });
+    out.push({ type: "scatter3d", mode: "markers", name: "attachments", x: g.tops.x, y: g.tops.y,
+               z: g.tops.z, marker: { size: 3, color: "#c0392b" },
+               text: G.isolators.map((iso) => iso.name), hoverinfo: "text" });
+    return out;
+  }
+
+  const layout = {
+    margin: { l: 0, r: 0, t: 10, b: 0 }, showlegend: false, uirevision: "keep",
+    scene: { aspectmode: "data", xaxis: { title: { text: "x (m)" } },
+             yaxis: { title: { text: "y (m)" } }, zaxis: { title: { text: "z (m)" } },
+             camera: { eye: { x: 1.6, y: -1.6, z: 0.9 } } },
+  };
+
+  function redraw() {
+    const t = traces();
+    const update = { x: t.map((tr) => tr.x), y: t.map((tr) => tr.y), z: t.map((tr) => tr.z) };
+    Plotly.restyle(div, update, t.map((_, n) => n));
+  }
+
+  G.labels.forEach((label, n) => {
+    const option = document.createElement("option");
+    option.value = String(n); option.textContent = label; select.appendChild(option);
+  });
+  select.addEventListener("change", () => {
+    mode = Number(select.value); caption.textContent = G.labels[mode]; redraw();
+  });
+  pause.addEventListener("click", () => {
+    running = !running; pause.textContent = running ? "Pause" : "Play";
+    if (!running) { phase = Math.PI / 2; redraw(); }
+  });
+  caption.textContent = G.labels[mode];
+  Plotly.newPlot(div, traces(), layout, { responsive: true, displaylogo: false }).then(() => {
+    div.dataset.ready = "true";
+    setInterval(() => { if (running) { phase += Math.PI / 12; redraw(); } }, 80);
+  });
+})();
