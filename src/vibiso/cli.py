@@ -6,6 +6,8 @@
     vibiso transmitted FILE --input machine.Fz --freq 1:100:500 [--log] [--json | --csv]
     vibiso static FILE [--json]
     vibiso forcing FILE [--json]
+    vibiso plot FILE --what modes|frf|transmitted [--input LOAD ...] [--output DOF ...]
+               [--freq START:STOP:N] [--log] [--mode K] -o fig.png|svg|pdf
 """
 
 from __future__ import annotations
@@ -16,14 +18,20 @@ import json
 import sys
 import warnings
 from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from . import __version__
 from .errors import VibisoError, VibisoWarning
 from .io import load
-from .response import KINDS
+from .model import LOAD_NAMES
+from .response import KINDS, default_frequencies
 from .static import LOCAL_COMPONENTS
+
+if TYPE_CHECKING:
+    from .model import System
 
 __all__ = ["main"]
 
@@ -170,6 +178,56 @@ def _cmd_forcing(args: argparse.Namespace) -> None:
             print(f"  warning: {warning}")
 
 
+_FIGURE_FORMATS = (".png", ".svg", ".pdf")
+#: Options of `vibiso plot` that mean nothing for a --what.
+_PLOT_UNUSED = {"modes": ("input", "freq", "log", "kind", "component"),
+                "frf": ("mode", "component"), "transmitted": ("mode", "output", "kind")}
+
+
+def _cmd_plot(args: argparse.Namespace) -> None:
+    suffix = Path(args.figure).suffix.lower()
+    if suffix not in _FIGURE_FORMATS:
+        raise VibisoError(f'-o: cannot tell the figure format from "{args.figure}"; the file '
+                          f"name must end in {', '.join(_FIGURE_FORMATS)}")
+    unused = [f"--{name}" for name in _PLOT_UNUSED[args.what]
+              if getattr(args, name) not in (None, False)]
+    if unused:
+        raise VibisoError(f"{', '.join(unused)}: not used with --what {args.what}")
+    try:
+        import matplotlib  # noqa: F401  (only to fail here, with the fix, when missing)
+    except ImportError:
+        raise VibisoError('vibiso plot needs matplotlib: pip install "vibiso[plot]"') from None
+    from . import plot
+
+    system = load(args.file)
+    first = system.bodies[0].name
+    forcing_hz = [f.frequency_hz for f in system.forcing]
+    if args.what == "modes":
+        modes = system.modes()
+        if args.mode is None:
+            fig = plot.plot_mode_grid(modes, dofs=args.output)
+        elif not 1 <= args.mode <= len(modes):
+            raise VibisoError(f"--mode: the model has modes 1 to {len(modes)}, got {args.mode}")
+        else:
+            fig = plot.plot_modes(modes, mode=args.mode - 1, dofs=args.output).figure
+    else:
+        freq = (_frequencies(args.freq, args.log) if args.freq
+                else default_frequencies(system.modes().frequencies_hz, forcing_hz))
+        inputs = args.input or [f"{first}.Fz"]
+        if args.what == "frf":
+            result = system.frf(freq, inputs=inputs, outputs=args.output or [f"{first}.z"],
+                                kind=args.kind or "receptance")
+            fig = plot.plot_frf(result, forcing_hz=forcing_hz).figure
+        else:
+            result = system.transmitted_forces(freq, dict.fromkeys(inputs, 1.0))
+            fig = plot.plot_transmitted(result, component=args.component or "Fz",
+                                        forcing_hz=forcing_hz).figure
+    try:
+        fig.savefig(args.figure)
+    except OSError as err:
+        raise VibisoError(f"-o: cannot write {args.figure}: {err.strerror or err}") from None
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="vibiso", description="Machinery vibration isolation by the generalised matrix "
@@ -214,6 +272,31 @@ def _parser() -> argparse.ArgumentParser:
     forcing.add_argument("file", help="TOML model file")
     forcing.add_argument("--json", action="store_true", help="print JSON instead of text")
     forcing.set_defaults(handler=_cmd_forcing)
+
+    fig = sub.add_parser("plot", help="a figure (PNG, SVG or PDF) of the modes, an FRF or "
+                         "the forces on the foundation")
+    fig.add_argument("file", help="TOML model file")
+    fig.add_argument("--what", required=True, choices=list(_PLOT_UNUSED),
+                     help="mode-shape bars, FRF magnitudes (dB), or the summed force on the "
+                     "foundation (dB re 1 N), with the model's forcing frequencies marked")
+    fig.add_argument("--input", action="append", metavar="LOAD",
+                     help="unit load <body>.Fx|Fy|Fz|Mx|My|Mz; repeatable; default "
+                     "<first body>.Fz (transmitted: the loads act together)")
+    fig.add_argument("--output", action="append", metavar="DOF",
+                     help="frf: the DOF, default <first body>.z; modes: the DOFs to draw; "
+                     "repeatable")
+    fig.add_argument("--freq", metavar="START:STOP:N", help="frequency grid in Hz; default "
+                     "200 log-spaced points a decade, whole decades from a decade below the "
+                     "lowest mode to 3x the highest, widened to hold the forcing frequencies")
+    fig.add_argument("--log", action="store_true", help="log-spaced --freq")
+    fig.add_argument("--mode", type=int, metavar="K",
+                     help="modes: draw mode K (from 1) alone; default a grid of the lowest")
+    fig.add_argument("--kind", choices=list(KINDS), help="frf: default receptance")
+    fig.add_argument("--component", choices=list(LOAD_NAMES),
+                     help="transmitted: the summed component, default Fz")
+    fig.add_argument("-o", "--figure", required=True, metavar="FIG",
+                     help=f"the figure file: {', '.join(_FIGURE_FORMATS)}")
+    fig.set_defaults(handler=_cmd_plot)
     return parser
 
 

@@ -56,6 +56,8 @@ class Modes:
     descriptions : tuple of str
         Plain-language description of each mode's dominant motion.
     dof_labels, body_names : tuple of str
+    intermediate_bodies : tuple of str
+        The bodies that are intermediate masses of two-stage isolators.
     """
 
     frequencies_hz: NDArray[np.float64]
@@ -65,6 +67,7 @@ class Modes:
     descriptions: tuple[str, ...]
     dof_labels: tuple[str, ...]
     body_names: tuple[str, ...]
+    intermediate_bodies: tuple[str, ...] = ()
 
     def __len__(self) -> int:
         return len(self.frequencies_hz)
@@ -84,6 +87,11 @@ class Modes:
         """``(6,)`` motion of ``body`` in mode ``mode``, ordered x, y, z, rx, ry, rz."""
         n = self.body_names.index(body)
         return self.shapes[6 * n:6 * n + 6, mode]
+
+    def _repr_html_(self) -> str:
+        """The modes as an HTML table, for Jupyter."""
+        from ._html import modes_html
+        return modes_html(self)
 
 
 def solve_modes(system: System) -> Modes:
@@ -123,7 +131,8 @@ def solve_modes(system: System) -> Modes:
     return Modes(frequencies_hz=frequencies, shapes=shapes, kinetic_energy=energy,
                  body_energy=body_energy, descriptions=descriptions,
                  dof_labels=system.dof_labels,
-                 body_names=tuple(b.name for b in system.bodies))
+                 body_names=tuple(b.name for b in system.bodies),
+                 intermediate_bodies=tuple(b.name for b in system.bodies if b.intermediate_of))
 
 
 @dataclass(frozen=True, eq=False)

@@ -337,6 +337,11 @@ class System:
         from .response import transmitted_forces
         return transmitted_forces(self, frequencies_hz, input)
 
+    def _repr_html_(self) -> str:
+        """Bodies and isolators as HTML tables, for Jupyter."""
+        from ._html import system_html
+        return system_html(self)
+
 
 def _unique(names: list[str], key: str, what: str) -> None:
     seen: dict[str, int] = {}

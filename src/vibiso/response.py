@@ -25,7 +25,7 @@ if TYPE_CHECKING:
     from .model import System
 
 __all__ = ["FrequencyResponse", "TransmittedForces", "frf", "transmitted_forces",
-           "load_vector", "load_resultant", "KINDS"]
+           "load_vector", "load_resultant", "default_frequencies", "KINDS"]
 
 #: Power of ``i w`` that turns a receptance into each kind of FRF.
 KINDS = {"receptance": 0, "mobility": 1, "accelerance": 2}
@@ -58,6 +58,11 @@ class FrequencyResponse:
         """``(nfreq,)`` FRF from load ``input`` to DOF ``output``."""
         return self.values[:, _index(self.outputs, output, "output"),
                            _index(self.inputs, input, "input")]
+
+    def _repr_html_(self) -> str:
+        """A summary as HTML, for Jupyter."""
+        from ._html import frf_html
+        return frf_html(self)
 
 
 @dataclass(frozen=True, eq=False)
@@ -100,6 +105,11 @@ class TransmittedForces:
         total_moment = (moments + np.cross(arms[None], forces)).sum(axis=1)
         return np.concatenate([forces.sum(axis=1), total_moment], axis=1)
 
+    def _repr_html_(self) -> str:
+        """A summary as HTML, for Jupyter."""
+        from ._html import transmitted_html
+        return transmitted_html(self)
+
 
 def _index(labels: Sequence[str], label: str, what: str) -> int:
     try:
@@ -132,6 +142,30 @@ def load_resultant(system: System, load: ArrayLike,
         out[:3] += force
         out[3:] += moment + np.cross(body.cog - np.asarray(about, dtype=float), force)
     return out
+
+
+def default_frequencies(natural_hz: ArrayLike, forcing_hz: Sequence[float] = (),
+                        points_per_decade: int = 200) -> NDArray[np.float64]:
+    """A log grid from a decade below the lowest mode to three times the highest.
+
+    Whole decades of ``points_per_decade`` points, widened to hold every
+    forcing frequency; 0.1 to 100 Hz for a model with no non-zero mode.
+
+    Parameters
+    ----------
+    natural_hz : (nmodes,) array_like
+        The natural frequencies.
+    forcing_hz : sequence of float
+    points_per_decade : int
+    """
+    natural = np.asarray(natural_hz, dtype=float)
+    positive = natural[natural > 0]
+    low = positive.min() / 10 if positive.size else 0.1
+    high = positive.max() * 3 if positive.size else 100.0
+    if len(forcing_hz):
+        low, high = min(low, min(forcing_hz) / 2), max(high, max(forcing_hz) * 2)
+    start, stop = np.floor(np.log10(low)), np.ceil(np.log10(high))
+    return np.logspace(start, stop, int(round((stop - start) * points_per_decade)) + 1)
 
 
 def _frequencies(frequencies_hz: ArrayLike) -> NDArray[np.float64]:

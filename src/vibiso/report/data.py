@@ -20,17 +20,16 @@ from ..errors import AnalysisError
 from ..forcing import ForcingCheck
 from ..modal import EffectiveMass, Modes, effective_mass, strain_energy
 from ..model import LOAD_NAMES
-from ..response import FrequencyResponse, TransmittedForces
+from ..response import FrequencyResponse, TransmittedForces, default_frequencies
 
 if TYPE_CHECKING:
     from ..model import System
     from ..static import StaticResult
 
-__all__ = ["ReportData", "collect", "default_frequencies", "STEPS"]
+__all__ = ["ReportData", "collect", "STEPS"]
 
 #: Names of the steps :func:`collect` reports through ``on_step``.
 STEPS = ("modes", "static", "forcing", "frequency response")
-POINTS_PER_DECADE = 200
 
 
 @dataclass(frozen=True, eq=False)
@@ -80,21 +79,6 @@ class ReportData:
         return [b.name for b in self.system.bodies if b.intermediate_of is None]
 
 
-def default_frequencies(modes: Modes, forcing_hz: list[float]) -> NDArray[np.float64]:
-    """A log grid from a decade below the lowest mode to three times the highest.
-
-    Whole decades, :data:`POINTS_PER_DECADE` points each, widened to hold
-    every forcing frequency.
-    """
-    positive = modes.frequencies_hz[modes.frequencies_hz > 0]
-    low = positive.min() / 10 if positive.size else 0.1
-    high = positive.max() * 3 if positive.size else 100.0
-    if forcing_hz:
-        low, high = min(low, min(forcing_hz) / 2), max(high, max(forcing_hz) * 2)
-    start, stop = np.floor(np.log10(low)), np.ceil(np.log10(high))
-    return np.logspace(start, stop, int((stop - start) * POINTS_PER_DECADE) + 1)
-
-
 def collect(system: System, source: str | Path | None = None,
             frequencies_hz: NDArray[np.float64] | None = None,
             on_step: Callable[[str], None] | None = None) -> ReportData:
@@ -107,7 +91,7 @@ def collect(system: System, source: str | Path | None = None,
         The model file, for the report's name and hash.
     frequencies_hz : (nfreq,) array_like, optional
         The grid of the FRF and transmissibility plots; default
-        :func:`default_frequencies`.
+        :func:`vibiso.response.default_frequencies`.
     on_step : callable, optional
         Called with each name of :data:`STEPS` once that step is done
         (a progress bar's hook).
@@ -125,7 +109,8 @@ def collect(system: System, source: str | Path | None = None,
     forcing = system.check_forcing()
     step("forcing")
     if frequencies_hz is None:
-        frequencies_hz = default_frequencies(modes, [c.forcing.frequency_hz for c in forcing])
+        frequencies_hz = default_frequencies(modes.frequencies_hz,
+                                             [c.forcing.frequency_hz for c in forcing])
     freq = np.asarray(frequencies_hz, dtype=float)
     grounded = any(iso.grounded for iso in system.isolators)
     transmitted, frf = {}, {}

@@ -1,0 +1,156 @@
+"""HTML tables for Jupyter: what ``_repr_html_`` of a system or a result shows.
+
+Plain HTML, no dependencies.  Every piece of text, names included, goes
+through :func:`html.escape` in :func:`_table` and :func:`_heading`, the only
+places that write it.
+"""
+
+from __future__ import annotations
+
+import html
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from .modal import Modes
+    from .model import System
+    from .response import FrequencyResponse, TransmittedForces
+
+__all__ = ["system_html", "modes_html", "frf_html", "transmitted_html"]
+
+_CELL = ' style="text-align:left;vertical-align:top;padding:1px 8px"'
+
+
+def _heading(text: str, detail: str = "") -> str:
+    out = f"<strong>{html.escape(text)}</strong>"
+    return out + (f" {html.escape(detail)}" if detail else "")
+
+
+def _table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
+    head = "".join(f"<th{_CELL}>{html.escape(str(h))}</th>" for h in header)
+    body = "".join("<tr>" + "".join(f"<td{_CELL}>{html.escape(str(c))}</td>" for c in row)
+                   + "</tr>" for row in rows)
+    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+def _block(*parts: str) -> str:
+    return '<div class="vibiso">' + "".join(f"<div>{p}</div>" for p in parts) + "</div>"
+
+
+def _numbers(values: np.ndarray) -> str:
+    return "[" + ", ".join(f"{v:.4g}" for v in np.asarray(values, dtype=float).ravel()) + "]"
+
+
+def _complex(value: complex) -> str:
+    value = complex(value)
+    return f"{value.real:.4g}" if value.imag == 0 else f"({value.real:.4g}{value.imag:+.4g}j)"
+
+
+def _grid(frequencies_hz: np.ndarray) -> str:
+    if len(frequencies_hz) == 0:
+        return "no frequencies"
+    return (f"{len(frequencies_hz)} frequencies, {frequencies_hz.min():.4g} to "
+            f"{frequencies_hz.max():.4g} Hz")
+
+
+def _peak(frequencies_hz: np.ndarray, magnitude: np.ndarray) -> tuple[str, str]:
+    """(peak value, frequency) of a magnitude curve, as text."""
+    if len(magnitude) == 0:
+        return "", ""
+    n = int(np.argmax(magnitude))
+    return f"{magnitude[n]:.4g}", f"{frequencies_hz[n]:.4g}"
+
+
+def system_html(system: System) -> str:
+    """Bodies and isolators of ``system`` as two HTML tables.
+
+    Parameters
+    ----------
+    system : System
+
+    Returns
+    -------
+    str
+    """
+    bodies = [(b.name, f"{b.mass:.6g}", _numbers(np.diag(b.inertia)), _numbers(b.cog))
+              for b in system.bodies]
+    isolators = [(i.name, f"{i.body_a} \N{RIGHTWARDS ARROW} {i.body_b}", _numbers(i.point_a),
+                  _numbers(np.diag(i.stiffness)), f"{i.loss_factor:.4g}")
+                 for i in system.isolators]
+    title = f"System {system.name}" if system.name else "System"
+    return _block(
+        _heading(title, f"{len(system.bodies)} bodies, {len(system.isolators)} isolators, "
+                        f"{system.ndof} DOF, total mass {system.total_mass:.6g} kg"),
+        _table(["body", "mass (kg)", "inertia Ixx, Iyy, Izz (kg m²)", "cog (m)"], bodies),
+        _table(["isolator", "body_a \N{RIGHTWARDS ARROW} body_b", "point_a (m)",
+                "stiffness diagonal p, q, r (N/m), about p, q, r (N m/rad)", "loss factor"],
+               isolators),
+    )
+
+
+def modes_html(modes: Modes) -> str:
+    """The modes as a table: number, frequency, dominant DOFs, description.
+
+    Parameters
+    ----------
+    modes : Modes
+
+    Returns
+    -------
+    str
+    """
+    rows = [(k + 1, f"{modes.frequencies_hz[k]:.2f}",
+             ", ".join(f"{label} {100 * share:.0f}%" for label, share in modes.dominant_dofs(k)),
+             modes.descriptions[k]) for k in range(len(modes))]
+    return _block(
+        _heading("Modes", f"{len(modes)} modes of {len(modes.dof_labels)} DOF"),
+        _table(["mode", "frequency (Hz)", "dominant DOFs (kinetic energy)", "description"], rows),
+    )
+
+
+def frf_html(result: FrequencyResponse) -> str:
+    """A summary of an FRF result: kind, labels, grid, and each pair's peak.
+
+    Parameters
+    ----------
+    result : FrequencyResponse
+
+    Returns
+    -------
+    str
+    """
+    rows = [(output, input, *_peak(result.frequencies_hz, np.abs(result.values[:, o, i])))
+            for o, output in enumerate(result.outputs) for i, input in enumerate(result.inputs)]
+    return _block(
+        _heading(f"Frequency response ({result.kind})", _grid(result.frequencies_hz)),
+        _heading("inputs:", ", ".join(result.inputs)),
+        _heading("outputs:", ", ".join(result.outputs)),
+        _table(["output", "input", "peak |H|", "at (Hz)"], rows),
+    )
+
+
+def transmitted_html(result: TransmittedForces) -> str:
+    """A summary of transmitted forces: excitation, isolators, grid, each component's peak.
+
+    Parameters
+    ----------
+    result : TransmittedForces
+
+    Returns
+    -------
+    str
+    """
+    excitation = ", ".join(label if amplitude == 1 else
+                           f"{label} \N{MULTIPLICATION SIGN} {_complex(amplitude)}"
+                           for label, amplitude in result.excitation.items())
+    rows = [(name, *_peak(result.frequencies_hz, result.summed_magnitude(name)))
+            for name in result.components]
+    return _block(
+        _heading("Transmitted forces", _grid(result.frequencies_hz)),
+        _heading("excitation:", excitation),
+        _heading(f"{len(result.isolators)} grounded isolators:", ", ".join(result.isolators)),
+        _table(["component", "peak sum over isolators of |component| (N, N m)", "at (Hz)"],
+               rows),
+    )
