@@ -119,3 +119,45 @@ def test_rigid_body_modes_warn_on_stderr(tmp_path, capsys):
     captured = capsys.readouterr()
     assert "vibiso: warning: 6 rigid-body (zero-frequency) mode(s)" in captured.err
     assert len(captured.out.splitlines()) == 7
+
+
+def test_report_command_writes_one_html_file_quietly(tmp_path, capsys):
+    out = tmp_path / "r.html"
+    assert main(["report", str(ROOT / "examples" / "paper_single_stage.toml"), "-o",
+                 str(out)]) == 0
+    assert capsys.readouterr() == ("", "")  # no progress bar when stderr is not a terminal
+    text = out.read_text()
+    assert text.startswith("<!DOCTYPE html>") and "paper_single_stage.toml" in text
+
+
+def test_report_command_wants_an_html_name(tmp_path, capsys):
+    assert main(["report", TWO_STAGE, "-o", str(tmp_path / "r.pdf")]) == 1
+    assert "-o: the report is an HTML file" in capsys.readouterr().err
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_progress_bar_only_on_a_terminal_and_after_a_second(monkeypatch):
+    from vibiso import cli
+
+    monkeypatch.setattr("sys.stderr", io.StringIO())
+    with cli._progress(3, "x") as bar:
+        assert bar.disable
+    monkeypatch.setattr("sys.stderr", _Terminal())
+    with cli._progress(3, "x") as bar:
+        assert not bar.disable and bar.delay == 1.0
+
+
+def test_sweeps_in_chunks_give_the_same_numbers(monkeypatch, capsys):
+    from vibiso import cli
+
+    monkeypatch.setattr(cli, "_SWEEP_CHUNK", 3)
+    assert main(["transmitted", TWO_STAGE, "--input", "machine.Fz", "--freq", "1:300:8",
+                 "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    api = vibiso.load(TWO_STAGE).transmitted_forces(np.linspace(1, 300, 8), "machine.Fz")
+    np.testing.assert_array_equal(np.array(data["real"]) + 1j * np.array(data["imag"]),
+                                  api.values)

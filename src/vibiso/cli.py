@@ -8,12 +8,17 @@
     vibiso forcing FILE [--json]
     vibiso plot FILE --what modes|frf|transmitted [--input LOAD ...] [--output DOF ...]
                [--freq START:STOP:N] [--log] [--mode K] -o fig.png|svg|pdf
+    vibiso report FILE -o report.html
+
+A computation that runs longer than a second shows a progress bar on a
+terminal (standard error) and none when standard error is not a terminal.
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import json
 import sys
 import warnings
@@ -78,7 +83,9 @@ def _cmd_modes(args: argparse.Namespace) -> None:
 
 def _cmd_frf(args: argparse.Namespace) -> None:
     freq = _frequencies(args.freq, args.log)
-    result = load(args.file).frf(freq, inputs=args.input, outputs=args.output, kind=args.kind)
+    system = load(args.file)
+    result = _sweep(lambda f: system.frf(f, inputs=args.input, outputs=args.output,
+                                         kind=args.kind), freq, "frf")
     pairs = [(o, i) for o in range(len(result.outputs)) for i in range(len(result.inputs))]
     names = [f"{result.outputs[o]}/{result.inputs[i]}" for o, i in pairs]
     if args.json:
@@ -105,7 +112,8 @@ def _cmd_frf(args: argparse.Namespace) -> None:
 def _cmd_transmitted(args: argparse.Namespace) -> None:
     freq = _frequencies(args.freq, args.log)
     excitation = dict.fromkeys(args.input, 1.0)
-    result = load(args.file).transmitted_forces(freq, excitation)
+    system = load(args.file)
+    result = _sweep(lambda f: system.transmitted_forces(f, excitation), freq, "transmitted")
     summed = {name: result.summed_magnitude(name) for name in result.components}
     if args.json:
         json.dump({"frequencies_hz": freq.tolist(), "input": args.input,
@@ -228,6 +236,49 @@ def _cmd_plot(args: argparse.Namespace) -> None:
         raise VibisoError(f"-o: cannot write {args.figure}: {err.strerror or err}") from None
 
 
+def _progress(total: int, what: str):
+    """A progress bar that appears after a second, and only on a terminal."""
+    from tqdm import tqdm
+    return tqdm(total=total, desc=what, delay=1.0, disable=None, file=sys.stderr, leave=False)
+
+
+#: Frequencies per chunk when a sweep reports progress.
+_SWEEP_CHUNK = 500
+
+
+def _sweep(compute, freq: np.ndarray, what: str):
+    """Run ``compute(frequencies)`` in chunks with a progress bar; join the results."""
+    parts = []
+    with _progress(len(freq), what) as bar:
+        for start in range(0, len(freq), _SWEEP_CHUNK):
+            chunk = freq[start:start + _SWEEP_CHUNK]
+            parts.append(compute(chunk))
+            bar.update(len(chunk))
+    if len(parts) == 1:
+        return parts[0]
+    return dataclasses.replace(parts[0], frequencies_hz=freq,
+                               values=np.concatenate([p.values for p in parts]))
+
+
+def _cmd_report(args: argparse.Namespace) -> None:
+    try:
+        from .report import STEPS, write_report
+        import jinja2  # noqa: F401
+        import plotly  # noqa: F401
+    except ImportError:
+        raise VibisoError('vibiso report needs the "report" extra: '
+                          'pip install "vibiso[report]"') from None
+    if Path(args.output).suffix.lower() not in (".html", ".htm"):
+        raise VibisoError(f'-o: the report is an HTML file; name it *.html, got "{args.output}"')
+    system = load(args.file)
+    with _progress(len(STEPS), "report") as bar:
+        try:
+            write_report(system, args.output, source=args.file,
+                         on_step=lambda step: bar.update(1))
+        except OSError as err:
+            raise VibisoError(f"-o: cannot write {args.output}: {err.strerror or err}") from None
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="vibiso", description="Machinery vibration isolation by the generalised matrix "
@@ -297,6 +348,12 @@ def _parser() -> argparse.ArgumentParser:
     fig.add_argument("-o", "--figure", required=True, metavar="FIG",
                      help=f"the figure file: {', '.join(_FIGURE_FORMATS)}")
     fig.set_defaults(handler=_cmd_plot)
+
+    report = sub.add_parser("report", help="the design report: one self-contained HTML file")
+    report.add_argument("file", help="TOML model file")
+    report.add_argument("-o", "--output", required=True, metavar="HTML",
+                        help="the report file to write, e.g. report.html")
+    report.set_defaults(handler=_cmd_report)
     return parser
 
 
