@@ -20,6 +20,7 @@ import argparse
 import csv
 import dataclasses
 import json
+import os
 import sys
 import warnings
 from collections.abc import Sequence
@@ -367,6 +368,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         except VibisoError as err:
             print(f"vibiso: error: {err}", file=sys.stderr)
             return 1
+        except BrokenPipeError:  # the reader (e.g. `| head`) stopped reading: not an error
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            return 0
         finally:
             for warning in caught:
                 print(f"vibiso: warning: {warning.message}", file=sys.stderr)
