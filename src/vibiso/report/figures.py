@@ -102,7 +102,7 @@ def mode_bars(data: ReportData) -> Figure:
                   "marker": {"color": "#3b6ea5"}, "name": "mode shape"}],
         "layout": _layout(f"Mode {labels[0]}: {modes.descriptions[0]}",
                           yaxis={"title": {"text": "mass-normalised component"}},
-                          xaxis={"tickangle": -60},
+                          xaxis={"tickangle": -60, "automargin": True},
                           updatemenus=[{"buttons": buttons, "x": 1.0, "xanchor": "right",
                                         "y": 1.15, "yanchor": "top"}],
                           height=420),
@@ -129,11 +129,13 @@ def _heatmap(values: NDArray[np.float64], rows: list[str], columns: list[str],
              title: str) -> Figure:
     return {
         "data": [{"type": "heatmap", "z": np.clip(values, 0, None).tolist(), "x": columns,
-                  "y": rows, "zmin": 0, "zmax": 1, "colorscale": "Blues",
+                  "y": rows, "zmin": 0, "zmax": 1,
+                  "colorscale": [[0.0, "#ffffff"], [0.25, "#c6dbef"], [1.0, "#08306b"]],
                   "colorbar": {"title": {"text": "share"}},
                   "hovertemplate": "%{y} in mode %{x}: %{z:.3f}<extra></extra>"}],
-        "layout": _layout(title, height=max(320, 16 * len(rows) + 140),
-                          xaxis={"tickangle": -60}, yaxis={"autorange": "reversed"}),
+        "layout": _layout(title, height=max(320, 16 * len(rows) + 160),
+                          xaxis={"tickangle": -60, "automargin": True},
+                          yaxis={"autorange": "reversed", "automargin": True}),
     }
 
 
