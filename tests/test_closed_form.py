@@ -40,7 +40,8 @@ def test_mass_on_one_spring_frf_with_both_dampings(kind):
     system = _on_one_spring(loss_factor=eta, damping=[c, 0, 0, 0, 0, 0])
     f = np.array([0.0, 3.0, 22.5, 80.0])
     w = 2 * np.pi * f
-    receptance = 1 / (K_LOCAL[0] * (1 + 1j * eta) + 1j * w * c - w**2 * MASS)
+    # hysteretic damping is eta sign(w): none at 0 Hz
+    receptance = 1 / (K_LOCAL[0] * (1 + 1j * eta * np.sign(w)) + 1j * w * c - w**2 * MASS)
     factor = {"receptance": 1, "mobility": 1j * w, "accelerance": -w**2}[kind]
     got = system.frf(f, ["m.Fz"], ["m.z"], kind=kind).values[:, 0, 0]
     np.testing.assert_allclose(got, factor * receptance, rtol=1e-12, atol=1e-300)

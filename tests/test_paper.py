@@ -91,6 +91,7 @@ def test_figure9_static_limit_is_the_applied_force(paper_system):
     assert force == pytest.approx([1.0, 1.0], rel=1e-4)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("name", "peaks"), [
     ("single_stage", [11.11]),           # the z mode only: Fz excites nothing else
     ("two_stage", [7.55, 16.09, 32.77]),
@@ -107,6 +108,7 @@ def test_figure9_resonances(request, name, peaks):
     assert found == pytest.approx(peaks, rel=2e-3)
 
 
+@pytest.mark.slow
 def test_figure10_shows_the_17_32_and_193_hz_groups(two_stage):
     """'The effects of the modes at 17 Hz, 32 Hz, and 193 Hz can be seen in Figure 10.'"""
     groups = two_stage.modes().frequencies_hz[6:].reshape(6, 6)

@@ -27,7 +27,9 @@ class Matrices:
     """The assembled matrices, all ``(ndof, ndof)`` and symmetric.
 
     The dynamic stiffness at angular frequency ``w`` is
-    ``stiffness + 1j * structural + 1j * w * damping - w**2 * mass``.
+    ``stiffness + 1j * sign(w) * structural + 1j * w * damping - w**2 * mass``:
+    hysteretic damping is a loss per cycle, and at 0 Hz there is none, so the
+    static limit is the stiffness alone.
 
     Attributes
     ----------
@@ -48,7 +50,7 @@ class Matrices:
     def dynamic_stiffness(self, omega: NDArray[np.float64]) -> NDArray[np.complex128]:
         """``(nfreq, ndof, ndof)`` dynamic stiffness at the angular frequencies ``omega``."""
         w = np.asarray(omega, dtype=float)[:, None, None]
-        return (self.stiffness + 1j * self.structural)[None] + 1j * w * self.damping \
+        return self.stiffness + 1j * np.sign(w) * self.structural + 1j * w * self.damping \
             - w**2 * self.mass
 
 

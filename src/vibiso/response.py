@@ -266,7 +266,7 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
     -------
     TransmittedForces
         For each isolator whose ``body_b`` is the ground: ``Z_e(w) d``, its
-        complex stiffness ``K (1 + i eta) + i w C`` times its deflection.
+        complex stiffness ``K (1 + i eta sign(w)) + i w C`` times its deflection.
     """
     excitation = {input: 1.0 + 0j} if isinstance(input, str) else \
         {label: complex(amp) for label, amp in input.items()}
@@ -283,9 +283,11 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
     values = np.empty((len(freq), len(grounded), len(DOF_NAMES)), dtype=complex)
     for n, iso in enumerate(grounded):
         deflection = q @ deflection_map(system, iso).T  # (nfreq, 6)
-        k = global_element(iso.stiffness, iso.axes) * (1 + 1j * iso.loss_factor)
+        k = global_element(iso.stiffness, iso.axes)
         c = global_element(iso.damping, iso.axes)
-        values[:, n] = deflection @ k.T + 1j * omega[:, None] * (deflection @ c.T)
+        # K (1 + i eta sign(w)) + i w C, as in the dynamic stiffness
+        values[:, n] = deflection @ k.T * (1 + 1j * iso.loss_factor * np.sign(omega))[:, None] \
+            + 1j * omega[:, None] * (deflection @ c.T)
     return TransmittedForces(frequencies_hz=freq, values=values,
                              isolators=tuple(iso.name for iso in grounded),
                              points=np.array([iso.point_b for iso in grounded]),
