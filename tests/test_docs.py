@@ -37,6 +37,7 @@ def test_model_file_doc_lists_every_schema_key():
 
     text = (ROOT / "docs" / "model-file.md").read_text()
     for entry in (schema.ModelFile, schema.BodyEntry, schema.IsolatorEntry,
-                  schema.OrientationEntry, schema.IntermediateEntry):
+                  schema.OrientationEntry, schema.AxesEntry, schema.IntermediateEntry,
+                  schema.LoadCaseEntry, schema.ForcingEntry, schema.FrequencyTableEntry):
         for key in entry.model_fields:
             assert f"`{key}" in text or f"`[[{key}]]`" in text, (entry.__name__, key)

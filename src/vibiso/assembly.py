@@ -3,7 +3,9 @@
 Each isolator's local matrices are turned to global axes (the paper's eq. 7,
 ``K_x = A K_p A^T`` for translations and rotations alike), then carried to
 each body's CoG through the lever arm of its own attachment point and summed
-(eqs. 4-6, 31-34 and 56-64 all follow from this one rule).
+(eqs. 4-6, 31-34 and 56-64 all follow from this one rule).  In code the rule
+is one map per isolator, :class:`ElementMap`, from the DOFs of the bodies it
+joins to its local deflection; every element matrix is ``G^T K_local G``.
 """
 
 from __future__ import annotations
@@ -14,12 +16,30 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from .frequency_table import complex_scaling
 from .geometry import block_rotation, point_transfer
 
 if TYPE_CHECKING:
     from .model import Isolator, System
 
-__all__ = ["Matrices", "assemble", "global_element", "isolator_gather", "deflection_map"]
+__all__ = ["Matrices", "ElementMap", "assemble", "element_map", "isolator_gather",
+           "element_stiffness"]
+
+
+@dataclass(frozen=True, eq=False)
+class ElementMap:
+    """How one isolator's local deflection is made from the system's DOFs.
+
+    Attributes
+    ----------
+    dofs : (m,) int ndarray
+        The DOFs of the bodies it joins (6 for a grounded isolator, else 12).
+    local : (6, m) ndarray
+        ``d_local = local @ q[dofs]``: deflection along and about p, q, r.
+    """
+
+    dofs: NDArray[np.intp]
+    local: NDArray[np.float64]
 
 
 @dataclass(frozen=True, eq=False)
@@ -29,16 +49,20 @@ class Matrices:
     The dynamic stiffness at angular frequency ``w`` is
     ``stiffness + 1j * sign(w) * structural + 1j * w * damping - w**2 * mass``:
     hysteretic damping is a loss per cycle, and at 0 Hz there is none, so the
-    static limit is the stiffness alone.
+    static limit is the stiffness alone.  Isolators with a frequency table
+    then have their static complex stiffness replaced by the table's.
 
     Attributes
     ----------
     mass, stiffness : (ndof, ndof) ndarray
+        ``stiffness`` uses every isolator's static stiffness.
     structural : (ndof, ndof) ndarray
         The structural damping matrix, ``sum(eta_i K_i)``.
     damping : (ndof, ndof) ndarray
         The viscous damping matrix.
     dof_labels : tuple of str
+    tabled : tuple of (Isolator, ElementMap)
+        The isolators with a frequency table.
     """
 
     mass: NDArray[np.float64]
@@ -46,18 +70,48 @@ class Matrices:
     structural: NDArray[np.float64]
     damping: NDArray[np.float64]
     dof_labels: tuple[str, ...]
+    tabled: tuple[tuple[Isolator, ElementMap], ...] = ()
 
     def dynamic_stiffness(self, omega: NDArray[np.float64]) -> NDArray[np.complex128]:
         """``(nfreq, ndof, ndof)`` dynamic stiffness at the angular frequencies ``omega``."""
-        w = np.asarray(omega, dtype=float)[:, None, None]
-        return self.stiffness + 1j * np.sign(w) * self.structural + 1j * w * self.damping \
-            - w**2 * self.mass
+        w = np.asarray(omega, dtype=float)
+        z = self.stiffness + 1j * np.sign(w)[:, None, None] * self.structural \
+            + 1j * w[:, None, None] * self.damping - w[:, None, None] ** 2 * self.mass
+        for iso, emap in self.tabled:
+            change = element_stiffness(iso, w) - _static_complex(iso, w)
+            block = emap.local.T @ change @ emap.local
+            z[:, emap.dofs[:, None], emap.dofs[None, :]] += block
+        return z
+
+    def stiffness_at(self, frequency_hz: float) -> NDArray[np.float64]:
+        """The stiffness matrix with every frequency table's real stiffness at one frequency."""
+        out = self.stiffness.copy()
+        for iso, emap in self.tabled:
+            ratio, _ = iso.table.at([frequency_hz], iso.name)
+            scale = np.sqrt(ratio[0][:, None] * ratio[0][None, :])
+            change = iso.stiffness * scale - iso.stiffness
+            out[np.ix_(emap.dofs, emap.dofs)] += emap.local.T @ change @ emap.local
+        return out
 
 
-def global_element(local: NDArray[np.float64], axes: NDArray[np.float64]) -> NDArray[np.float64]:
-    """A local 6x6 isolator matrix in global axes: ``B local B^T``, ``B = blockdiag(A, A)``."""
-    b = block_rotation(axes)
-    return b @ local @ b.T
+def _static_complex(iso: Isolator, omega: NDArray[np.float64]) -> NDArray[np.complex128]:
+    """``(nfreq, 6, 6)`` the frequency-independent local complex stiffness."""
+    return iso.stiffness * (1 + 1j * iso.loss_factor * np.sign(omega))[:, None, None]
+
+
+def element_stiffness(iso: Isolator, omega: NDArray[np.float64]) -> NDArray[np.complex128]:
+    """``(nfreq, 6, 6)`` an isolator's local complex stiffness at angular frequencies ``omega``.
+
+    ``K (1 + i eta sign(w))``, or with a frequency table ``K`` scaled per
+    axis by its stiffness ratio and loss factor at each frequency (see
+    :func:`vibiso.frequency_table.complex_scaling`).  Viscous damping is not
+    included.
+    """
+    w = np.asarray(omega, dtype=float)
+    if iso.table is None:
+        return _static_complex(iso, w)
+    ratio, loss = iso.table.at(w / (2 * np.pi), iso.name)
+    return iso.stiffness * complex_scaling(ratio, loss, w)
 
 
 def isolator_gather(system: System, isolator: Isolator) -> list[tuple[int, float,
@@ -80,17 +134,13 @@ def isolator_gather(system: System, isolator: Isolator) -> list[tuple[int, float
     return out
 
 
-def deflection_map(system: System, isolator: Isolator) -> NDArray[np.float64]:
-    """The ``(6, ndof)`` matrix ``L`` with the isolator's deflection ``d = L @ q``.
-
-    ``d`` is in global axes: the motion of ``body_a`` at ``point_a`` minus that
-    of ``body_b`` at ``point_b``.  The force and moment the isolator applies to
-    ``body_b`` at ``point_b`` are ``K_global @ d`` (and minus that to ``body_a``).
-    """
-    out = np.zeros((6, system.ndof))
-    for n, sign, transfer in isolator_gather(system, isolator):
-        out[:, 6 * n:6 * n + 6] += sign * transfer
-    return out
+def element_map(system: System, isolator: Isolator) -> ElementMap:
+    """The isolator's :class:`ElementMap`: its DOFs and local deflection map."""
+    gather = isolator_gather(system, isolator)
+    dofs = np.concatenate([np.arange(6 * n, 6 * n + 6) for n, _, _ in gather])
+    to_local = block_rotation(isolator.axes).T
+    local = np.hstack([sign * to_local @ transfer for _, sign, transfer in gather])
+    return ElementMap(dofs=dofs, local=local)
 
 
 def assemble(system: System) -> Matrices:
@@ -109,16 +159,15 @@ def assemble(system: System) -> Matrices:
     for n, body in enumerate(system.bodies):
         mass[6 * n:6 * n + 6, 6 * n:6 * n + 6] = body.mass_matrix
     stiffness, structural, damping = (np.zeros((ndof, ndof)) for _ in range(3))
+    tabled = []
     for iso in system.isolators:
-        k_global = global_element(iso.stiffness, iso.axes)
-        c_global = global_element(iso.damping, iso.axes)
-        gather = isolator_gather(system, iso)
-        for n, s_n, t_n in gather:
-            for m, s_m, t_m in gather:
-                rows, cols = slice(6 * n, 6 * n + 6), slice(6 * m, 6 * m + 6)
-                k_block = s_n * s_m * t_n.T @ k_global @ t_m
-                stiffness[rows, cols] += k_block
-                structural[rows, cols] += iso.loss_factor * k_block
-                damping[rows, cols] += s_n * s_m * t_n.T @ c_global @ t_m
+        emap = element_map(system, iso)
+        block = np.ix_(emap.dofs, emap.dofs)
+        k_block = emap.local.T @ iso.stiffness @ emap.local
+        stiffness[block] += k_block
+        structural[block] += iso.loss_factor * k_block
+        damping[block] += emap.local.T @ iso.damping @ emap.local
+        if iso.table is not None:
+            tabled.append((iso, emap))
     return Matrices(mass=mass, stiffness=stiffness, structural=structural, damping=damping,
-                    dof_labels=system.dof_labels)
+                    dof_labels=system.dof_labels, tabled=tuple(tabled))

@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _coerce
 from .errors import ModelError
+from .frequency_table import FrequencyTable
 from .model import DEFAULT_AXES, GROUND, Isolator, RigidBody, System
 
 __all__ = ["two_stage_isolator", "single_stage", "two_stage", "rafted"]
@@ -43,6 +44,8 @@ def two_stage_isolator(
     max_deflection: float | None = None,
     lower_rated_load: float | None = None,
     lower_max_deflection: float | None = None,
+    table: FrequencyTable | None = None,
+    lower_table: FrequencyTable | None = None,
 ) -> tuple[RigidBody, Isolator, Isolator]:
     """A two-stage isolator: upper spring, intermediate mass, lower spring.
 
@@ -61,8 +64,13 @@ def two_stage_isolator(
         Its CoG; default ``point_a``.
     rated_load, max_deflection : float, optional
         The upper spring's ratings (see :class:`~vibiso.model.Isolator`).
+    table : FrequencyTable, optional
+        The upper spring's frequency table.
     lower_stiffness, lower_loss_factor, lower_damping, lower_rated_load, lower_max_deflection
         The lower spring's; default the upper spring's.
+    lower_table : FrequencyTable, optional
+        The lower spring's frequency table; default none (unlike the others:
+        a table belongs to one spring's material).
 
     Returns
     -------
@@ -91,7 +99,7 @@ def two_stage_isolator(
                          key=f"intermediate.{err.key}") from None
     upper = Isolator(name=f"{name}.upper", body_a=body_a, point_a=point_a, body_b=body.name,
                      stiffness=stiffness, axes=axes, loss_factor=loss_factor, damping=damping,
-                     rated_load=rated_load, max_deflection=max_deflection)
+                     rated_load=rated_load, max_deflection=max_deflection, table=table)
     try:
         lower = Isolator(
             name=f"{name}.lower", body_a=body.name, point_a=point_b, body_b=body_b,
@@ -100,7 +108,7 @@ def two_stage_isolator(
             damping=damping if lower_damping is None else lower_damping,
             rated_load=rated_load if lower_rated_load is None else lower_rated_load,
             max_deflection=max_deflection if lower_max_deflection is None
-            else lower_max_deflection)
+            else lower_max_deflection, table=lower_table)
     except ModelError as err:
         key = err.key if err.key in ("body_b", "point_b") else f"lower_{err.key}"
         raise ModelError(err.message, element=f'isolator "{name}"', key=key) from None

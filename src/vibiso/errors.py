@@ -17,6 +17,7 @@ __all__ = [
     "AnalysisError",
     "VibisoWarning",
     "RigidBodyModeWarning",
+    "FrequencyTableWarning",
     "did_you_mean",
 ]
 
@@ -85,6 +86,10 @@ class VibisoWarning(UserWarning):
 
 class RigidBodyModeWarning(VibisoWarning):
     """The model has zero-frequency modes: some motion meets no spring."""
+
+
+class FrequencyTableWarning(VibisoWarning):
+    """Frequencies outside an isolator's frequency table: its end values are held."""
 
 
 def did_you_mean(word: str, choices: Iterable[str]) -> str:

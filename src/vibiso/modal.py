@@ -15,7 +15,7 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 
-from .assembly import deflection_map, global_element
+from .assembly import element_map
 from .describe import describe_mode
 from .errors import RigidBodyModeWarning
 from .geometry import point_transfer
@@ -94,7 +94,7 @@ class Modes:
         return modes_html(self)
 
 
-def solve_modes(system: System) -> Modes:
+def solve_modes(system: System, reference_hz: float | None = None) -> Modes:
     """Natural frequencies and mass-normalised mode shapes of ``system``.
 
     Warns with :class:`~vibiso.errors.RigidBodyModeWarning` when the model has
@@ -103,13 +103,17 @@ def solve_modes(system: System) -> Modes:
     Parameters
     ----------
     system : System
+    reference_hz : float, optional
+        Frequency at which isolators with a frequency table take their
+        stiffness; default their static stiffness.
 
     Returns
     -------
     Modes
     """
     mats = system.matrices
-    eigenvalues, shapes = scipy.linalg.eigh(mats.stiffness, mats.mass)
+    stiffness = mats.stiffness if reference_hz is None else mats.stiffness_at(reference_hz)
+    eigenvalues, shapes = scipy.linalg.eigh(stiffness, mats.mass)
     rigid = is_rigid(eigenvalues)
     if rigid.any():
         shares = np.abs(shapes[:, rigid] * (mats.mass @ shapes[:, rigid])).sum(axis=1)
@@ -198,7 +202,8 @@ def strain_energy(system: System, modes: Modes) -> NDArray[np.float64]:
     """
     energy = np.empty((len(system.isolators), len(modes)))
     for n, iso in enumerate(system.isolators):
-        d = deflection_map(system, iso) @ modes.shapes
-        energy[n] = np.einsum("ik,ij,jk->k", d, global_element(iso.stiffness, iso.axes), d)
+        emap = element_map(system, iso)
+        d = emap.local @ modes.shapes[emap.dofs]
+        energy[n] = np.einsum("ik,ij,jk->k", d, iso.stiffness, d)
     total = energy.sum(axis=0)
     return np.divide(energy, total, out=np.zeros_like(energy), where=total > 0)

@@ -22,6 +22,7 @@ if TYPE_CHECKING:
 
     from .assembly import Matrices
     from .forcing import Forcing, ForcingCheck
+    from .frequency_table import FrequencyTable
     from .modal import Modes
     from .response import FrequencyResponse, TransmittedForces
     from .static import LoadCase, StaticResult
@@ -177,6 +178,10 @@ class Isolator:
         The largest axial (p) compression the isolator is rated for (N).
     max_deflection : float, optional
         The largest translational deflection allowed (m).
+    table : FrequencyTable, optional
+        Dynamic stiffness ratio and loss factor against frequency
+        (:mod:`vibiso.frequency_table`); it replaces ``loss_factor`` in the
+        frequency response.  Static and modal analyses use ``stiffness``.
     """
 
     name: str
@@ -190,10 +195,16 @@ class Isolator:
     damping: NDArray[np.float64] = field(default_factory=lambda: np.zeros(6))
     rated_load: float | None = None
     max_deflection: float | None = None
+    table: FrequencyTable | None = None
 
     def __post_init__(self) -> None:
+        from .frequency_table import FrequencyTable
+
         try:
             _check_name(self.name, "an isolator")
+            if self.table is not None and not isinstance(self.table, FrequencyTable):
+                raise ModelError(f"expected a FrequencyTable, got {type(self.table).__name__}",
+                                 key="frequency_table")
             for key in ("rated_load", "max_deflection"):
                 if getattr(self, key) is not None:
                     object.__setattr__(self, key, _coerce.as_scalar(
@@ -308,10 +319,14 @@ class System:
     def total_mass(self) -> float:
         return float(sum(b.mass for b in self.bodies))
 
-    def modes(self) -> Modes:
-        """Undamped natural frequencies and mass-normalised mode shapes."""
+    def modes(self, reference_hz: float | None = None) -> Modes:
+        """Undamped natural frequencies and mass-normalised mode shapes.
+
+        With ``reference_hz`` the isolators with a frequency table take their
+        stiffness at that frequency; by default every isolator its static one.
+        """
         from .modal import solve_modes
-        return solve_modes(self)
+        return solve_modes(self, reference_hz)
 
     def frf(self, frequencies_hz: ArrayLike, inputs: Sequence[str], outputs: Sequence[str],
             kind: str = "receptance") -> FrequencyResponse:

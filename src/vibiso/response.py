@@ -16,7 +16,8 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
-from .assembly import deflection_map, global_element
+from .assembly import element_map, element_stiffness
+from .geometry import block_rotation
 from .errors import AnalysisError, did_you_mean
 from .modal import is_rigid
 from .model import DOF_NAMES, LOAD_NAMES
@@ -266,7 +267,8 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
     -------
     TransmittedForces
         For each isolator whose ``body_b`` is the ground: ``Z_e(w) d``, its
-        complex stiffness ``K (1 + i eta sign(w)) + i w C`` times its deflection.
+        complex stiffness ``K (1 + i eta sign(w)) + i w C`` (or its frequency
+        table's) times its deflection.
     """
     excitation = {input: 1.0 + 0j} if isinstance(input, str) else \
         {label: complex(amp) for label, amp in input.items()}
@@ -282,12 +284,11 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
     omega = 2 * np.pi * freq
     values = np.empty((len(freq), len(grounded), len(DOF_NAMES)), dtype=complex)
     for n, iso in enumerate(grounded):
-        deflection = q @ deflection_map(system, iso).T  # (nfreq, 6)
-        k = global_element(iso.stiffness, iso.axes)
-        c = global_element(iso.damping, iso.axes)
-        # K (1 + i eta sign(w)) + i w C, as in the dynamic stiffness
-        values[:, n] = deflection @ k.T * (1 + 1j * iso.loss_factor * np.sign(omega))[:, None] \
-            + 1j * omega[:, None] * (deflection @ c.T)
+        emap = element_map(system, iso)
+        local = q[:, emap.dofs] @ emap.local.T  # (nfreq, 6) local deflection
+        force = np.einsum("fab,fb->fa", element_stiffness(iso, omega), local) \
+            + 1j * omega[:, None] * (local @ iso.damping.T)
+        values[:, n] = force @ block_rotation(iso.axes).T  # to global axes
     return TransmittedForces(frequencies_hz=freq, values=values,
                              isolators=tuple(iso.name for iso in grounded),
                              points=np.array([iso.point_b for iso in grounded]),

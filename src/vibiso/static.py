@@ -16,7 +16,7 @@ import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from . import _coerce
-from .assembly import deflection_map
+from .assembly import element_map
 from .errors import AnalysisError, ModelError
 from .geometry import block_rotation
 from .modal import is_rigid
@@ -175,21 +175,20 @@ def solve_static(system: System, gravity: ArrayLike = (0.0, 0.0, -STANDARD_GRAVI
         for case in load_cases]
     rhs = np.column_stack([_load_vector(system, acc, loads) for _, acc, loads in cases])
     displacements = scipy.linalg.solve(mats.stiffness, rhs, assume_a="sym")
-    maps = [deflection_map(system, iso) for iso in system.isolators]
+    maps = [element_map(system, iso) for iso in system.isolators]
     results = []
     for n, (name, _, _) in enumerate(cases):
         u = displacements[:, n]
         reaction = np.zeros(6)
         per_isolator = []
-        for iso, lmap in zip(system.isolators, maps):
-            rotate = block_rotation(iso.axes)
-            local = rotate.T @ (lmap @ u)
+        for iso, emap in zip(system.isolators, maps):
+            local = emap.local @ u[emap.dofs]
             forces = -iso.stiffness @ local  # on body_a: the spring resists its deflection
             per_isolator.append(IsolatorLoads(name=iso.name, forces=forces, deflection=local,
                                               axial_load=float(forces[0]),
                                               flags=_flags(iso, forces[0], local)))
             if iso.grounded:
-                on_ground = -(rotate @ forces)
+                on_ground = -(block_rotation(iso.axes) @ forces)
                 reaction[:3] += on_ground[:3]
                 reaction[3:] += on_ground[3:] + np.cross(iso.point_b, on_ground[:3])
         applied = load_resultant(system, rhs[:, n])

@@ -20,10 +20,11 @@ from .. import _coerce
 from ..builders import two_stage_isolator
 from ..errors import AnalysisError, ModelError, did_you_mean
 from ..forcing import Forcing
+from ..frequency_table import FrequencyTable, read_table_csv
 from ..model import GROUND, Isolator, RigidBody, System, isolator_axes
 from ..response import load_vector
 from ..static import LoadCase
-from .schema import ForcingEntry, IsolatorEntry, ModelFile
+from .schema import ForcingEntry, FrequencyTableEntry, IsolatorEntry, ModelFile
 
 __all__ = ["load", "load_dict"]
 
@@ -72,19 +73,21 @@ def load_dict(data: Mapping[str, Any], file: str | None = None) -> System:
     data : mapping
         The parsed model file.
     file : str, optional
-        The file it came from, for error messages.
+        The file it came from, for error messages; files it names (frequency
+        tables) are found relative to it, else to the working directory.
     """
     try:
         parsed = ModelFile.model_validate(dict(data))
     except ValidationError as err:
         raise _schema_error(err, data, file) from None
+    base = Path(file).parent if file is not None else Path.cwd()
     try:
-        return _build(parsed)
+        return _build(parsed, base)
     except ModelError as err:
         raise err.located(file=file) from None
 
 
-def _build(model: ModelFile) -> System:
+def _build(model: ModelFile, base: Path) -> System:
     bodies = []
     for n, entry in enumerate(model.bodies):
         try:
@@ -97,7 +100,7 @@ def _build(model: ModelFile) -> System:
     intermediates, springs = [], []
     for n, entry in enumerate(model.isolators):
         try:
-            built = _isolator(entry)
+            built = _isolator(entry, base)
         except ModelError as err:
             raise err.located(element=f'isolators[{n}] "{entry.name}"') from None
         if isinstance(built, Isolator):
@@ -161,30 +164,74 @@ def _check_labels(system: System, model: ModelFile) -> None:
             raise ModelError(str(err), element=element, key=key) from None
 
 
-def _isolator(entry: IsolatorEntry) -> Isolator | tuple[RigidBody, Isolator, Isolator]:
+def _table(entry: FrequencyTableEntry | None, stiffness: Any, loss_factor: float, key: str,
+           base: Path) -> FrequencyTable | None:
+    """A frequency table from its entry: a CSV file, or the values inline."""
+    if entry is None:
+        return None
+    try:
+        static = _coerce.as_six_by_six(stiffness, "stiffness", "stiffness")
+        if entry.file is not None:
+            extra = [k for k, v in entry.model_dump().items() if v is not None and k != "file"]
+            if extra:
+                raise ModelError(f"give a file or the values inline, not both ({', '.join(extra)})",
+                                 key="file")
+            return read_table_csv(base / entry.file, static, loss_factor)
+        if entry.frequency_hz is None:
+            raise ModelError("give file, or frequency_hz with stiffness_ratio or stiffness "
+                             "and/or loss_factor", key="frequency_hz")
+        if entry.stiffness is not None and entry.stiffness_ratio is not None:
+            raise ModelError("give stiffness_ratio or stiffness, not both", key="stiffness")
+        n = len(entry.frequency_hz)
+        ratio: Any = np.ones(n) if entry.stiffness_ratio is None else entry.stiffness_ratio
+        if entry.stiffness is not None:
+            absolute = _coerce.as_float_array(entry.stiffness, "stiffness")
+            diagonal = np.diag(static)
+            if absolute.shape != (n, 6):
+                raise ModelError(f"expected {n} rows of 6 values (along p, q, r, about p, q, "
+                                 f"r), got shape {absolute.shape}", key="stiffness")
+            if np.any(diagonal <= 0):
+                raise ModelError("absolute stiffness needs a static stiffness > 0 on every "
+                                 "axis to divide by; give stiffness_ratio", key="stiffness")
+            ratio = absolute / diagonal
+        loss = np.full(n, loss_factor) if entry.loss_factor is None else entry.loss_factor
+        return FrequencyTable(frequency_hz=entry.frequency_hz, ratio=ratio, loss_factor=loss)
+    except ModelError as err:
+        raise ModelError(err.message, key=f"{key}.{err.key}" if err.key else key) from None
+
+
+def _isolator(entry: IsolatorEntry, base: Path) -> Isolator | tuple[RigidBody, Isolator,
+                                                                  Isolator]:
     orient = entry.orientation
     axes = isolator_axes(rotations_deg=orient.rotations_deg,
                          axes=orient.axes.model_dump() if orient.axes else None,
                          matrix=orient.matrix) if orient else isolator_axes()
+    table = _table(entry.frequency_table, entry.stiffness, entry.loss_factor,
+                   "frequency_table", base)
     common = dict(body_b=entry.body_b, point_b=entry.point_b, axes=axes,
                   loss_factor=entry.loss_factor,
                   damping=np.zeros(6) if entry.damping is None else entry.damping,
                   rated_load=entry.rated_load, max_deflection=entry.max_deflection)
     if entry.intermediate is None:
         for key in ("lower_stiffness", "lower_loss_factor", "lower_damping", "lower_rated_load",
-                    "lower_max_deflection"):
+                    "lower_max_deflection", "lower_frequency_table"):
             if getattr(entry, key) is not None:
                 raise ModelError("only a two-stage isolator (one with an intermediate mass) "
                                  "has a lower spring", key=key)
         return Isolator(name=entry.name, body_a=entry.body_a, point_a=entry.point_a,
-                        stiffness=entry.stiffness, **common)
+                        stiffness=entry.stiffness, table=table, **common)
     mid = entry.intermediate
+    lower_table = _table(
+        entry.lower_frequency_table,
+        entry.stiffness if entry.lower_stiffness is None else entry.lower_stiffness,
+        entry.loss_factor if entry.lower_loss_factor is None else entry.lower_loss_factor,
+        "lower_frequency_table", base)
     return two_stage_isolator(
         entry.name, entry.body_a, entry.point_a, entry.stiffness, mass=mid.mass,
         inertia=mid.inertia, cog=mid.cog, lower_stiffness=entry.lower_stiffness,
         lower_loss_factor=entry.lower_loss_factor, lower_damping=entry.lower_damping,
         lower_rated_load=entry.lower_rated_load, lower_max_deflection=entry.lower_max_deflection,
-        **common)
+        table=table, lower_table=lower_table, **common)
 
 
 def _check_names(model: ModelFile) -> None:

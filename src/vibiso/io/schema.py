@@ -13,7 +13,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field
 
 __all__ = ["ModelFile", "BodyEntry", "IsolatorEntry", "OrientationEntry", "AxesEntry",
-           "IntermediateEntry", "LoadCaseEntry", "ForcingEntry"]
+           "IntermediateEntry", "LoadCaseEntry", "ForcingEntry", "FrequencyTableEntry"]
 
 
 class _Entry(BaseModel):
@@ -44,6 +44,14 @@ class IntermediateEntry(_Entry):
     cog: list[Any] | None = None
 
 
+class FrequencyTableEntry(_Entry):
+    file: str | None = None
+    frequency_hz: list[Any] | None = None
+    stiffness_ratio: list[Any] | None = None
+    stiffness: list[Any] | None = None
+    loss_factor: list[Any] | None = None
+
+
 class IsolatorEntry(_Entry):
     name: str
     body_a: str
@@ -62,6 +70,8 @@ class IsolatorEntry(_Entry):
     max_deflection: float | None = None
     lower_rated_load: float | None = None
     lower_max_deflection: float | None = None
+    frequency_table: FrequencyTableEntry | None = None
+    lower_frequency_table: FrequencyTableEntry | None = None
 
 
 class LoadCaseEntry(_Entry):
