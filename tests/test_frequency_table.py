@@ -34,15 +34,15 @@ def test_constant_table_reproduces_the_frequency_independent_results_exactly(two
     plain = vibiso.System(two_stage.bodies, tuple(damped))
     tabled = vibiso.System(two_stage.bodies, tuple(
         dataclasses.replace(iso, table=FrequencyTable.constant(0.1)) for iso in damped))
+    # the same solver path for both: the table must change nothing, to the bit
     f = np.array([1.0])  # inside the one-point table: no extrapolation
-    for freq in (f,):
-        a = plain.frf(freq, ["machine.Fz", "machine.Mx"], list(plain.dof_labels))
-        b = tabled.frf(freq, ["machine.Fz", "machine.Mx"], list(plain.dof_labels))
-        np.testing.assert_array_equal(a.values, b.values)
+    a = plain.frf(f, ["machine.Fz", "machine.Mx"], list(plain.dof_labels), method="direct")
+    b = tabled.frf(f, ["machine.Fz", "machine.Mx"], list(plain.dof_labels), method="direct")
+    np.testing.assert_array_equal(a.values, b.values)
     wide = np.geomspace(0.5, 2000, 300)
     with pytest.warns(FrequencyTableWarning):
-        b = tabled.transmitted_forces(wide, "machine.Fz")
-    a = plain.transmitted_forces(wide, "machine.Fz")
+        b = tabled.transmitted_forces(wide, "machine.Fz", method="direct")
+    a = plain.transmitted_forces(wide, "machine.Fz", method="direct")
     np.testing.assert_array_equal(a.values, b.values)
     np.testing.assert_array_equal(plain.modes().frequencies_hz, tabled.modes().frequencies_hz)
 

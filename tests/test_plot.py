@@ -113,7 +113,8 @@ def test_plot_frf_lines_are_the_engine_db(two_stage):
 
 def test_plot_transmitted_is_the_summed_magnitude_in_db(single_stage):
     f = np.geomspace(1, 200, 60)
-    result = single_stage.transmitted_forces(f, "machine.Mx")
+    # the direct solver keeps the symmetry's zeros exact (other paths leave 1e-17)
+    result = single_stage.transmitted_forces(f, "machine.Mx", method="direct")
     ax = plot.plot_transmitted(result, forcing_hz=(12.5, 50))
     curve, *marks = ax.lines
     assert np.array_equal(curve.get_xdata(), f)

@@ -213,7 +213,9 @@ def test_static_frf_is_inverse_stiffness(system: vibiso.System, data: st.DataObj
     full = system.frf(0.0, _loads(system), system.dof_labels).values
     _assert_close_scaled(full, flexibility[None], _mass_scale(system), rtol=1e-10)
     picked = system.frf(0.0, inputs, outputs).values[0]
-    assert_allclose(picked, full[0][np.ix_(rows, cols)], rtol=0, atol=0)
+    # the same numbers, to rounding (solver paths may sum in a different order)
+    assert_allclose(picked, full[0][np.ix_(rows, cols)], rtol=1e-9,
+                    atol=1e-12 * np.abs(full).max())
 
 
 def test_static_frf_ignores_structural_damping() -> None:

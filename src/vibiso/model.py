@@ -27,12 +27,14 @@ if TYPE_CHECKING:
     from .response import FrequencyResponse, TransmittedForces
     from .static import LoadCase, StaticResult
 
-__all__ = ["GROUND", "DOF_NAMES", "LOAD_NAMES", "DEFAULT_AXES", "RigidBody",
+__all__ = ["GROUND", "DOF_NAMES", "LOAD_NAMES", "DEFAULT_AXES", "FORMULATIONS", "RigidBody",
            "Isolator", "System", "isolator_axes"]
 
 GROUND = "ground"
 DOF_NAMES = ("x", "y", "z", "rx", "ry", "rz")
 LOAD_NAMES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
+#: An isolator's formulations: the paper's, and a bushing acting at an elastic centre.
+FORMULATIONS = ("paper", "bushing")
 #: Unrotated isolator axes, columns p, q, r: p = global z, q = global x, r = global y.
 DEFAULT_AXES = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
 
@@ -150,9 +152,19 @@ def isolator_axes(
 class Isolator:
     """One resilient element joining two bodies, or a body and the ground.
 
-    Its deflection is the motion of ``body_a`` at ``point_a`` minus that of
-    ``body_b`` at ``point_b`` (zero for the ground), each point moving with
-    its own body (the paper's eqs. 39-54, also when the points differ).
+    With ``formulation="paper"`` (the default) its deflection is the motion
+    of ``body_a`` at ``point_a`` minus that of ``body_b`` at ``point_b`` (zero
+    for the ground), each point moving with its own body (the paper's eqs.
+    39-54, also when the points differ), and its forces act at those points.
+    When the points differ, a rigid motion of the two bodies together then
+    strains it and its forces on the two bodies are not in moment balance.
+    With ``formulation="bushing"`` the stiffness acts at ``elastic_centre``,
+    carried rigidly to both bodies: the deflection is the motion of
+    ``body_a`` minus that of ``body_b``, both at the elastic centre, so a rigid
+    motion of the two together produces no force, and its equal and opposite
+    forces act there (transmitted forces and static loads are reported at
+    the elastic centre).  The two agree when ``point_a``, ``point_b`` and
+    the elastic centre coincide.  See :attr:`force_points`.
 
     Parameters
     ----------
@@ -182,6 +194,12 @@ class Isolator:
         Dynamic stiffness ratio and loss factor against frequency
         (:mod:`vibiso.frequency_table`); it replaces ``loss_factor`` in the
         frequency response.  Static and modal analyses use ``stiffness``.
+    formulation : {"paper", "bushing"}
+        Where the deflection is measured and the forces act (above).
+    elastic_centre : (3,) array_like, optional
+        Global position of a bushing's elastic centre (m); None (the
+        default) is the midpoint of ``point_a`` and ``point_b``.  Only with
+        ``formulation="bushing"``.
     """
 
     name: str
@@ -196,6 +214,8 @@ class Isolator:
     rated_load: float | None = None
     max_deflection: float | None = None
     table: FrequencyTable | None = None
+    formulation: str = "paper"
+    elastic_centre: NDArray[np.float64] | None = None
 
     def __post_init__(self) -> None:
         from .frequency_table import FrequencyTable
@@ -222,6 +242,7 @@ class Isolator:
                                                                             "point_b")
             object.__setattr__(self, "point_a", point_a)
             object.__setattr__(self, "point_b", point_b.copy())
+            object.__setattr__(self, "elastic_centre", self._checked_centre())
             object.__setattr__(self, "stiffness",
                                _coerce.as_six_by_six(self.stiffness, "stiffness", "stiffness"))
             object.__setattr__(self, "damping",
@@ -231,6 +252,39 @@ class Isolator:
                                _coerce.as_scalar(self.loss_factor, "loss_factor", minimum=0.0))
         except ModelError as err:
             raise err.located(element=f'isolator "{self.name}"') from None
+
+    def _checked_centre(self) -> NDArray[np.float64] | None:
+        if not isinstance(self.formulation, str) or self.formulation not in FORMULATIONS:
+            given = (f'"{self.formulation}"{did_you_mean(self.formulation, FORMULATIONS)}'
+                     if isinstance(self.formulation, str) else repr(self.formulation))
+            choices = " or ".join(f'"{name}"' for name in FORMULATIONS)
+            raise ModelError(f"unknown formulation {given}; use {choices}", key="formulation")
+        if self.formulation == "paper":
+            if self.elastic_centre is not None:
+                raise ModelError('an elastic centre goes with formulation = "bushing"; the '
+                                 "paper's formulation acts at point_a and point_b",
+                                 key="elastic_centre")
+        # None stays None (the midpoint, found when needed), so that a replaced
+        # copy with moved points or the other formulation stays consistent.
+        if self.elastic_centre is None:
+            return None
+        return _coerce.as_vector(self.elastic_centre, "elastic_centre")
+
+    @property
+    def force_points(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """``(on_a, on_b)``: where the deflection is measured and the forces act.
+
+        ``(point_a, point_b)`` for the paper's formulation, the elastic centre
+        twice for a bushing (``elastic_centre``, or the midpoint of
+        ``point_a`` and ``point_b``).  :func:`vibiso.assembly.isolator_gather`
+        evaluates each body's motion at its point; transmitted forces and the
+        static ground reaction are reported at ``on_b``.
+        """
+        if self.formulation == "paper":
+            return self.point_a, self.point_b
+        centre = (self.point_a + self.point_b) / 2 if self.elastic_centre is None \
+            else self.elastic_centre
+        return centre, centre
 
     @property
     def grounded(self) -> bool:
@@ -329,10 +383,10 @@ class System:
         return solve_modes(self, reference_hz)
 
     def frf(self, frequencies_hz: ArrayLike, inputs: Sequence[str], outputs: Sequence[str],
-            kind: str = "receptance") -> FrequencyResponse:
+            kind: str = "receptance", method: str = "auto") -> FrequencyResponse:
         """Frequency response between unit loads and DOFs; see :func:`vibiso.response.frf`."""
         from .response import frf
-        return frf(self, frequencies_hz, inputs, outputs, kind)
+        return frf(self, frequencies_hz, inputs, outputs, kind, method)
 
     def static(self) -> tuple[StaticResult, ...]:
         """Static equilibrium under gravity, then each load case; see
@@ -347,10 +401,12 @@ class System:
         return [check_forcing(self, forcing, modes) for forcing in self.forcing]
 
     def transmitted_forces(self, frequencies_hz: ArrayLike,
-                           input: str | Mapping[str, complex]) -> TransmittedForces:
+                           input: str | Mapping[str, complex],
+                           isolators: Sequence[str] | None = None,
+                           method: str = "auto") -> TransmittedForces:
         """Forces on the foundation; see :func:`vibiso.response.transmitted_forces`."""
         from .response import transmitted_forces
-        return transmitted_forces(self, frequencies_hz, input)
+        return transmitted_forces(self, frequencies_hz, input, isolators, method)
 
     def _repr_html_(self) -> str:
         """Bodies and isolators as HTML tables, for Jupyter."""

@@ -16,6 +16,7 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
+from . import solvers
 from .assembly import element_map, element_stiffness
 from .geometry import block_rotation
 from .errors import AnalysisError, did_you_mean
@@ -47,6 +48,8 @@ class FrequencyResponse:
     outputs, inputs : tuple of str
         DOF labels and load labels, in the order of ``values``' axes.
     kind : {"receptance", "mobility", "accelerance"}
+    method : str
+        The solver path that computed it (:mod:`vibiso.solvers`).
     """
 
     frequencies_hz: NDArray[np.float64]
@@ -54,6 +57,7 @@ class FrequencyResponse:
     outputs: tuple[str, ...]
     inputs: tuple[str, ...]
     kind: str
+    method: str = "direct"
 
     def select(self, output: str, input: str) -> NDArray[np.complex128]:
         """``(nfreq,)`` FRF from load ``input`` to DOF ``output``."""
@@ -81,6 +85,8 @@ class TransmittedForces:
         The ground attachment points.
     excitation : dict of str to complex
         The load case: load label to complex amplitude.
+    method : str
+        The solver path that computed it (:mod:`vibiso.solvers`).
     """
 
     frequencies_hz: NDArray[np.float64]
@@ -88,6 +94,7 @@ class TransmittedForces:
     isolators: tuple[str, ...]
     points: NDArray[np.float64]
     excitation: dict[str, complex]
+    method: str = "direct"
 
     components = LOAD_NAMES
 
@@ -211,7 +218,8 @@ def solve_displacements(system: System, frequencies_hz: NDArray[np.float64],
 
 
 def frf(system: System, frequencies_hz: ArrayLike, inputs: Sequence[str],
-        outputs: Sequence[str], kind: str = "receptance") -> FrequencyResponse:
+        outputs: Sequence[str], kind: str = "receptance",
+        method: str = "auto") -> FrequencyResponse:
     """Frequency response functions between unit loads at CoGs and DOFs.
 
     Parameters
@@ -225,6 +233,9 @@ def frf(system: System, frequencies_hz: ArrayLike, inputs: Sequence[str],
     outputs : sequence of str
         DOF labels, e.g. ``"machine.z"``, ``"I1.mass.rx"``.
     kind : {"receptance", "mobility", "accelerance"}
+    method : {"auto", "direct", "modal", "complex-modal", "condensed"}
+        The solver path; ``"auto"`` picks the fastest exact one
+        (:func:`vibiso.solvers.choose_method`).
 
     Returns
     -------
@@ -233,15 +244,24 @@ def frf(system: System, frequencies_hz: ArrayLike, inputs: Sequence[str],
     if kind not in KINDS:
         raise AnalysisError(f'unknown kind "{kind}"{did_you_mean(kind, KINDS)}; '
                             f"use one of {', '.join(KINDS)}")
+    _check_method(method)
     inputs, outputs = _labels(inputs, "inputs"), _labels(outputs, "outputs")
     rows = [_index(system.dof_labels, label, "output") for label in outputs]
     loads = np.column_stack([load_vector(system, label) for label in inputs])
     freq = _frequencies(frequencies_hz)
     _check_static(system, freq)
-    response = solve_displacements(system, freq, loads)[:, rows, :]
+    observe = np.zeros((len(rows), system.ndof))
+    observe[np.arange(len(rows)), rows] = 1.0
+    response, used = solvers.solve(system, freq, loads, observe, method)
     response *= ((2j * np.pi * freq) ** KINDS[kind])[:, None, None]
     return FrequencyResponse(frequencies_hz=freq, values=response, outputs=outputs,
-                             inputs=inputs, kind=kind)
+                             inputs=inputs, kind=kind, method=used)
+
+
+def _check_method(method: str) -> None:
+    if method not in solvers.METHODS:
+        raise AnalysisError(f'unknown method "{method}"{did_you_mean(method, solvers.METHODS)}; '
+                            f"use one of {', '.join(solvers.METHODS)}")
 
 
 def _labels(labels: Sequence[str] | str, what: str) -> tuple[str, ...]:
@@ -252,7 +272,9 @@ def _labels(labels: Sequence[str] | str, what: str) -> tuple[str, ...]:
 
 
 def transmitted_forces(system: System, frequencies_hz: ArrayLike,
-                       input: str | Mapping[str, complex]) -> TransmittedForces:
+                       input: str | Mapping[str, complex],
+                       isolators: Sequence[str] | None = None,
+                       method: str = "auto") -> TransmittedForces:
     """Forces and moments that each grounded isolator applies to the foundation.
 
     Parameters
@@ -262,6 +284,11 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
     input : str or mapping of str to complex
         A unit load label (``"machine.Fz"``), or a load case: labels with
         complex amplitudes, e.g. ``{"machine.Fz": 1.0, "machine.Mx": 0.5j}``.
+    isolators : sequence of str, optional
+        Only these grounded isolators (memory and time grow with their
+        number); default all of them.
+    method : {"auto", "direct", "modal", "complex-modal", "condensed"}
+        The solver path (:mod:`vibiso.solvers`).
 
     Returns
     -------
@@ -270,6 +297,7 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
         complex stiffness ``K (1 + i eta sign(w)) + i w C`` (or its frequency
         table's) times its deflection.
     """
+    _check_method(method)
     excitation = {input: 1.0 + 0j} if isinstance(input, str) else \
         {label: complex(amp) for label, amp in input.items()}
     if not excitation:
@@ -278,18 +306,26 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
     grounded = [iso for iso in system.isolators if iso.grounded]
     if not grounded:
         raise AnalysisError("the model has no isolator to the ground (body_b = \"ground\")")
+    if isolators is not None:
+        names = [iso.name for iso in grounded]
+        grounded = [grounded[_index(names, name, "grounded isolator")]
+                    for name in _labels(isolators, "isolators")]
     freq = _frequencies(frequencies_hz)
     _check_static(system, freq)
-    q = solve_displacements(system, freq, np.asarray(load, dtype=complex)[:, None])[..., 0]
+    maps = [element_map(system, iso) for iso in grounded]
+    observe = np.zeros((6 * len(grounded), system.ndof))
+    for n, emap in enumerate(maps):
+        observe[6 * n:6 * n + 6, emap.dofs] = emap.local
+    local, used = solvers.solve(system, freq, np.asarray(load, dtype=complex)[:, None],
+                                observe, method)
+    local = local[..., 0].reshape(len(freq), len(grounded), 6)  # local deflections
     omega = 2 * np.pi * freq
     values = np.empty((len(freq), len(grounded), len(DOF_NAMES)), dtype=complex)
     for n, iso in enumerate(grounded):
-        emap = element_map(system, iso)
-        local = q[:, emap.dofs] @ emap.local.T  # (nfreq, 6) local deflection
-        force = np.einsum("fab,fb->fa", element_stiffness(iso, omega), local) \
-            + 1j * omega[:, None] * (local @ iso.damping.T)
+        force = np.einsum("fab,fb->fa", element_stiffness(iso, omega), local[:, n]) \
+            + 1j * omega[:, None] * (local[:, n] @ iso.damping.T)
         values[:, n] = force @ block_rotation(iso.axes).T  # to global axes
     return TransmittedForces(frequencies_hz=freq, values=values,
                              isolators=tuple(iso.name for iso in grounded),
-                             points=np.array([iso.point_b for iso in grounded]),
-                             excitation=excitation)
+                             points=np.array([iso.force_points[1] for iso in grounded]),
+                             excitation=excitation, method=used)

@@ -1,0 +1,262 @@
+"""Exact frequency-response solvers, the fastest one chosen automatically.
+
+Every path solves ``Z(w) q = F`` for the loads asked for and returns only the
+outputs asked for, ``O q`` with an output map ``O`` (rows of DOFs, or the
+local deflections of chosen isolators), in frequency chunks so that memory
+does not grow with the number of frequencies beyond the outputs themselves.
+
+``"modal"``
+    Real modes, when no isolator has a frequency table and the damping is
+    proportional (``Phi^T D Phi`` and ``Phi^T C Phi`` diagonal, e.g. one loss
+    factor on every spring): ``H = Phi diag(1/(l_k + i d_k + i w c_k - w^2)) Phi^T``.
+``"complex-modal"``
+    Complex modes of ``(K + iD, M)``, when there is no viscous damping and no
+    table but the structural damping is not proportional.  Used only when
+    the modes come out M-orthonormal (they may not for repeated eigenvalues);
+    0 Hz, which has no hysteresis, is solved directly.
+``"condensed"``
+    Exact block elimination of the intermediate masses of two-stage
+    isolators, which touch only their two neighbours: a 6x6 solve per mass
+    and frequency, then a dense solve of the remaining bodies.  Chosen when
+    intermediate masses are most of the DOFs; exact with frequency tables.
+``"direct"``
+    The dynamic stiffness of all DOFs, batched over frequency.
+
+Every path agrees with ``"direct"`` to rounding (tests/test_solvers.py).
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from typing import TYPE_CHECKING
+
+import numpy as np
+import scipy.linalg
+from numpy.typing import NDArray
+
+from .assembly import element_map, element_stiffness
+from .errors import AnalysisError
+
+if TYPE_CHECKING:
+    from .model import System
+
+__all__ = ["METHODS", "choose_method", "solve"]
+
+METHODS = ("auto", "direct", "modal", "complex-modal", "condensed")
+#: Relative size of off-diagonal modal damping below which damping is proportional.
+PROPORTIONAL_TOLERANCE = 1e-10
+#: Largest deviation of the complex modes from M-orthonormality that is accepted; a
+#: worse basis (nearly repeated eigenvalues) loses digits, so the path is not used.
+COMPLEX_BASIS_TOLERANCE = 1e-12
+#: Complex entries per chunk of batched matrices.
+CHUNK_ENTRIES = 4_000_000
+
+
+def _modal_basis(system: System):
+    """Real modes and the modal damping, if the damping is proportional."""
+    mats = system.matrices
+    eigenvalues, shapes = scipy.linalg.eigh(mats.stiffness, mats.mass)
+    out = {}
+    for name, matrix in (("structural", mats.structural), ("damping", mats.damping)):
+        modal = shapes.T @ matrix @ shapes
+        diagonal = np.diag(modal).copy()
+        off = modal - np.diag(diagonal)
+        scale = max(np.abs(diagonal).max(), np.abs(mats.stiffness).max() * 1e-300, 1e-300)
+        if np.abs(off).max() > PROPORTIONAL_TOLERANCE * scale:
+            return None
+        out[name] = diagonal
+    return eigenvalues, shapes, out["structural"], out["damping"]
+
+
+def choose_method(system: System) -> str:
+    """The path :func:`solve` takes for ``system`` with ``method="auto"``."""
+    tabled = any(iso.table is not None for iso in system.isolators)
+    intermediate = sum(1 for b in system.bodies if b.intermediate_of is not None)
+    if not tabled:
+        if _cached(system, "modal") is not None:
+            return "modal"
+        if not np.any(system.matrices.damping) and _cached(system, "complex") is not None:
+            return "complex-modal"
+    if 6 * intermediate >= system.ndof / 2 and _condensable(system):
+        return "condensed"
+    return "direct"
+
+
+def _cached(system: System, kind: str):
+    """Modal bases are computed once per system (it is immutable)."""
+    cache = system.__dict__.setdefault("_solver_cache", {})
+    if kind not in cache:
+        cache[kind] = _modal_basis(system) if kind == "modal" else _complex_basis(system)
+    return cache[kind]
+
+
+def _complex_basis(system: System):
+    mats = system.matrices
+    eigenvalues, shapes = scipy.linalg.eig(mats.stiffness + 1j * mats.structural, mats.mass)
+    norms = np.sqrt(np.einsum("ik,ij,jk->k", shapes, mats.mass, shapes))
+    if np.any(norms == 0):
+        return None
+    shapes = shapes / norms
+    gram = shapes.T @ mats.mass @ shapes
+    if np.abs(gram - np.eye(len(gram))).max() > COMPLEX_BASIS_TOLERANCE:
+        return None  # (nearly) repeated eigenvalues: the basis is ill-conditioned
+    return eigenvalues, shapes
+
+
+def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np.complex128],
+          observe: NDArray[np.float64], method: str = "auto") -> tuple[NDArray, str]:
+    """Outputs ``observe @ q`` of the response ``q`` to each load column.
+
+    Parameters
+    ----------
+    system : System
+    frequencies_hz : (nfreq,) ndarray
+    loads : (ndof, nloads) array_like
+        Generalised loads at the CoGs.
+    observe : (nout, ndof) array_like
+        The output map.
+    method : {"auto", "direct", "modal", "complex-modal", "condensed"}
+
+    Returns
+    -------
+    values : (nfreq, nout, nloads) complex ndarray
+    method : str
+        The path taken.
+    """
+    loads = np.asarray(loads, dtype=complex)
+    observe = np.asarray(observe, dtype=float)
+    chosen = choose_method(system) if method == "auto" else method
+    freq = np.asarray(frequencies_hz, dtype=float)
+    tabled = any(iso.table is not None for iso in system.isolators)
+    if chosen == "modal":
+        basis = None if tabled else _cached(system, "modal")
+        if basis is None:
+            raise AnalysisError("the modal path needs proportional damping and no "
+                                "frequency table; use method='auto'")
+        return _modal(basis, freq, loads, observe), chosen
+    if chosen == "complex-modal":
+        basis = None if tabled or np.any(system.matrices.damping) else _cached(system, "complex")
+        if basis is None:
+            raise AnalysisError("the complex-modal path needs structural damping only, no "
+                                "frequency table and well-separated complex modes; use "
+                                "method='auto'")
+        values = _complex_modal(basis, freq, loads, observe)
+        static = freq == 0
+        if static.any():
+            values[static] = _direct(system, freq[static], loads, observe)
+        return values, chosen
+    if chosen == "condensed" and not _condensable(system):
+        raise AnalysisError("the condensed path needs every intermediate mass to join only "
+                            "ordinary bodies or the ground; use method='auto'")
+    if chosen == "condensed":
+        return _condensed(system, freq, loads, observe), chosen
+    if chosen == "direct":
+        return _direct(system, freq, loads, observe), chosen
+    raise AnalysisError(f"unknown method {method!r}; use one of {', '.join(METHODS)}")
+
+
+def _modal(basis, freq, loads, observe):
+    eigenvalues, shapes, structural, damping = basis
+    w = 2 * np.pi * freq[:, None]
+    denominator = eigenvalues + 1j * np.sign(w) * structural + 1j * w * damping - w**2
+    modal_loads = shapes.T @ loads                    # (nmodes, nloads)
+    observed = observe @ shapes                       # (nout, nmodes)
+    return np.einsum("om,fm,ml->fol", observed, 1.0 / denominator, modal_loads)
+
+
+def _complex_modal(basis, freq, loads, observe):
+    eigenvalues, shapes = basis
+    w2 = (2 * np.pi * freq[:, None]) ** 2
+    return np.einsum("om,fm,ml->fol", observe @ shapes, 1.0 / (eigenvalues - w2),
+                     shapes.T @ loads)
+
+
+def _direct(system, freq, loads, observe):
+    mats = system.matrices
+    omega = 2 * np.pi * freq
+    out = np.empty((len(freq), observe.shape[0], loads.shape[1]), dtype=complex)
+    chunk = max(1, CHUNK_ENTRIES // system.ndof**2)
+    for start in range(0, len(freq), chunk):
+        part = slice(start, start + chunk)
+        z = mats.dynamic_stiffness(omega[part])
+        q = np.linalg.solve(z, np.broadcast_to(loads, (len(z), *loads.shape)))
+        out[part] = observe @ q
+    return out
+
+
+def _condensable(system: System) -> bool:
+    """Every intermediate mass touches only ordinary bodies and the ground."""
+    intermediate = {b.name for b in system.bodies if b.intermediate_of is not None}
+    for iso in system.isolators:
+        if iso.body_a in intermediate and iso.body_b in intermediate:
+            return False
+        if iso.body_a in intermediate and iso.body_b == iso.body_a:
+            return False
+    return True
+
+
+def _element_blocks(system: System, omega: NDArray[np.float64]):
+    """Per pair of bodies, the (nfreq, 6, 6) blocks of the dynamic stiffness."""
+    blocks: dict[tuple[int, int], NDArray[np.complex128]] = defaultdict(
+        lambda: np.zeros((len(omega), 6, 6), dtype=complex))
+    for n, body in enumerate(system.bodies):
+        blocks[n, n] -= omega[:, None, None] ** 2 * body.mass_matrix
+    for iso in system.isolators:
+        emap = element_map(system, iso)
+        stiffness = element_stiffness(iso, omega) + 1j * omega[:, None, None] * iso.damping
+        block = np.einsum("ai,fab,bj->fij", emap.local, stiffness, emap.local)
+        bodies = [d // 6 for d in emap.dofs[::6]]
+        for r, body_r in enumerate(bodies):
+            for c, body_c in enumerate(bodies):
+                blocks[body_r, body_c] += block[:, 6 * r:6 * r + 6, 6 * c:6 * c + 6]
+    return blocks
+
+
+def _condensed(system, freq, loads, observe):
+    bodies = system.bodies
+    inner = [n for n, b in enumerate(bodies) if b.intermediate_of is not None]
+    outer = [n for n, b in enumerate(bodies) if b.intermediate_of is None]
+    where = {n: k for k, n in enumerate(outer)}
+    n_out = 6 * len(outer)
+    ndof = system.ndof
+    out = np.empty((len(freq), observe.shape[0], loads.shape[1]), dtype=complex)
+    omega_all = 2 * np.pi * freq
+    # Memory per chunk: one 6x6 block per body pair and frequency, and the outer matrix.
+    chunk = max(1, CHUNK_ENTRIES // max(36 * (len(bodies) + 2 * len(inner)), n_out**2))
+    for start in range(0, len(freq), chunk):
+        part = slice(start, start + chunk)
+        omega = omega_all[part]
+        nf = len(omega)
+        blocks = _element_blocks(system, omega)
+        schur = np.zeros((nf, n_out, n_out), dtype=complex)
+        rhs = np.broadcast_to(loads[[6 * n + d for n in outer for d in range(6)]],
+                              (nf, n_out, loads.shape[1])).copy()
+        for (r, c), block in blocks.items():
+            if r in where and c in where:
+                schur[:, 6 * where[r]:6 * where[r] + 6, 6 * where[c]:6 * where[c] + 6] += block
+        # Eliminate each intermediate mass: S -= Z_oi Z_ii^-1 Z_io, F_o -= Z_oi Z_ii^-1 F_i.
+        eliminated = {}
+        for i in inner:
+            neighbours = [c for (r, c) in blocks if r == i and c != i]
+            z_io = np.concatenate([blocks[i, c] for c in neighbours], axis=2)  # (nf, 6, 6k)
+            f_i = np.broadcast_to(loads[6 * i:6 * i + 6], (nf, 6, loads.shape[1]))
+            solved = np.linalg.solve(blocks[i, i], np.concatenate([z_io, f_i], axis=2))
+            x_io, x_f = solved[..., :z_io.shape[2]], solved[..., z_io.shape[2]:]
+            eliminated[i] = (neighbours, x_io, x_f)
+            for a, c_a in enumerate(neighbours):
+                rows = slice(6 * where[c_a], 6 * where[c_a] + 6)
+                z_oi = blocks[c_a, i]
+                rhs[:, rows] -= z_oi @ x_f
+                for b, c_b in enumerate(neighbours):
+                    cols = slice(6 * where[c_b], 6 * where[c_b] + 6)
+                    schur[:, rows, cols] -= z_oi @ x_io[..., 6 * b:6 * b + 6]
+        q_outer = np.linalg.solve(schur, rhs)                       # (nf, n_out, nloads)
+        q = np.zeros((nf, ndof, loads.shape[1]), dtype=complex)
+        for k, n in enumerate(outer):
+            q[:, 6 * n:6 * n + 6] = q_outer[:, 6 * k:6 * k + 6]
+        for i, (neighbours, x_io, x_f) in eliminated.items():
+            q_neighbours = np.concatenate([q_outer[:, 6 * where[c]:6 * where[c] + 6]
+                                           for c in neighbours], axis=1)
+            q[:, 6 * i:6 * i + 6] = x_f - x_io @ q_neighbours
+        out[part] = observe @ q
+    return out
