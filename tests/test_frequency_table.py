@@ -43,7 +43,8 @@ def test_constant_table_reproduces_the_frequency_independent_results_exactly(two
     with pytest.warns(FrequencyTableWarning):
         b = tabled.transmitted_forces(wide, "machine.Fz", method="direct")
     a = plain.transmitted_forces(wide, "machine.Fz", method="direct")
-    np.testing.assert_array_equal(a.values, b.values)
+    # to rounding: a tabled force is K* applied to the deflection, a plain one a fixed map
+    np.testing.assert_allclose(a.values, b.values, rtol=1e-13, atol=1e-16 * np.abs(a.values).max())
     np.testing.assert_array_equal(plain.modes().frequencies_hz, tabled.modes().frequencies_hz)
 
 

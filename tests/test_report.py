@@ -41,8 +41,12 @@ def test_curves_are_the_api_numbers_to_the_last_digit(report):
             if "component" in meta:
                 api = system.transmitted_forces(f, meta["input"]).summed_magnitude(
                     meta["component"])
-            elif "output" in meta:
-                api = np.abs(system.frf(f, [meta["input"]], [meta["output"]]).values[:, 0, 0])
+            elif "output" in meta:  # the call the report documents: six loads, six DOFs
+                body = meta["input"].rpartition(".")[0]
+                api = np.abs(system.frf(
+                    f, [f"{body}.{n}" for n in ("Fx", "Fy", "Fz", "Mx", "My", "Mz")],
+                    [f"{body}.{d}" for d in ("x", "y", "z", "rx", "ry", "rz")]
+                ).select(meta["output"], meta["input"]))
             else:
                 continue
             assert trace["x"] == f.tolist()

@@ -27,12 +27,13 @@ if TYPE_CHECKING:
     from .model import System
 
 __all__ = ["FrequencyResponse", "TransmittedForces", "frf", "transmitted_forces",
-           "load_vector", "load_resultant", "default_frequencies", "KINDS"]
+           "load_vector", "load_resultant", "default_frequencies", "frequency_grid",
+           "check_static", "solve_displacements", "KINDS"]
 
 #: Power of ``i w`` that turns a receptance into each kind of FRF.
 KINDS = {"receptance": 0, "mobility": 1, "accelerance": 2}
 #: Complex entries per frequency chunk of dynamic stiffness (bounds memory).
-_CHUNK_ENTRIES = 4_000_000
+_CHUNK_ENTRIES = solvers.CHUNK_ENTRIES
 
 
 @dataclass(frozen=True, eq=False)
@@ -176,16 +177,19 @@ def default_frequencies(natural_hz: ArrayLike, forcing_hz: Sequence[float] = (),
     return np.logspace(start, stop, int(round((stop - start) * points_per_decade)) + 1)
 
 
-def _frequencies(frequencies_hz: ArrayLike) -> NDArray[np.float64]:
-    freq = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
-    if freq.ndim != 1:
-        raise AnalysisError(f"frequencies must be a 1-D array, got shape {freq.shape}")
-    if not np.all(np.isfinite(freq)) or np.any(freq < 0):
-        raise AnalysisError("frequencies must be finite and >= 0 Hz")
-    return freq
+def frequency_grid(values: ArrayLike, key: str = "frequencies_hz", *,
+                   positive: bool = False) -> NDArray[np.float64]:
+    """A checked 1-D grid of frequencies (or speeds): finite, >= 0 (> 0 if ``positive``)."""
+    arr = np.atleast_1d(np.asarray(values, dtype=float))
+    if arr.ndim != 1 or arr.size == 0:
+        raise AnalysisError(f"{key} must be a non-empty 1-D array, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)) or np.any(arr < 0) or (positive and np.any(arr == 0)):
+        raise AnalysisError(f"{key} must be finite and {'> 0' if positive else '>= 0'}")
+    return arr
 
 
-def _check_static(system: System, freq: NDArray[np.float64]) -> None:
+def check_static(system: System, freq: NDArray[np.float64]) -> None:
+    """Refuse 0 Hz for a model with rigid-body modes (its stiffness is singular)."""
     if not np.any(freq == 0):
         return
     mats = system.matrices
@@ -248,8 +252,8 @@ def frf(system: System, frequencies_hz: ArrayLike, inputs: Sequence[str],
     inputs, outputs = _labels(inputs, "inputs"), _labels(outputs, "outputs")
     rows = [_index(system.dof_labels, label, "output") for label in outputs]
     loads = np.column_stack([load_vector(system, label) for label in inputs])
-    freq = _frequencies(frequencies_hz)
-    _check_static(system, freq)
+    freq = frequency_grid(frequencies_hz)
+    check_static(system, freq)
     observe = np.zeros((len(rows), system.ndof))
     observe[np.arange(len(rows)), rows] = 1.0
     response, used = solvers.solve(system, freq, loads, observe, method)
@@ -310,21 +314,37 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
         names = [iso.name for iso in grounded]
         grounded = [grounded[_index(names, name, "grounded isolator")]
                     for name in _labels(isolators, "isolators")]
-    freq = _frequencies(frequencies_hz)
-    _check_static(system, freq)
-    maps = [element_map(system, iso) for iso in grounded]
-    observe = np.zeros((6 * len(grounded), system.ndof))
-    for n, emap in enumerate(maps):
-        observe[6 * n:6 * n + 6, emap.dofs] = emap.local
-    local, used = solvers.solve(system, freq, np.asarray(load, dtype=complex)[:, None],
-                                observe, method)
-    local = local[..., 0].reshape(len(freq), len(grounded), 6)  # local deflections
+    freq = frequency_grid(frequencies_hz)
+    check_static(system, freq)
+    # Output rows per isolator: without a table its global force is a fixed map of
+    # the motion, B K G q (and B C G q for viscous damping), times 1 + i eta sign(w);
+    # with a table, its local deflection G q, to which K*(w) is applied after.
+    rows, blocks = [], []
+    for iso in grounded:
+        emap = element_map(system, iso)
+        to_global = block_rotation(iso.axes)
+        maps = [emap.local] if iso.table is not None else [to_global @ iso.stiffness @ emap.local]
+        if np.any(iso.damping):
+            maps.append(to_global @ iso.damping @ emap.local)
+        blocks.append((len(rows), len(maps)))
+        for m in maps:
+            row = np.zeros((6, system.ndof))
+            row[:, emap.dofs] = m
+            rows.append(row)
+    observed, used = solvers.solve(system, freq, np.asarray(load, dtype=complex)[:, None],
+                                   np.vstack(rows), method)
+    observed = observed[..., 0].reshape(len(freq), len(rows), 6)
     omega = 2 * np.pi * freq
     values = np.empty((len(freq), len(grounded), len(DOF_NAMES)), dtype=complex)
-    for n, iso in enumerate(grounded):
-        force = np.einsum("fab,fb->fa", element_stiffness(iso, omega), local[:, n]) \
-            + 1j * omega[:, None] * (local[:, n] @ iso.damping.T)
-        values[:, n] = force @ block_rotation(iso.axes).T  # to global axes
+    for n, (iso, (first, count)) in enumerate(zip(grounded, blocks)):
+        if iso.table is None:
+            force = observed[:, first] * (1 + 1j * iso.loss_factor * np.sign(omega))[:, None]
+        else:
+            local = np.einsum("fab,fb->fa", element_stiffness(iso, omega), observed[:, first])
+            force = local @ block_rotation(iso.axes).T
+        if count == 2:
+            force = force + 1j * omega[:, None] * observed[:, first + 1]
+        values[:, n] = force
     return TransmittedForces(frequencies_hz=freq, values=values,
                              isolators=tuple(iso.name for iso in grounded),
                              points=np.array([iso.force_points[1] for iso in grounded]),

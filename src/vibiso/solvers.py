@@ -159,16 +159,21 @@ def _modal(basis, freq, loads, observe):
     eigenvalues, shapes, structural, damping = basis
     w = 2 * np.pi * freq[:, None]
     denominator = eigenvalues + 1j * np.sign(w) * structural + 1j * w * damping - w**2
-    modal_loads = shapes.T @ loads                    # (nmodes, nloads)
-    observed = observe @ shapes                       # (nout, nmodes)
-    return np.einsum("om,fm,ml->fol", observed, 1.0 / denominator, modal_loads)
+    return _superpose(observe @ shapes, 1.0 / denominator, shapes.T @ loads)
+
+
+def _superpose(observed, modal_receptance, modal_loads):
+    """``(nfreq, nout, nloads)``: ``observed @ diag(h(f)) @ modal_loads`` at each frequency."""
+    nloads = modal_loads.shape[1]
+    if nloads == 1:  # one load: a single matrix product over all frequencies
+        return ((modal_receptance * modal_loads[:, 0]) @ observed.T)[:, :, None]
+    return observed @ (modal_receptance[:, :, None] * modal_loads[None])
 
 
 def _complex_modal(basis, freq, loads, observe):
     eigenvalues, shapes = basis
     w2 = (2 * np.pi * freq[:, None]) ** 2
-    return np.einsum("om,fm,ml->fol", observe @ shapes, 1.0 / (eigenvalues - w2),
-                     shapes.T @ loads)
+    return _superpose(observe @ shapes, 1.0 / (eigenvalues - w2), shapes.T @ loads)
 
 
 def _direct(system, freq, loads, observe):
