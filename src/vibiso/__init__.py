@@ -13,12 +13,18 @@ array([3.46, 4.93, 7.55])
 from importlib.metadata import PackageNotFoundError, version
 
 from .assembly import Matrices, assemble
+from .base_motion import BaseMotion, acceleration_transmissibility, base_motion_response
 from .builders import rafted, single_stage, two_stage, two_stage_isolator
 from .errors import (AnalysisError, ModelError, RigidBodyModeWarning, VibisoError,
                      VibisoWarning)
+from .excitation import (EngineOrder, LoadResponse, PointLoad, Unbalance, load_response,
+                         order_response, unbalance_response)
+from .foundation import Foundation, FoundationResponse, foundation_response
+from .insertion import InsertionLoss, insertion_loss, rigid_insertion_loss
 from .io import load
 from .modal import Modes, solve_modes
 from .model import GROUND, Isolator, RigidBody, System, isolator_axes
+from .random_vibration import RandomResponse, random_response
 from .response import FrequencyResponse, TransmittedForces, frf, transmitted_forces
 
 try:
@@ -46,6 +52,24 @@ __all__ = [
     "TransmittedForces",
     "frf",
     "transmitted_forces",
+    "PointLoad",
+    "Unbalance",
+    "EngineOrder",
+    "BaseMotion",
+    "LoadResponse",
+    "RandomResponse",
+    "load_response",
+    "unbalance_response",
+    "order_response",
+    "base_motion_response",
+    "acceleration_transmissibility",
+    "random_response",
+    "Foundation",
+    "FoundationResponse",
+    "foundation_response",
+    "InsertionLoss",
+    "insertion_loss",
+    "rigid_insertion_loss",
     "VibisoError",
     "ModelError",
     "AnalysisError",

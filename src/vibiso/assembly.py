@@ -6,6 +6,9 @@ each body's CoG through the lever arm of its own attachment point and summed
 (eqs. 4-6, 31-34 and 56-64 all follow from this one rule).  In code the rule
 is one map per isolator, :class:`ElementMap`, from the DOFs of the bodies it
 joins to its local deflection; every element matrix is ``G^T K_local G``.
+A bushing (``formulation="bushing"``) is the same rule with both bodies'
+motions evaluated at its elastic centre instead of at their own points
+(:attr:`~vibiso.model.Isolator.force_points`).
 """
 
 from __future__ import annotations
@@ -123,11 +126,16 @@ def isolator_gather(system: System, isolator: Isolator) -> list[tuple[int, float
     list of (body_index, sign, transfer)
         The deflection is ``sum(sign * transfer @ q[body])`` over the entries,
         ``transfer`` being the (6, 6) :func:`~vibiso.geometry.point_transfer`
-        of the attachment point.  The ground contributes no entry.
+        of the point where that body's motion is evaluated: its attachment
+        point for the paper's formulation, the elastic centre for a bushing
+        (:attr:`~vibiso.model.Isolator.force_points`).  The ground
+        contributes no entry.  A bushing's two transfers then carry the same
+        point, so a rigid motion of both bodies gives no deflection.
     """
     out = []
-    for body_name, point, sign in ((isolator.body_a, isolator.point_a, 1.0),
-                                   (isolator.body_b, isolator.point_b, -1.0)):
+    on_a, on_b = isolator.force_points
+    for body_name, point, sign in ((isolator.body_a, on_a, 1.0),
+                                   (isolator.body_b, on_b, -1.0)):
         if body_name in system.body_index:
             n = system.body_index[body_name]
             out.append((n, sign, point_transfer(point - system.bodies[n].cog)))

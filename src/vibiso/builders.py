@@ -46,6 +46,7 @@ def two_stage_isolator(
     lower_max_deflection: float | None = None,
     table: FrequencyTable | None = None,
     lower_table: FrequencyTable | None = None,
+    formulation: str = "paper",
 ) -> tuple[RigidBody, Isolator, Isolator]:
     """A two-stage isolator: upper spring, intermediate mass, lower spring.
 
@@ -71,6 +72,9 @@ def two_stage_isolator(
     lower_table : FrequencyTable, optional
         The lower spring's frequency table; default none (unlike the others:
         a table belongs to one spring's material).
+    formulation : {"paper", "bushing"}
+        Both springs'.  Each spring's two points coincide, and a bushing's
+        elastic centre defaults to them, so the two give the same element.
 
     Returns
     -------
@@ -99,7 +103,8 @@ def two_stage_isolator(
                          key=f"intermediate.{err.key}") from None
     upper = Isolator(name=f"{name}.upper", body_a=body_a, point_a=point_a, body_b=body.name,
                      stiffness=stiffness, axes=axes, loss_factor=loss_factor, damping=damping,
-                     rated_load=rated_load, max_deflection=max_deflection, table=table)
+                     rated_load=rated_load, max_deflection=max_deflection, table=table,
+                     formulation=formulation)
     try:
         lower = Isolator(
             name=f"{name}.lower", body_a=body.name, point_a=point_b, body_b=body_b,
@@ -108,7 +113,7 @@ def two_stage_isolator(
             damping=damping if lower_damping is None else lower_damping,
             rated_load=rated_load if lower_rated_load is None else lower_rated_load,
             max_deflection=max_deflection if lower_max_deflection is None
-            else lower_max_deflection, table=lower_table)
+            else lower_max_deflection, table=lower_table, formulation=formulation)
     except ModelError as err:
         key = err.key if err.key in ("body_b", "point_b") else f"lower_{err.key}"
         raise ModelError(err.message, element=f'isolator "{name}"', key=key) from None

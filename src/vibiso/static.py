@@ -190,7 +190,7 @@ def solve_static(system: System, gravity: ArrayLike = (0.0, 0.0, -STANDARD_GRAVI
             if iso.grounded:
                 on_ground = -(block_rotation(iso.axes) @ forces)
                 reaction[:3] += on_ground[:3]
-                reaction[3:] += on_ground[3:] + np.cross(iso.point_b, on_ground[:3])
+                reaction[3:] += on_ground[3:] + np.cross(iso.force_points[1], on_ground[:3])
         applied = load_resultant(system, rhs[:, n])
         results.append(StaticResult(case=name, displacements=u, dof_labels=system.dof_labels,
                                     isolators=tuple(per_isolator), ground_reaction=reaction,

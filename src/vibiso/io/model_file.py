@@ -19,12 +19,13 @@ from pydantic import BaseModel, ValidationError
 from .. import _coerce
 from ..builders import two_stage_isolator
 from ..errors import AnalysisError, ModelError, did_you_mean
+from ..excitation import PointLoad
 from ..forcing import Forcing
 from ..frequency_table import FrequencyTable, read_table_csv
-from ..model import GROUND, Isolator, RigidBody, System, isolator_axes
+from ..model import GROUND, LOAD_NAMES, Isolator, RigidBody, System, isolator_axes
 from ..response import load_vector
 from ..static import LoadCase
-from .schema import ForcingEntry, FrequencyTableEntry, IsolatorEntry, ModelFile
+from .schema import ForcingEntry, FrequencyTableEntry, IsolatorEntry, ModelFile, PointLoadEntry
 
 __all__ = ["load", "load_dict"]
 
@@ -120,7 +121,7 @@ def _build(model: ModelFile, base: Path) -> System:
     forcing = []
     for n, entry in enumerate(model.forcing):
         try:
-            forcing.append(_forcing(entry))
+            forcing.append(_forcing(entry, bodies))
         except ModelError as err:
             raise err.located(element=f'forcing[{n}] "{entry.name}"') from None
     # DOF order: bodies in file order, then intermediate masses in isolator order.
@@ -130,7 +131,7 @@ def _build(model: ModelFile, base: Path) -> System:
     return system
 
 
-def _forcing(entry: ForcingEntry) -> Forcing:
+def _forcing(entry: ForcingEntry, bodies: list[RigidBody]) -> Forcing:
     if (entry.frequency_hz is None) == (entry.rpm is None):
         raise ModelError("give exactly one of frequency_hz, or rpm (with an optional order)",
                          key="frequency_hz")
@@ -143,9 +144,28 @@ def _forcing(entry: ForcingEntry) -> Forcing:
         order = 1.0 if entry.order is None else _coerce.as_scalar(entry.order, "order",
                                                                    minimum=0.0, strict=True)
         frequency = rpm * order / 60.0
-    return Forcing(name=entry.name, frequency_hz=frequency, input=entry.input,
+    if (entry.input is None) == (entry.load is None):
+        raise ModelError("give exactly one of input (load labels at a CoG) or load (a force "
+                         "or moment at a point)", key="input")
+    return Forcing(name=entry.name, frequency_hz=frequency,
+                   input=entry.input if entry.load is None else _point_input(entry.load, bodies),
                    amplitude=entry.amplitude,
                    **({} if entry.band is None else {"band": entry.band}))
+
+
+def _point_input(entry: PointLoadEntry, bodies: list[RigidBody]) -> dict[str, float]:
+    """A unit point load as the load labels of its equivalent force and moment at the CoG."""
+    known = {body.name: body for body in bodies}
+    if entry.body not in known:
+        raise ModelError(f'unknown body "{entry.body}"{did_you_mean(entry.body, known)}; '
+                         f"bodies are: {', '.join(known)}", key="load.body")
+    try:
+        load = PointLoad(entry.body, entry.point, entry.direction, kind=entry.kind)
+    except ModelError as err:
+        raise ModelError(err.message, key=f"load.{err.key}") from None
+    equivalent = load.at(known[entry.body].cog).real
+    return {f"{entry.body}.{name}": float(value)
+            for name, value in zip(LOAD_NAMES, equivalent) if value != 0}
 
 
 def _check_labels(system: System, model: ModelFile) -> None:
@@ -153,7 +173,7 @@ def _check_labels(system: System, model: ModelFile) -> None:
     places = [(f'load_cases[{n}] "{e.name}"', f"loads.{label}", label)
               for n, e in enumerate(model.load_cases) for label in e.loads]
     for n, e in enumerate(model.forcing):
-        labels = [e.input] if isinstance(e.input, str) else list(e.input)
+        labels = [e.input] if isinstance(e.input, str) else list(e.input or ())
         places += [(f'forcing[{n}] "{e.name}"',
                     "input" if isinstance(e.input, str) else f"input.{label}", label)
                    for label in labels]
@@ -211,7 +231,8 @@ def _isolator(entry: IsolatorEntry, base: Path) -> Isolator | tuple[RigidBody, I
     common = dict(body_b=entry.body_b, point_b=entry.point_b, axes=axes,
                   loss_factor=entry.loss_factor,
                   damping=np.zeros(6) if entry.damping is None else entry.damping,
-                  rated_load=entry.rated_load, max_deflection=entry.max_deflection)
+                  rated_load=entry.rated_load, max_deflection=entry.max_deflection,
+                  formulation=entry.formulation)
     if entry.intermediate is None:
         for key in ("lower_stiffness", "lower_loss_factor", "lower_damping", "lower_rated_load",
                     "lower_max_deflection", "lower_frequency_table"):
@@ -219,7 +240,13 @@ def _isolator(entry: IsolatorEntry, base: Path) -> Isolator | tuple[RigidBody, I
                 raise ModelError("only a two-stage isolator (one with an intermediate mass) "
                                  "has a lower spring", key=key)
         return Isolator(name=entry.name, body_a=entry.body_a, point_a=entry.point_a,
-                        stiffness=entry.stiffness, table=table, **common)
+                        stiffness=entry.stiffness, table=table,
+                        elastic_centre=entry.elastic_centre, **common)
+    if entry.elastic_centre is not None:
+        # Each spring's two points coincide, so either formulation acts there already.
+        raise ModelError("a two-stage isolator's springs act at their own points (the upper "
+                         "at point_a, the lower at point_b), which is their elastic centre; "
+                         "elastic_centre is for a single-stage isolator", key="elastic_centre")
     mid = entry.intermediate
     lower_table = _table(
         entry.lower_frequency_table,

@@ -13,7 +13,8 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field
 
 __all__ = ["ModelFile", "BodyEntry", "IsolatorEntry", "OrientationEntry", "AxesEntry",
-           "IntermediateEntry", "LoadCaseEntry", "ForcingEntry", "FrequencyTableEntry"]
+           "IntermediateEntry", "LoadCaseEntry", "ForcingEntry", "FrequencyTableEntry",
+           "FoundationEntry", "PointLoadEntry"]
 
 
 class _Entry(BaseModel):
@@ -72,6 +73,8 @@ class IsolatorEntry(_Entry):
     lower_max_deflection: float | None = None
     frequency_table: FrequencyTableEntry | None = None
     lower_frequency_table: FrequencyTableEntry | None = None
+    formulation: str = "paper"
+    elastic_centre: list[Any] | None = None
 
 
 class LoadCaseEntry(_Entry):
@@ -81,14 +84,40 @@ class LoadCaseEntry(_Entry):
     gravity: bool = True
 
 
+class PointLoadEntry(_Entry):
+    body: str
+    point: list[Any]
+    direction: list[Any]
+    kind: str = "force"
+
+
 class ForcingEntry(_Entry):
     name: str
     frequency_hz: float | None = None
     rpm: float | None = None
     order: float | None = None
-    input: str | dict[str, float]
+    input: str | dict[str, float] | None = None
+    load: PointLoadEntry | None = None
     amplitude: float = 1.0
     band: list[Any] | None = None
+
+
+class FoundationEntry(_Entry):
+    type: str
+    points: list[Any] | None = None
+    positions: dict[str, Any] | None = None
+    stiffness: list[Any] | None = None
+    loss_factor: float | None = None
+    thickness: float | None = None
+    youngs_modulus: float | None = None
+    density: float | None = None
+    poisson_ratio: float | None = None
+    normal: list[Any] | None = None
+    coupled: bool | None = None
+    file: str | None = None
+    kind: str | None = None
+    nodes: dict[str, str] | None = None
+    dofs: int | None = None
 
 
 class ModelFile(_Entry):
@@ -98,3 +127,4 @@ class ModelFile(_Entry):
     gravity: list[Any] = Field(default_factory=lambda: [0.0, 0.0, -9.81])
     load_cases: list[LoadCaseEntry] = Field(default_factory=list)
     forcing: list[ForcingEntry] = Field(default_factory=list)
+    foundation: FoundationEntry | None = None

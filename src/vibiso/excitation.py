@@ -1,0 +1,575 @@
+"""Real machine excitation as generalised loads: point loads and load cases,
+rotating unbalance and engine orders, and the response to them.
+
+A load anywhere on a body becomes a generalised load at its CoG: a force
+``f`` at ``p`` gives ``f`` and the moment ``(p - cog) x f``; a moment stays a
+moment.  The DOF response comes from :func:`vibiso.response.solve_displacements`,
+and from it every isolator's deflection and force and the forces on the
+foundation (:class:`LoadResponse`).  Base motion is in
+:mod:`vibiso.base_motion`, random vibration in :mod:`vibiso.random_vibration`.
+
+Amplitudes are complex and peak, with time dependence ``exp(i w t)``; speeds
+are in rpm and an engine order ``n`` runs at ``n rpm / 60`` Hz.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from numbers import Number
+from typing import TYPE_CHECKING
+
+import numpy as np
+import scipy.linalg
+from numpy.typing import ArrayLike, NDArray
+
+from . import _coerce
+from .assembly import element_map, element_stiffness
+from .errors import AnalysisError, ModelError, did_you_mean
+from .geometry import block_rotation, point_transfer
+from .modal import is_rigid
+from .model import LOAD_NAMES
+from .response import TransmittedForces, check_static, frequency_grid, solve_displacements
+
+if TYPE_CHECKING:
+    from .model import System
+
+__all__ = ["PointLoad", "Unbalance", "EngineOrder", "LoadResponse", "OrderResponse",
+           "point_load_vector", "load_response", "unbalance_response", "order_response",
+           "MOTION_KINDS", "POINT_INPUTS"]
+
+#: Power of ``i w`` that turns a displacement into each kind of motion.
+MOTION_KINDS = {"displacement": 0, "velocity": 1, "acceleration": 2}
+#: Labels of the six unit loads at a point.
+POINT_INPUTS = LOAD_NAMES
+_LOAD_KINDS = ("force", "moment")
+
+
+# --- coercion -----------------------------------------------------------------
+
+def _complex_array(value: object, key: str) -> NDArray[np.complex128]:
+    """Finite complex numbers (real ones too); booleans and strings are refused."""
+    items = np.asarray(value, dtype=object).ravel()
+    bad = [v for v in items if isinstance(v, (bool, np.bool_)) or not isinstance(v, Number)]
+    if bad:
+        raise ModelError(f"expected numbers, got {bad[0]!r}", key=key)
+    arr = np.asarray(value, dtype=complex)
+    if not np.all(np.isfinite(arr)):
+        raise ModelError(f"values must be finite, got {value!r}", key=key)
+    return arr
+
+
+def _unit(value: object, key: str) -> NDArray[np.float64]:
+    vec = _coerce.as_vector(value, key)
+    norm = np.linalg.norm(vec)
+    if norm == 0:
+        raise ModelError("must not be the zero vector", key=key)
+    return vec / norm
+
+
+def _body_index(system: System, body: str) -> int:
+    if body not in system.body_index:
+        raise AnalysisError(f'unknown body "{body}"{did_you_mean(body, system.body_index)}; '
+                            f"bodies are: {', '.join(system.body_index)}")
+    return system.body_index[body]
+
+
+def _point_loads(system: System, body: str, point: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``(ndof, 6)``: generalised loads of unit Fx, Fy, Fz, Mx, My, Mz at ``point``."""
+    n = _body_index(system, body)
+    out = np.zeros((system.ndof, 6))
+    out[6 * n:6 * n + 6] = point_transfer(point - system.bodies[n].cog).T
+    return out
+
+
+# --- excitation types ---------------------------------------------------------
+
+@dataclass(frozen=True, eq=False)
+class PointLoad:
+    """A force or moment at a point of a body, in any direction.
+
+    Parameters
+    ----------
+    body : str
+    point : (3,) array_like
+        Global position (m) where a force acts; a moment is the same about
+        every point, so it is only recorded.
+    direction : (3,) array_like
+        Any length; normalised to a unit vector.
+    kind : {"force", "moment"}
+    amplitude : complex
+        N or N m, peak, with its phase.
+    """
+
+    body: str
+    point: NDArray[np.float64]
+    direction: NDArray[np.float64]
+    kind: str = "force"
+    amplitude: complex = 1.0 + 0j
+
+    def __post_init__(self) -> None:
+        try:
+            if not isinstance(self.body, str) or not self.body:
+                raise ModelError(f"expected a body name, got {self.body!r}", key="body")
+            object.__setattr__(self, "point", _coerce.as_vector(self.point, "point"))
+            object.__setattr__(self, "direction", _unit(self.direction, "direction"))
+            if self.kind not in _LOAD_KINDS:
+                raise ModelError(f'expected "force" or "moment", got {self.kind!r}'
+                                 f"{did_you_mean(str(self.kind), _LOAD_KINDS)}", key="kind")
+            amplitude = _complex_array(self.amplitude, "amplitude")
+            if amplitude.ndim != 0:
+                raise ModelError(f"expected one (complex) number, got {self.amplitude!r}",
+                                 key="amplitude")
+            object.__setattr__(self, "amplitude", complex(amplitude))
+        except ModelError as err:
+            raise err.located(element=f'point load on "{self.body}"') from None
+
+    def at(self, cog: ArrayLike) -> NDArray[np.complex128]:
+        """``(6,)`` the equivalent force and moment at the point ``cog``."""
+        unit = point_transfer(self.point - np.asarray(cog, dtype=float)).T
+        columns = slice(0, 3) if self.kind == "force" else slice(3, 6)
+        return self.amplitude * (unit[:, columns] @ self.direction)
+
+    def vector(self, system: System) -> NDArray[np.complex128]:
+        """``(ndof,)`` its generalised load at the body's CoG."""
+        n = _body_index(system, self.body)
+        out = np.zeros(system.ndof, dtype=complex)
+        out[6 * n:6 * n + 6] = self.at(system.bodies[n].cog)
+        return out
+
+
+def point_load_vector(system: System,
+                      loads: PointLoad | Sequence[PointLoad]) -> NDArray[np.complex128]:
+    """``(ndof,)`` the generalised load of one point load or of a load case (their sum)."""
+    if isinstance(loads, PointLoad):
+        return loads.vector(system)
+    loads = list(loads)
+    if not loads or not all(isinstance(load, PointLoad) for load in loads):
+        raise AnalysisError("a load case is a non-empty sequence of PointLoad")
+    return np.sum([load.vector(system) for load in loads], axis=0)
+
+
+@dataclass(frozen=True, eq=False)
+class Unbalance:
+    """A rotating unbalance: mass times eccentricity on a shaft.
+
+    At ``w`` the force ``m e w^2`` turns in the plane normal to ``axis``, in
+    the positive (right-hand) sense: ``m e w^2 (u cos(w t + phi) + v sin(w t + phi))``
+    with ``v = axis x u``, i.e. the complex amplitude ``m e w^2 (u - i v) exp(i phi)``.
+    ``u`` is the global axis least aligned with ``axis``, made normal to it.
+
+    Parameters
+    ----------
+    body : str
+    point : (3,) array_like
+        A point on the spin axis (m), where the force acts.
+    axis : (3,) array_like
+        The spin axis; normalised.
+    mass_eccentricity : float
+        ``m e``, kg m, > 0.
+    phase_deg : float
+        Angle of the force from ``u`` at ``t = 0``.
+    """
+
+    body: str
+    point: NDArray[np.float64]
+    axis: NDArray[np.float64]
+    mass_eccentricity: float
+    phase_deg: float = 0.0
+
+    def __post_init__(self) -> None:
+        try:
+            if not isinstance(self.body, str) or not self.body:
+                raise ModelError(f"expected a body name, got {self.body!r}", key="body")
+            object.__setattr__(self, "point", _coerce.as_vector(self.point, "point"))
+            object.__setattr__(self, "axis", _unit(self.axis, "axis"))
+            object.__setattr__(self, "mass_eccentricity", _coerce.as_scalar(
+                self.mass_eccentricity, "mass_eccentricity", minimum=0.0, strict=True))
+            object.__setattr__(self, "phase_deg", _coerce.as_scalar(self.phase_deg, "phase_deg"))
+        except ModelError as err:
+            raise err.located(element=f'unbalance on "{self.body}"') from None
+
+    @property
+    def plane(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """``(u, v)``: the unit vectors of the plane of rotation, ``v = axis x u``."""
+        seed = np.eye(3)[np.argmin(np.abs(self.axis))]
+        u = seed - (seed @ self.axis) * self.axis
+        u /= np.linalg.norm(u)
+        return u, np.cross(self.axis, u)
+
+    def vector(self, system: System) -> NDArray[np.complex128]:
+        """``(ndof,)`` the generalised load per ``w^2`` (rad^2/s^2)."""
+        u, v = self.plane
+        force = self.mass_eccentricity * (u - 1j * v) * np.exp(1j * np.radians(self.phase_deg))
+        return _point_loads(system, self.body, self.point)[:, :3] @ force
+
+
+@dataclass(frozen=True, eq=False)
+class EngineOrder:
+    """One engine order: a force and a moment at a point, at ``order`` times the shaft speed.
+
+    Parameters
+    ----------
+    order : float
+        > 0; the frequency is ``order * rpm / 60`` Hz.
+    body : str
+    force, moment : (3,) or (ntable, 3) array_like
+        Peak amplitudes in global axes (N, N m): constant, or one row per
+        speed of ``speeds_rpm``.  Between table speeds every component is
+        interpolated linearly in rpm; a speed outside the table is an error.
+    point : (3,) array_like, optional
+        Where the force acts (m); default the body's CoG.
+    phase_deg : float
+        Phase of the whole order.
+    speeds_rpm : (ntable,) array_like, optional
+        Strictly increasing table speeds; required when the amplitudes are tables.
+    name : str
+        Default ``"order <order>"``.
+    """
+
+    order: float
+    body: str
+    force: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
+    moment: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
+    point: NDArray[np.float64] | None = None
+    phase_deg: float = 0.0
+    speeds_rpm: NDArray[np.float64] | None = None
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        where = f'engine order "{self.name or self.order}"'
+        try:
+            object.__setattr__(self, "order", _coerce.as_scalar(self.order, "order", minimum=0.0,
+                                                                strict=True))
+            if not self.name:
+                object.__setattr__(self, "name", f"order {self.order:g}")
+            if not isinstance(self.body, str) or not self.body:
+                raise ModelError(f"expected a body name, got {self.body!r}", key="body")
+            if self.point is not None:
+                object.__setattr__(self, "point", _coerce.as_vector(self.point, "point"))
+            object.__setattr__(self, "phase_deg", _coerce.as_scalar(self.phase_deg, "phase_deg"))
+            rows = None
+            if self.speeds_rpm is not None:
+                speeds = _coerce.as_float_array(self.speeds_rpm, "speeds_rpm")
+                if speeds.ndim != 1 or speeds.size < 2 or np.any(np.diff(speeds) <= 0):
+                    raise ModelError("expected at least two strictly increasing speeds, got "
+                                     f"{np.asarray(self.speeds_rpm).tolist()}", key="speeds_rpm")
+                object.__setattr__(self, "speeds_rpm", speeds)
+                rows = speeds.size
+            for key in ("force", "moment"):
+                arr = _coerce.as_float_array(getattr(self, key), key)
+                if arr.shape != (3,) and arr.shape != (rows, 3):
+                    table = f" or {rows}x3 (one row per table speed)" if rows else ""
+                    raise ModelError(f"expected 3 values{table}, got shape {arr.shape}", key=key)
+                object.__setattr__(self, key, arr)
+            if rows and self.force.ndim == 1 and self.moment.ndim == 1:
+                raise ModelError("speeds_rpm goes with a force or moment table (one row per "
+                                 "speed); both are constant", key="speeds_rpm")
+        except ModelError as err:
+            raise err.located(element=where) from None
+
+    def amplitudes(self, speeds_rpm: ArrayLike) -> NDArray[np.complex128]:
+        """``(nspeed, 6)`` force and moment at ``point`` at each speed, phase included."""
+        speeds = frequency_grid(speeds_rpm, "speeds_rpm")
+        if self.speeds_rpm is not None:
+            low, high = self.speeds_rpm[0], self.speeds_rpm[-1]
+            outside = speeds[(speeds < low) | (speeds > high)]
+            if outside.size:
+                raise AnalysisError(f'{self.name}: speed {outside[0]:g} rpm is outside its '
+                                    f"table, {low:g} to {high:g} rpm")
+        columns = []
+        for arr in (self.force, self.moment):
+            if arr.ndim == 1:
+                columns.append(np.broadcast_to(arr, (len(speeds), 3)))
+            else:
+                columns.append(np.column_stack([np.interp(speeds, self.speeds_rpm, arr[:, j])
+                                                for j in range(3)]))
+        return np.hstack(columns) * np.exp(1j * np.radians(self.phase_deg))
+
+
+# --- results ------------------------------------------------------------------
+
+def _pick(labels: Sequence[str], label: str | None, what: str) -> int:
+    if label is None:
+        if len(labels) == 1:
+            return 0
+        raise AnalysisError(f"name the {what}: one of {', '.join(labels)}")
+    try:
+        return list(labels).index(label)
+    except ValueError:
+        raise AnalysisError(f'unknown {what} "{label}"{did_you_mean(label, labels)}; '
+                            f"known: {', '.join(labels)}") from None
+
+
+def _motion_power(kind: str) -> int:
+    if kind not in MOTION_KINDS:
+        raise AnalysisError(f'unknown kind "{kind}"{did_you_mean(kind, MOTION_KINDS)}; '
+                            f"use one of {', '.join(MOTION_KINDS)}")
+    return MOTION_KINDS[kind]
+
+
+@dataclass(frozen=True, eq=False)
+class LoadResponse:
+    """Response of every DOF and isolator to load columns (or base motions).
+
+    Attributes
+    ----------
+    frequencies_hz : (nfreq,) ndarray
+    displacements : (nfreq, ndof, ninputs) complex ndarray
+        Absolute DOF displacements (m, rad).
+    deflections, forces : (nfreq, nisolators, 6, ninputs) complex ndarray
+        Each isolator's deflection and force along and about its local p, q, r.
+    transmitted : (nfreq, ngrounded, 6, ninputs) complex ndarray
+        Force and moment on the foundation, global axes, at each grounded
+        isolator's ``force_points[1]`` (``point_b``; a bushing's elastic centre).
+    dof_labels, isolators, grounded, inputs : tuple of str
+    points : (ngrounded, 3) ndarray
+        Where ``transmitted`` acts.
+    speeds_rpm : (nfreq,) ndarray or None
+        The shaft speeds, for responses against speed.
+    """
+
+    frequencies_hz: NDArray[np.float64]
+    displacements: NDArray[np.complex128]
+    deflections: NDArray[np.complex128]
+    forces: NDArray[np.complex128]
+    transmitted: NDArray[np.complex128]
+    dof_labels: tuple[str, ...]
+    isolators: tuple[str, ...]
+    grounded: tuple[str, ...]
+    points: NDArray[np.float64]
+    inputs: tuple[str, ...]
+    speeds_rpm: NDArray[np.float64] | None = None
+
+    def motion(self, output: str, input: str | None = None,
+               kind: str = "displacement") -> NDArray[np.complex128]:
+        """``(nfreq,)`` one DOF's displacement, velocity or acceleration."""
+        row = _pick(self.dof_labels, output, "output")
+        factor = (2j * np.pi * self.frequencies_hz) ** _motion_power(kind)
+        return factor * self.displacements[:, row, _pick(self.inputs, input, "input")]
+
+    def deflection(self, isolator: str, input: str | None = None) -> NDArray[np.complex128]:
+        """``(nfreq, 6)`` one isolator's local deflection."""
+        return self.deflections[:, _pick(self.isolators, isolator, "isolator"), :,
+                                _pick(self.inputs, input, "input")]
+
+    def isolator_force(self, isolator: str, input: str | None = None) -> NDArray[np.complex128]:
+        """``(nfreq, 6)`` one isolator's local force and moment."""
+        return self.forces[:, _pick(self.isolators, isolator, "isolator"), :,
+                           _pick(self.inputs, input, "input")]
+
+    def transmitted_forces(self, input: str | None = None) -> TransmittedForces:
+        """One input's forces on the foundation, a :class:`~vibiso.response.TransmittedForces`."""
+        n = _pick(self.inputs, input, "input")
+        return TransmittedForces(frequencies_hz=self.frequencies_hz,
+                                 values=self.transmitted[..., n], isolators=self.grounded,
+                                 points=self.points, excitation={self.inputs[n]: 1.0 + 0j})
+
+    def _scaled(self, factor: NDArray[np.complex128]) -> LoadResponse:
+        """A copy with every input scaled per frequency by ``factor``, ``(nfreq,)``."""
+        f3, f4 = factor[:, None, None], factor[:, None, None, None]
+        return replace(self, displacements=self.displacements * f3,
+                       deflections=self.deflections * f4, forces=self.forces * f4,
+                       transmitted=self.transmitted * f4)
+
+
+def _element_results(system: System, freq: NDArray[np.float64], q: NDArray[np.complex128],
+                     inputs: tuple[str, ...], ground: NDArray[np.complex128] | None = None,
+                     ) -> LoadResponse:
+    """Isolator deflections and forces from the DOF response ``q``.
+
+    ``ground`` is ``(nfreq, ngrounded, 6, nloads)``: the part of each grounded
+    isolator's local deflection made by the ground's motion, or None for a
+    still foundation.  The element force is the one
+    :func:`vibiso.response.transmitted_forces` computes: ``(K*(w) + i w C) d``.
+    """
+    omega = 2 * np.pi * freq
+    nfreq, nloads = len(freq), q.shape[2]
+    niso = len(system.isolators)
+    deflections = np.empty((nfreq, niso, 6, nloads), dtype=complex)
+    forces = np.empty_like(deflections)
+    transmitted, grounded, points = [], [], []
+    for n, iso in enumerate(system.isolators):
+        emap = element_map(system, iso)
+        d = np.einsum("ab,fbn->fan", emap.local, q[:, emap.dofs, :])
+        if iso.grounded and ground is not None:
+            d += ground[:, len(grounded)]
+        z = element_stiffness(iso, omega) + 1j * omega[:, None, None] * iso.damping
+        deflections[:, n], forces[:, n] = d, np.einsum("fab,fbn->fan", z, d)
+        if iso.grounded:
+            transmitted.append(np.einsum("ab,fbn->fan", block_rotation(iso.axes), forces[:, n]))
+            grounded.append(iso.name)
+            points.append(iso.force_points[1])
+    return LoadResponse(
+        frequencies_hz=freq, displacements=q, deflections=deflections, forces=forces,
+        transmitted=np.stack(transmitted, axis=1) if transmitted else
+        np.zeros((nfreq, 0, 6, nloads), dtype=complex),
+        dof_labels=system.dof_labels, isolators=tuple(iso.name for iso in system.isolators),
+        grounded=tuple(grounded), points=np.array(points).reshape(-1, 3), inputs=inputs)
+
+
+def _load_columns(system: System, loads: object) -> NDArray[np.complex128]:
+    """``(ndof, ncols)`` from an array, a PointLoad or a load case of them."""
+    if isinstance(loads, PointLoad) or (isinstance(loads, (list, tuple)) and loads
+                                        and all(isinstance(x, PointLoad) for x in loads)):
+        return point_load_vector(system, loads)[:, None]
+    try:
+        arr = _complex_array(loads, "load")
+    except ModelError as err:
+        raise AnalysisError(f"a load is a PointLoad, a sequence of them or an (ndof,) or "
+                            f"(ndof, nloads) array: {err.message}") from None
+    if arr.ndim == 1:
+        arr = arr[:, None]
+    if arr.ndim != 2 or arr.shape[0] != system.ndof:
+        raise AnalysisError(f"a load array must be ({system.ndof},) or ({system.ndof}, nloads) "
+                            f"for this model's {system.ndof} DOFs, got shape {arr.shape}")
+    return arr
+
+
+def load_response(system: System, frequencies_hz: ArrayLike,
+                  loads: PointLoad | Sequence[PointLoad] | ArrayLike | Mapping[str, object],
+                  ) -> LoadResponse:
+    """Response of the DOFs and isolators to arbitrary generalised loads.
+
+    Parameters
+    ----------
+    system : System
+    frequencies_hz : (nfreq,) array_like
+    loads : PointLoad, sequence of PointLoad, (ndof,) or (ndof, nloads) array_like, or mapping
+        A point load; a load case (the sum of point loads, one input); load
+        columns at the CoGs; or a mapping of input names to any of these
+        (each one column).
+
+    Returns
+    -------
+    LoadResponse
+        Inputs named by the mapping's keys, else ``"load"`` or ``"load 1"``, ...
+    """
+    if isinstance(loads, Mapping):
+        if not loads:
+            raise AnalysisError("give at least one load")
+        parts = [_load_columns(system, value) for value in loads.values()]
+        if any(part.shape[1] != 1 for part in parts):
+            raise AnalysisError("each named load must be one column")
+        columns, inputs = np.hstack(parts), tuple(loads)
+    else:
+        columns = _load_columns(system, loads)
+        inputs = ("load",) if columns.shape[1] == 1 else \
+            tuple(f"load {n + 1}" for n in range(columns.shape[1]))
+    freq = frequency_grid(frequencies_hz, "frequencies_hz")
+    check_static(system, freq)
+    q = solve_displacements(system, freq, columns)
+    return _element_results(system, freq, q, inputs)
+
+
+def _speeds(speeds_rpm: ArrayLike) -> NDArray[np.float64]:
+    return frequency_grid(speeds_rpm, "speeds_rpm", positive=True)
+
+
+def unbalance_response(system: System, unbalance: Unbalance | Sequence[Unbalance],
+                       speeds_rpm: ArrayLike) -> LoadResponse:
+    """Response and transmitted forces against shaft speed of rotating unbalance.
+
+    Parameters
+    ----------
+    system : System
+    unbalance : Unbalance or sequence of Unbalance
+        Several turn together at the same speed (their loads add).
+    speeds_rpm : (nspeed,) array_like
+        > 0; the frequency is ``rpm / 60``.
+
+    Returns
+    -------
+    LoadResponse
+        Against ``frequencies_hz = speeds_rpm / 60``, with ``speeds_rpm`` set;
+        one input, ``"unbalance"``.
+    """
+    items = [unbalance] if isinstance(unbalance, Unbalance) else list(unbalance)
+    if not items or not all(isinstance(u, Unbalance) for u in items):
+        raise AnalysisError("expected an Unbalance or a non-empty sequence of them")
+    speeds = _speeds(speeds_rpm)
+    load = np.sum([u.vector(system) for u in items], axis=0)
+    freq = speeds / 60
+    unit = _element_results(system, freq, solve_displacements(system, freq, load[:, None]),
+                            ("unbalance",))
+    return replace(unit._scaled((2 * np.pi * freq) ** 2), speeds_rpm=speeds)
+
+
+@dataclass(frozen=True, eq=False)
+class OrderResponse:
+    """Responses against shaft speed, one per engine order.
+
+    Attributes
+    ----------
+    speeds_rpm : (nspeed,) ndarray
+    orders : tuple of EngineOrder
+    responses : tuple of LoadResponse
+        One per order, at that order's frequencies ``order * rpm / 60``.
+    """
+
+    speeds_rpm: NDArray[np.float64]
+    orders: tuple[EngineOrder, ...]
+    responses: tuple[LoadResponse, ...]
+
+    def response(self, name: str) -> LoadResponse:
+        """The response to the order called ``name`` (e.g. ``"order 2"``)."""
+        return self.responses[_pick([o.name for o in self.orders], name, "order")]
+
+    def _rms(self, parts: list[NDArray[np.complex128]]) -> NDArray[np.float64]:
+        """Combine peak phasors: coherent within an order number, in power across them."""
+        groups: dict[float, NDArray[np.complex128]] = {}
+        for order, part in zip(self.orders, parts):
+            groups[order.order] = groups.get(order.order, 0) + part
+        return np.sqrt(sum(np.abs(g) ** 2 for g in groups.values()) / 2)
+
+    def rms_motion(self, output: str, kind: str = "displacement") -> NDArray[np.float64]:
+        """``(nspeed,)`` RMS of one DOF's motion over all orders at each speed.
+
+        Orders of different numbers run at different frequencies, so their
+        mean squares add; orders with the same number add as phasors first.
+        """
+        return self._rms([r.motion(output, kind=kind) for r in self.responses])
+
+    def rms_transmitted(self) -> NDArray[np.float64]:
+        """``(nspeed, ngrounded, 6)`` RMS force and moment on the foundation over all orders."""
+        return self._rms([r.transmitted[..., 0] for r in self.responses])
+
+
+def order_response(system: System, orders: EngineOrder | Sequence[EngineOrder],
+                   speeds_rpm: ArrayLike) -> OrderResponse:
+    """Response and transmitted forces against shaft speed for each engine order.
+
+    Parameters
+    ----------
+    system : System
+    orders : EngineOrder or sequence of EngineOrder
+    speeds_rpm : (nspeed,) array_like
+        > 0.
+
+    Returns
+    -------
+    OrderResponse
+    """
+    orders = (orders,) if isinstance(orders, EngineOrder) else tuple(orders)
+    if not orders or not all(isinstance(o, EngineOrder) for o in orders):
+        raise AnalysisError("expected an EngineOrder or a non-empty sequence of them")
+    speeds = _speeds(speeds_rpm)
+    responses = []
+    for order in orders:
+        body = system.bodies[_body_index(system, order.body)]
+        point = body.cog if order.point is None else order.point
+        amplitudes = order.amplitudes(speeds)  # (nspeed, 6)
+        freq = order.order * speeds / 60
+        unit = _element_results(system, freq, solve_displacements(
+            system, freq, _point_loads(system, order.body, point).astype(complex)), POINT_INPUTS)
+        # the six unit loads at the point, weighted by each speed's amplitudes
+        w3, w4 = amplitudes[:, None, :], amplitudes[:, None, None, :]
+        responses.append(LoadResponse(
+            frequencies_hz=freq, displacements=(unit.displacements * w3).sum(-1, keepdims=True),
+            deflections=(unit.deflections * w4).sum(-1, keepdims=True),
+            forces=(unit.forces * w4).sum(-1, keepdims=True),
+            transmitted=(unit.transmitted * w4).sum(-1, keepdims=True),
+            dof_labels=unit.dof_labels, isolators=unit.isolators, grounded=unit.grounded,
+            points=unit.points, inputs=(order.name,), speeds_rpm=speeds))
+    return OrderResponse(speeds_rpm=speeds, orders=orders, responses=tuple(responses))
+

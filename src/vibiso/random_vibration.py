@@ -1,0 +1,140 @@
+"""Random vibration: response PSDs and RMS values for one stationary random input.
+
+The input is a one-sided PSD per Hz on a frequency grid: of a force load
+(N^2/Hz) or of a base acceleration ((m/s^2)^2/Hz).  Each response PSD is
+``|H|^2 S`` with ``H`` the harmonic response to the input's amplitudes, and
+each RMS the square root of its trapezoidal integral over the grid.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .base_motion import BaseMotion, base_motion_response
+from .errors import AnalysisError
+from .excitation import PointLoad, _load_columns, _pick, load_response
+from .response import frequency_grid
+
+if TYPE_CHECKING:
+    from .model import System
+
+__all__ = ["RandomResponse", "random_response"]
+
+
+@dataclass(frozen=True, eq=False)
+class RandomResponse:
+    """Response PSDs (one-sided, per Hz) to one random input, and their RMS values.
+
+    Attributes
+    ----------
+    frequencies_hz : (nfreq,) ndarray
+    input_psd : (nfreq,) ndarray
+        N^2/Hz for a force input, (m/s^2)^2/Hz for base acceleration.
+    displacement_psd, acceleration_psd : (nfreq, ndof) ndarray
+        Absolute motion, m^2/Hz (rad^2/Hz) and (m/s^2)^2/Hz.
+    deflection_psd, force_psd : (nfreq, nisolators, 6) ndarray
+        Local axes.
+    transmitted_psd : (nfreq, ngrounded, 6) ndarray
+        Global axes, at each grounded isolator's force point (``point_b``, or a
+        bushing's elastic centre).
+    dof_labels, isolators, grounded : tuple of str
+    """
+
+    frequencies_hz: NDArray[np.float64]
+    input_psd: NDArray[np.float64]
+    displacement_psd: NDArray[np.float64]
+    acceleration_psd: NDArray[np.float64]
+    deflection_psd: NDArray[np.float64]
+    force_psd: NDArray[np.float64]
+    transmitted_psd: NDArray[np.float64]
+    dof_labels: tuple[str, ...]
+    isolators: tuple[str, ...]
+    grounded: tuple[str, ...]
+
+    def _integrate(self, psd: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.sqrt(np.trapezoid(psd, self.frequencies_hz, axis=0))
+
+    def motion_rms(self, output: str, kind: str = "displacement") -> float:
+        """RMS displacement or acceleration of one DOF over the grid."""
+        psd = {"displacement": self.displacement_psd,
+               "acceleration": self.acceleration_psd}.get(kind)
+        if psd is None:
+            raise AnalysisError(f'unknown kind "{kind}"; use "displacement" or "acceleration"')
+        return float(self._integrate(psd[:, _pick(self.dof_labels, output, "output")]))
+
+    def deflection_rms(self, isolator: str) -> NDArray[np.float64]:
+        """``(6,)`` RMS local deflection of one isolator."""
+        return self._integrate(self.deflection_psd[:, _pick(self.isolators, isolator,
+                                                            "isolator")])
+
+    def force_rms(self, isolator: str) -> NDArray[np.float64]:
+        """``(6,)`` RMS local force and moment of one isolator."""
+        return self._integrate(self.force_psd[:, _pick(self.isolators, isolator, "isolator")])
+
+    def transmitted_rms(self) -> NDArray[np.float64]:
+        """``(ngrounded, 6)`` RMS force and moment on the foundation, global axes."""
+        return self._integrate(self.transmitted_psd)
+
+
+def random_response(system: System, frequencies_hz: ArrayLike, psd: ArrayLike,
+                    excitation: BaseMotion | PointLoad | Sequence[PointLoad] | ArrayLike,
+                    ) -> RandomResponse:
+    """Response PSDs and RMS values ``|H|^2 S`` for one random input.
+
+    Parameters
+    ----------
+    system : System
+    frequencies_hz : (nfreq,) array_like
+        Strictly increasing, at least two, > 0 Hz for base motion; fine
+        enough to resolve every resonance's half-power band (``f_n / Q``),
+        since the RMS is the trapezoidal integral over this grid.
+    psd : float or (nfreq,) array_like
+        One-sided, per Hz, >= 0; a float is white noise.  Scales the
+        squared amplitudes of ``excitation``.
+    excitation : BaseMotion, PointLoad, sequence of PointLoad, or (ndof,) array_like
+        Base acceleration ((m/s^2)^2/Hz) or a force load (N^2/Hz).
+
+    Returns
+    -------
+    RandomResponse
+    """
+    freq = frequency_grid(frequencies_hz, "frequencies_hz", positive=isinstance(excitation, BaseMotion))
+    if freq.size < 2 or np.any(np.diff(freq) <= 0):
+        raise AnalysisError("a random analysis needs at least two strictly increasing "
+                            "frequencies (the RMS integrates over them)")
+    try:
+        spectrum = np.asarray(psd, dtype=float)
+    except (TypeError, ValueError):
+        raise AnalysisError(f"the PSD must be numbers, got {psd!r}") from None
+    if spectrum.ndim == 0:
+        spectrum = np.full(freq.shape, float(spectrum))
+    if spectrum.shape != freq.shape:
+        raise AnalysisError(f"the PSD must be one number or one per frequency ({freq.size}), "
+                            f"got shape {spectrum.shape}")
+    if not np.all(np.isfinite(spectrum)) or np.any(spectrum < 0):
+        raise AnalysisError("the PSD must be finite and >= 0")
+    if isinstance(excitation, BaseMotion):
+        h = base_motion_response(system, freq, excitation)
+    else:
+        columns = _load_columns(system, excitation)
+        if columns.shape[1] != 1:
+            raise AnalysisError("a random analysis takes one input: give one load column")
+        h = load_response(system, freq, columns)
+    omega = 2 * np.pi * freq
+    displacement = _power(h.displacements, spectrum)
+    return RandomResponse(
+        frequencies_hz=freq, input_psd=spectrum, displacement_psd=displacement,
+        acceleration_psd=displacement * omega[:, None] ** 4,
+        deflection_psd=_power(h.deflections, spectrum), force_psd=_power(h.forces, spectrum),
+        transmitted_psd=_power(h.transmitted, spectrum), dof_labels=h.dof_labels,
+        isolators=h.isolators, grounded=h.grounded)
+
+
+def _power(values: NDArray[np.complex128], spectrum: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``|H|^2 S`` of a single-input response, frequency first."""
+    return np.abs(values[..., 0]) ** 2 * spectrum.reshape((-1,) + (1,) * (values.ndim - 2))
