@@ -128,3 +128,20 @@ def test_chosen_isolators_only(two_stage):
     np.testing.assert_allclose(two.values[:, 0], all_of_them.values[:, 2], rtol=1e-12)
     with pytest.raises(vibiso.AnalysisError, match=r'unknown grounded isolator "I1.upper"'):
         two_stage.transmitted_forces([5.0], "machine.Fz", isolators=["I1.upper"])
+
+
+def test_sparse_lowest_modes_are_the_dense_ones(paper_system):
+    dense = paper_system.modes()
+    sparse = paper_system.modes(n=5)
+    np.testing.assert_allclose(sparse.frequencies_hz, dense.frequencies_hz[:5], rtol=1e-10)
+    mass = paper_system.matrices.mass
+    np.testing.assert_allclose(sparse.shapes.T @ mass @ sparse.shapes, np.eye(5), atol=1e-10)
+    # each sparse mode lies in the span of the dense modes of its frequency
+    for k in range(5):
+        same = np.isclose(dense.frequencies_hz, sparse.frequencies_hz[k], rtol=1e-8)
+        basis = dense.shapes[:, same]
+        residual = sparse.shapes[:, k] - basis @ (basis.T @ mass @ sparse.shapes[:, k])
+        assert np.abs(residual).max() < 1e-8 * np.abs(sparse.shapes[:, k]).max()
+    below = paper_system.modes(fmax=15.0).frequencies_hz
+    np.testing.assert_allclose(below, dense.frequencies_hz[dense.frequencies_hz <= 15.0],
+                               rtol=1e-10)

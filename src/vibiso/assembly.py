@@ -25,8 +25,8 @@ from .geometry import block_rotation, point_transfer
 if TYPE_CHECKING:
     from .model import Isolator, System
 
-__all__ = ["Matrices", "ElementMap", "assemble", "element_map", "isolator_gather",
-           "element_stiffness"]
+__all__ = ["Matrices", "ElementMap", "assemble", "assemble_sparse", "element_map",
+           "isolator_gather", "element_stiffness"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -179,3 +179,34 @@ def assemble(system: System) -> Matrices:
             tabled.append((iso, emap))
     return Matrices(mass=mass, stiffness=stiffness, structural=structural, damping=damping,
                     dof_labels=system.dof_labels, tabled=tuple(tabled))
+
+
+def assemble_sparse(system: System):
+    """Sparse ``(mass, stiffness)`` (scipy CSR) with every isolator's static stiffness.
+
+    The same element rule as :func:`assemble`, for models too large for dense
+    matrices: a body couples only to the bodies its isolators join.
+    """
+    import scipy.sparse
+
+    rows, cols, mass_values, stiffness_values = [], [], [], []
+    for n, body in enumerate(system.bodies):
+        dofs = np.arange(6 * n, 6 * n + 6)
+        rows.append(np.repeat(dofs, 6))
+        cols.append(np.tile(dofs, 6))
+        mass_values.append(body.mass_matrix.ravel())
+    n_mass = len(rows)
+    for iso in system.isolators:
+        emap = element_map(system, iso)
+        rows.append(np.repeat(emap.dofs, len(emap.dofs)))
+        cols.append(np.tile(emap.dofs, len(emap.dofs)))
+        stiffness_values.append((emap.local.T @ iso.stiffness @ emap.local).ravel())
+    shape = (system.ndof, system.ndof)
+    mass = scipy.sparse.csr_matrix((np.concatenate(mass_values), (
+        np.concatenate(rows[:n_mass]), np.concatenate(cols[:n_mass]))), shape=shape)
+    if stiffness_values:
+        stiffness = scipy.sparse.csr_matrix((np.concatenate(stiffness_values), (
+            np.concatenate(rows[n_mass:]), np.concatenate(cols[n_mass:]))), shape=shape)
+    else:
+        stiffness = scipy.sparse.csr_matrix(shape)
+    return mass, stiffness

@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from .assembly import element_map
 from .describe import describe_mode
-from .errors import RigidBodyModeWarning
+from .errors import AnalysisError, RigidBodyModeWarning
 from .geometry import point_transfer
 from .model import DOF_NAMES
 
@@ -94,7 +94,15 @@ class Modes:
         return modes_html(self)
 
 
-def solve_modes(system: System, reference_hz: float | None = None) -> Modes:
+#: Above this many DOFs, or when ``n`` or ``fmax`` is given, the lowest modes are
+#: found by a sparse shift-invert eigensolver instead of a dense one.
+DENSE_LIMIT = 2000
+#: Modes found by default on the sparse path.
+SPARSE_DEFAULT_MODES = 30
+
+
+def solve_modes(system: System, reference_hz: float | None = None, n: int | None = None,
+                fmax: float | None = None) -> Modes:
     """Natural frequencies and mass-normalised mode shapes of ``system``.
 
     Warns with :class:`~vibiso.errors.RigidBodyModeWarning` when the model has
@@ -106,17 +114,63 @@ def solve_modes(system: System, reference_hz: float | None = None) -> Modes:
     reference_hz : float, optional
         Frequency at which isolators with a frequency table take their
         stiffness; default their static stiffness.
+    n : int, optional
+        Only the ``n`` lowest modes.
+    fmax : float, optional
+        Only the modes up to ``fmax`` Hz.  With ``n`` or ``fmax``, or more than
+        :data:`DENSE_LIMIT` DOFs, a sparse shift-invert solver finds them
+        (without ``n`` or ``fmax`` then the lowest :data:`SPARSE_DEFAULT_MODES`).
 
     Returns
     -------
     Modes
     """
-    mats = system.matrices
-    stiffness = mats.stiffness if reference_hz is None else mats.stiffness_at(reference_hz)
-    eigenvalues, shapes = scipy.linalg.eigh(stiffness, mats.mass)
+    if n is not None or fmax is not None or system.ndof > DENSE_LIMIT:
+        if reference_hz is not None:
+            raise AnalysisError("reference_hz goes with the dense solver: leave out n and fmax")
+        eigenvalues, shapes, mass = _sparse_modes(system, n, fmax)
+    else:
+        mats = system.matrices
+        stiffness = mats.stiffness if reference_hz is None else mats.stiffness_at(reference_hz)
+        eigenvalues, shapes = scipy.linalg.eigh(stiffness, mats.mass)
+        mass = mats.mass
+    return _modes(system, eigenvalues, shapes, mass)
+
+
+def _sparse_modes(system: System, n: int | None, fmax: float | None):
+    """The lowest modes by shift-invert Lanczos on the sparse matrices."""
+    from scipy.sparse.linalg import eigsh
+
+    from .assembly import assemble_sparse
+
+    mass, stiffness = assemble_sparse(system)
+    limit = system.ndof - 1
+    count = min(n or SPARSE_DEFAULT_MODES, limit)
+    # Shift below zero so that K - sigma M is positive definite even with rigid modes.
+    sigma = -1e-6 * abs(stiffness.diagonal()).max() / max(mass.diagonal().max(), 1e-300) - 1.0
+    while True:
+        eigenvalues, shapes = eigsh(stiffness, k=count, M=mass, sigma=sigma, which="LM")
+        order = np.argsort(eigenvalues)
+        eigenvalues, shapes = eigenvalues[order], shapes[:, order]
+        top = np.sqrt(max(eigenvalues[-1], 0.0)) / (2 * np.pi)
+        if fmax is None or top > fmax or count >= limit:
+            break
+        count = min(2 * count, limit)
+    if fmax is not None:
+        keep = np.sqrt(np.clip(eigenvalues, 0, None)) / (2 * np.pi) <= fmax
+        if n is not None:
+            keep &= np.arange(len(keep)) < n
+        eigenvalues, shapes = eigenvalues[keep], shapes[:, keep]
+    # M-normalise (eigsh returns them so already, up to rounding).
+    shapes = shapes / np.sqrt(np.einsum("ik,ik->k", shapes, mass @ shapes))
+    return eigenvalues, shapes, mass
+
+
+def _modes(system: System, eigenvalues, shapes, mass) -> Modes:
+    """Modes from eigenpairs: rigid modes, signs, energies and descriptions."""
     rigid = is_rigid(eigenvalues)
     if rigid.any():
-        shares = np.abs(shapes[:, rigid] * (mats.mass @ shapes[:, rigid])).sum(axis=1)
+        shares = np.abs(shapes[:, rigid] * (mass @ shapes[:, rigid])).sum(axis=1)
         moving = [system.dof_labels[j] for j in np.argsort(-shares)[:6] if shares[j] > 1e-6]
         warnings.warn(
             f"{int(rigid.sum())} rigid-body (zero-frequency) mode(s): some motion meets no "
@@ -126,7 +180,7 @@ def solve_modes(system: System, reference_hz: float | None = None) -> Modes:
     # A deterministic sign: each shape's largest component is positive.
     peak = np.argmax(np.abs(shapes), axis=0)
     shapes = shapes * np.sign(shapes[peak, np.arange(shapes.shape[1])])
-    energy = shapes * (mats.mass @ shapes)  # columns sum to phi^T M phi = 1
+    energy = shapes * (mass @ shapes)  # columns sum to phi^T M phi = 1
     nbodies = len(system.bodies)
     body_energy = energy.reshape(nbodies, len(DOF_NAMES), -1).sum(axis=1)
     frequencies = np.sqrt(eigenvalues) / (2 * np.pi)

@@ -373,14 +373,17 @@ class System:
     def total_mass(self) -> float:
         return float(sum(b.mass for b in self.bodies))
 
-    def modes(self, reference_hz: float | None = None) -> Modes:
+    def modes(self, reference_hz: float | None = None, n: int | None = None,
+              fmax: float | None = None) -> Modes:
         """Undamped natural frequencies and mass-normalised mode shapes.
 
         With ``reference_hz`` the isolators with a frequency table take their
         stiffness at that frequency; by default every isolator its static one.
+        ``n`` and ``fmax`` ask for the lowest modes only (a sparse solver);
+        see :func:`vibiso.modal.solve_modes`.
         """
         from .modal import solve_modes
-        return solve_modes(self, reference_hz)
+        return solve_modes(self, reference_hz, n, fmax)
 
     def frf(self, frequencies_hz: ArrayLike, inputs: Sequence[str], outputs: Sequence[str],
             kind: str = "receptance", method: str = "auto") -> FrequencyResponse:

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.linalg
+import scipy.sparse
 from numpy.typing import ArrayLike, NDArray
 
 from . import solvers
@@ -327,12 +328,15 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
         if np.any(iso.damping):
             maps.append(to_global @ iso.damping @ emap.local)
         blocks.append((len(rows), len(maps)))
-        for m in maps:
-            row = np.zeros((6, system.ndof))
-            row[:, emap.dofs] = m
-            rows.append(row)
+        rows += [(emap.dofs, m) for m in maps]
+    # a sparse map: each row block touches only the DOFs of the isolator's bodies
+    observe = scipy.sparse.csr_matrix((
+        np.concatenate([m.ravel() for _, m in rows]),
+        (np.concatenate([np.repeat(np.arange(6 * n, 6 * n + 6), len(d))
+                         for n, (d, _) in enumerate(rows)]),
+         np.concatenate([np.tile(d, 6) for d, _ in rows]))), shape=(6 * len(rows), system.ndof))
     observed, used = solvers.solve(system, freq, np.asarray(load, dtype=complex)[:, None],
-                                   np.vstack(rows), method)
+                                   observe, method)
     observed = observed[..., 0].reshape(len(freq), len(rows), 6)
     omega = 2 * np.pi * freq
     values = np.empty((len(freq), len(grounded), len(DOF_NAMES)), dtype=complex)

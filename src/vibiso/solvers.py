@@ -32,9 +32,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.linalg
+import scipy.sparse
 from numpy.typing import NDArray
 
 from .assembly import element_map, element_stiffness
+from .frequency_table import complex_scaling
 from .errors import AnalysisError
 
 if TYPE_CHECKING:
@@ -113,7 +115,7 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
     frequencies_hz : (nfreq,) ndarray
     loads : (ndof, nloads) array_like
         Generalised loads at the CoGs.
-    observe : (nout, ndof) array_like
+    observe : (nout, ndof) array_like or sparse matrix
         The output map.
     method : {"auto", "direct", "modal", "complex-modal", "condensed"}
 
@@ -124,7 +126,8 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
         The path taken.
     """
     loads = np.asarray(loads, dtype=complex)
-    observe = np.asarray(observe, dtype=float)
+    if not scipy.sparse.issparse(observe):
+        observe = np.asarray(observe, dtype=float)
     chosen = choose_method(system) if method == "auto" else method
     freq = np.asarray(frequencies_hz, dtype=float)
     tabled = any(iso.table is not None for iso in system.isolators)
@@ -159,7 +162,7 @@ def _modal(basis, freq, loads, observe):
     eigenvalues, shapes, structural, damping = basis
     w = 2 * np.pi * freq[:, None]
     denominator = eigenvalues + 1j * np.sign(w) * structural + 1j * w * damping - w**2
-    return _superpose(observe @ shapes, 1.0 / denominator, shapes.T @ loads)
+    return _superpose(np.asarray(observe @ shapes), 1.0 / denominator, shapes.T @ loads)
 
 
 def _superpose(observed, modal_receptance, modal_loads):
@@ -173,7 +176,15 @@ def _superpose(observed, modal_receptance, modal_loads):
 def _complex_modal(basis, freq, loads, observe):
     eigenvalues, shapes = basis
     w2 = (2 * np.pi * freq[:, None]) ** 2
-    return _superpose(observe @ shapes, 1.0 / (eigenvalues - w2), shapes.T @ loads)
+    return _superpose(np.asarray(observe @ shapes), 1.0 / (eigenvalues - w2),
+                      shapes.T @ loads)
+
+
+def _observe(observe, q):
+    """``(nfreq, nout, nloads)`` = ``observe @ q[f]`` for every frequency (sparse or dense)."""
+    nf, ndof, nl = q.shape
+    flat = observe @ q.transpose(1, 0, 2).reshape(ndof, nf * nl)
+    return np.asarray(flat).reshape(-1, nf, nl).transpose(1, 0, 2)
 
 
 def _direct(system, freq, loads, observe):
@@ -185,7 +196,7 @@ def _direct(system, freq, loads, observe):
         part = slice(start, start + chunk)
         z = mats.dynamic_stiffness(omega[part])
         q = np.linalg.solve(z, np.broadcast_to(loads, (len(z), *loads.shape)))
-        out[part] = observe @ q
+        out[part] = _observe(observe, q)
     return out
 
 
@@ -217,7 +228,137 @@ def _element_blocks(system: System, omega: NDArray[np.float64]):
     return blocks
 
 
+def _two_stage_plan(system: System):
+    """Index arrays for eliminating all intermediate masses at once, or None.
+
+    Applies when every intermediate mass has exactly two isolators: one from
+    an ordinary body to it (``body_b`` is the mass) and one from it to an
+    ordinary body or the ground (``body_a`` is the mass), as two-stage
+    isolators are built.
+    """
+    cache = system.__dict__.setdefault("_solver_cache", {})
+    if "plan" in cache:
+        return cache["plan"]
+    bodies, index = system.bodies, system.body_index
+    inner = [n for n, b in enumerate(bodies) if b.intermediate_of is not None]
+    outer = [n for n, b in enumerate(bodies) if b.intermediate_of is None]
+    where = {n: k for k, n in enumerate(outer)}
+    upper, lower, others = {}, {}, []
+    for e, iso in enumerate(system.isolators):
+        a, b = index[iso.body_a], index.get(iso.body_b)
+        if b is not None and b not in where and a in where and b not in upper:
+            upper[b] = e
+        elif a not in where and (b is None or b in where) and a not in lower:
+            lower[a] = e
+        elif a in where and (b is None or b in where):
+            others.append(e)
+        else:
+            cache["plan"] = None
+            return None
+    if not inner or set(upper) != set(inner) or set(lower) != set(inner):
+        cache["plan"] = None
+        return None
+    isos = system.isolators
+    maps = [element_map(system, iso) for iso in isos]
+    g = {"au": [], "iu": [], "il": [], "bl": []}
+    a_of, b_of = [], []
+    for i in inner:
+        up, low = maps[upper[i]].local, maps[lower[i]].local
+        g["au"].append(up[:, :6])
+        g["iu"].append(up[:, 6:])
+        g["il"].append(low[:, :6])
+        grounded = isos[lower[i]].body_b not in index
+        g["bl"].append(np.zeros((6, 6)) if grounded else low[:, 6:])
+        a_of.append(where[index[isos[upper[i]].body_a]])
+        b_of.append(-1 if grounded else where[index[isos[lower[i]].body_b]])
+    plan = {"inner": np.array(inner), "outer": outer, "where": where,
+            "upper": [isos[upper[i]] for i in inner], "lower": [isos[lower[i]] for i in inner],
+            "others": [(isos[e], maps[e]) for e in others],
+            "a": np.array(a_of), "b": np.array(b_of),
+            **{k: np.array(v) for k, v in g.items()},
+            "mass": np.array([bodies[i].mass_matrix for i in inner])}
+    cache["plan"] = plan
+    return plan
+
+
+def _stiffness_stack(isolators, omega):
+    """``(n, nfreq, 6, 6)`` complex dynamic stiffness of each isolator, tables shared."""
+    out = np.empty((len(isolators), len(omega), 6, 6), dtype=complex)
+    scalings: dict[int, NDArray[np.complex128]] = {}
+    sign = np.sign(omega)[:, None, None]
+    for n, iso in enumerate(isolators):
+        if iso.table is None:
+            out[n] = iso.stiffness * (1 + 1j * iso.loss_factor * sign)
+        else:
+            key = id(iso.table)
+            if key not in scalings:  # interpolate (and warn) once per table
+                ratio, loss = iso.table.at(omega / (2 * np.pi), iso.name)
+                scalings[key] = complex_scaling(ratio, loss, omega)
+            out[n] = iso.stiffness * scalings[key]
+        if np.any(iso.damping):
+            out[n] += 1j * omega[:, None, None] * iso.damping
+    return out
+
+
 def _condensed(system, freq, loads, observe):
+    plan = _two_stage_plan(system)
+    if plan is None:
+        return _condensed_generic(system, freq, loads, observe)
+    inner, outer, a, b = plan["inner"], plan["outer"], plan["a"], plan["b"]
+    n_inner, n_outer, nl = len(inner), len(outer), loads.shape[1]
+    has_b = b >= 0
+    t = lambda m: np.swapaxes(m, -1, -2)  # noqa: E731  (complex symmetric: transpose)
+    out = np.empty((len(freq), observe.shape[0], nl), dtype=complex)
+    omega_all = 2 * np.pi * freq
+    chunk = max(1, CHUNK_ENTRIES // (n_inner * 6 * (24 + nl) + (6 * n_outer) ** 2))
+    g_au, g_iu, g_il, g_bl = (plan[k][:, None] for k in ("au", "iu", "il", "bl"))
+    f_inner = np.stack([loads[6 * i:6 * i + 6] for i in inner])[:, None]  # (ni, 1, 6, nl)
+    for start in range(0, len(freq), chunk):
+        part = slice(start, start + chunk)
+        omega = omega_all[part]
+        nf = len(omega)
+        k_up = _stiffness_stack(plan["upper"], omega)
+        k_low = _stiffness_stack(plan["lower"], omega)
+        z_ii = t(g_iu) @ k_up @ g_iu + t(g_il) @ k_low @ g_il \
+            - omega[None, :, None, None] ** 2 * plan["mass"][:, None]
+        z_ia = t(g_iu) @ k_up @ g_au
+        z_ib = t(g_il) @ k_low @ g_bl
+        solved = np.linalg.solve(z_ii, np.concatenate(
+            [z_ia, z_ib, np.broadcast_to(f_inner, (n_inner, nf, 6, nl))], axis=3))
+        x_a, x_b, x_f = solved[..., :6], solved[..., 6:12], solved[..., 12:]
+        z_ai, z_bi = t(z_ia), t(z_ib)
+        schur = np.zeros((n_outer, n_outer, nf, 6, 6), dtype=complex)
+        np.add.at(schur, (a, a), t(g_au) @ k_up @ g_au - z_ai @ x_a)
+        np.add.at(schur, (a[has_b], b[has_b]), -(z_ai @ x_b)[has_b])
+        np.add.at(schur, (b[has_b], a[has_b]), -(z_bi @ x_a)[has_b])
+        np.add.at(schur, (b[has_b], b[has_b]),
+                  (t(g_bl) @ k_low @ g_bl - z_bi @ x_b)[has_b])
+        rhs = np.zeros((n_outer, nf, 6, nl), dtype=complex)
+        rhs += np.stack([loads[6 * n:6 * n + 6] for n in outer])[:, None]
+        np.add.at(rhs, a, -(z_ai @ x_f))
+        np.add.at(rhs, b[has_b], -(z_bi @ x_f)[has_b])
+        for k, n in enumerate(outer):
+            schur[k, k] -= omega[:, None, None] ** 2 * system.bodies[n].mass_matrix
+        for iso, emap in plan["others"]:
+            block = t(emap.local) @ _stiffness_stack([iso], omega)[0] @ emap.local
+            ks = [plan["where"][d // 6] for d in emap.dofs[::6]]
+            for r, kr in enumerate(ks):
+                for c, kc in enumerate(ks):
+                    schur[kr, kc] += block[:, 6 * r:6 * r + 6, 6 * c:6 * c + 6]
+        dense = schur.transpose(2, 0, 3, 1, 4).reshape(nf, 6 * n_outer, 6 * n_outer)
+        q_outer = np.linalg.solve(dense, rhs.transpose(1, 0, 2, 3).reshape(nf, 6 * n_outer, nl))
+        q_outer = q_outer.reshape(nf, n_outer, 6, nl).transpose(1, 0, 2, 3)  # (no, nf, 6, nl)
+        q_inner = x_f - x_a @ q_outer[a]
+        q_inner[has_b] -= x_b[has_b] @ q_outer[b[has_b]]
+        q = np.zeros((nf, system.ndof, nl), dtype=complex)
+        for k, n in enumerate(outer):
+            q[:, 6 * n:6 * n + 6] = q_outer[k]
+        q.reshape(nf, -1, 6, nl)[:, inner] = q_inner.transpose(1, 0, 2, 3)
+        out[part] = _observe(observe, q)
+    return out
+
+
+def _condensed_generic(system, freq, loads, observe):
     bodies = system.bodies
     inner = [n for n, b in enumerate(bodies) if b.intermediate_of is not None]
     outer = [n for n, b in enumerate(bodies) if b.intermediate_of is None]
@@ -263,5 +404,5 @@ def _condensed(system, freq, loads, observe):
             q_neighbours = np.concatenate([q_outer[:, 6 * where[c]:6 * where[c] + 6]
                                            for c in neighbours], axis=1)
             q[:, 6 * i:6 * i + 6] = x_f - x_io @ q_neighbours
-        out[part] = observe @ q
+        out[part] = _observe(observe, q)
     return out

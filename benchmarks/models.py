@@ -1,0 +1,91 @@
+"""Model generators for the benchmarks (issue 5): P1, P2, P3 and a scaling series."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+
+import vibiso
+from vibiso.frequency_table import FrequencyTable
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+#: A rubber mount that stiffens 1.0 -> 2.2 times and grows more lossy from 1 Hz to 10 kHz.
+RUBBER = FrequencyTable(frequency_hz=[1.0, 10.0, 100.0, 1000.0, 10000.0],
+                        ratio=[1.0, 1.15, 1.4, 1.8, 2.2],
+                        loss_factor=[0.06, 0.08, 0.10, 0.13, 0.16])
+
+
+def _block(mass, a, b, c):
+    return [mass * (b * b + c * c) / 12, mass * (a * a + c * c) / 12, mass * (a * a + b * b) / 12]
+
+
+def p1() -> vibiso.System:
+    """The paper's two-stage example (42 DOF), loss factor 0.1 on every spring."""
+    system = vibiso.load(EXAMPLES / "paper_two_stage.toml")
+    return dataclasses.replace(system, isolators=tuple(
+        dataclasses.replace(iso, loss_factor=0.1) for iso in system.isolators))
+
+
+def _grid(nx: int, ny: int, length: float, width: float) -> np.ndarray:
+    xs = np.linspace(-length / 2, length / 2, nx)
+    ys = np.linspace(-width / 2, width / 2, ny)
+    return np.array([(x, y) for x in xs for y in ys])
+
+
+def raft_system(machines: int, mounts_per_machine: int, lower_mounts: int,
+                machine_mass: float, raft_mass: float, two_stage_lower: bool,
+                table: FrequencyTable | None = RUBBER) -> vibiso.System:
+    """Machines on two-stage mounts on one raft, the raft on ``lower_mounts`` mounts.
+
+    Machines of ``machine_mass`` (2 x 1 x 1.5 m blocks) stand in a row on a
+    raft of ``raft_mass`` (length 3 m per machine, 3 m wide, 0.5 m deep);
+    each machine stands on ``mounts_per_machine`` two-stage mounts, the raft
+    on a grid of ``lower_mounts`` mounts, two-stage or single.
+    """
+    length = 3.0 * machines
+    raft = vibiso.RigidBody("raft", raft_mass, _block(raft_mass, length, 3.0, 0.5), [0, 0, 0])
+    bodies, intermediates, springs = [], [], []
+    k_machine = machine_mass * 9.81 / mounts_per_machine / 0.004    # 4 mm static deflection
+    stiff_up = [k_machine, k_machine / 3, k_machine / 3, 1e3, 1e3, 1e3]
+    for m in range(machines):
+        x0 = -length / 2 + 1.5 + 3.0 * m
+        name = f"M{m + 1}"
+        bodies.append(vibiso.RigidBody(name, machine_mass, _block(machine_mass, 2, 1, 1.5),
+                                       [x0, 0, 1.2]))
+        cols = max(2, mounts_per_machine // 2)
+        for n, (x, y) in enumerate(_grid(cols, 2, 1.8, 0.8)[:mounts_per_machine]):
+            parts = vibiso.two_stage_isolator(
+                f"{name}.U{n + 1}", name, [x0 + x, y, 0.45], stiff_up,
+                body_b="raft", mass=20.0, inertia=[0.2, 0.2, 0.3], table=table,
+                lower_table=table, loss_factor=0.1)
+            intermediates.append(parts[0])
+            springs += parts[1:]
+    total = machines * machine_mass + raft_mass
+    k_lower = total * 9.81 / lower_mounts / 0.006
+    stiff_low = [k_lower, k_lower / 3, k_lower / 3, 1e3, 1e3, 1e3]
+    ny = 2 if lower_mounts < 20 else 4
+    nx = int(np.ceil(lower_mounts / ny))
+    for n, (x, y) in enumerate(_grid(nx, ny, length - 0.2, 2.8)[:lower_mounts]):
+        if two_stage_lower:
+            parts = vibiso.two_stage_isolator(f"L{n + 1}", "raft", [x, y, -0.3], stiff_low,
+                                              mass=10.0, inertia=[0.1, 0.1, 0.15], table=table,
+                                              lower_table=table, loss_factor=0.1)
+            intermediates.append(parts[0])
+            springs += parts[1:]
+        else:
+            springs.append(vibiso.Isolator(f"L{n + 1}", "raft", [x, y, -0.25], stiff_low,
+                                           loss_factor=0.1, table=table))
+    return vibiso.System(bodies=(*bodies, raft, *intermediates), isolators=tuple(springs),
+                         name=f"{machines} machines, {lower_mounts} lower mounts")
+
+
+def p2() -> vibiso.System:
+    """4 machines of 5 t on 8 two-stage mounts each, a 20 t raft on 24 mounts (222 DOF)."""
+    return raft_system(4, 8, 24, 5000.0, 20000.0, two_stage_lower=False)
+
+
+def p3(lower_mounts: int = 1000) -> vibiso.System:
+    """10 machines on 10 two-stage mounts each, a raft on two-stage mounts (6,666 DOF)."""
+    return raft_system(10, 10, lower_mounts, 5000.0, 60000.0, two_stage_lower=True)
