@@ -161,15 +161,25 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
 def _modal(basis, freq, loads, observe):
     eigenvalues, shapes, structural, damping = basis
     w = 2 * np.pi * freq[:, None]
-    denominator = eigenvalues + 1j * np.sign(w) * structural + 1j * w * damping - w**2
+    denominator = (eigenvalues + 1j * structural) - w**2  # for w > 0 without viscous damping
+    if np.any(damping):
+        denominator = denominator + 1j * w * damping
+    static = freq == 0
+    if static.any():  # no hysteresis at 0 Hz
+        denominator[static] = eigenvalues
     return _superpose(np.asarray(observe @ shapes), 1.0 / denominator, shapes.T @ loads)
 
 
 def _superpose(observed, modal_receptance, modal_loads):
     """``(nfreq, nout, nloads)``: ``observed @ diag(h(f)) @ modal_loads`` at each frequency."""
     nloads = modal_loads.shape[1]
-    if nloads == 1:  # one load: a single matrix product over all frequencies
-        return ((modal_receptance * modal_loads[:, 0]) @ observed.T)[:, :, None]
+    if nloads == 1:  # one load: one product over all frequencies, real BLAS on each part
+        weighted = modal_receptance * modal_loads[:, 0]
+        if np.isrealobj(observed):
+            product = weighted.real @ observed.T + 1j * (weighted.imag @ observed.T)
+        else:
+            product = weighted @ observed.T
+        return product[:, :, None]
     return observed @ (modal_receptance[:, :, None] * modal_loads[None])
 
 
