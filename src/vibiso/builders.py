@@ -10,7 +10,6 @@ the intermediate mass itself adds no lever-arm coupling of its own.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray

@@ -25,7 +25,6 @@ import sys
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -35,9 +34,6 @@ from .io import load
 from .model import LOAD_NAMES
 from .response import KINDS, default_frequencies
 from .static import LOCAL_COMPONENTS
-
-if TYPE_CHECKING:
-    from .model import System
 
 __all__ = ["main"]
 

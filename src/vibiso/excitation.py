@@ -20,14 +20,12 @@ from numbers import Number
 from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from . import _coerce
 from .assembly import element_map, element_stiffness
 from .errors import AnalysisError, ModelError, did_you_mean
 from .geometry import block_rotation, point_transfer
-from .modal import is_rigid
 from .model import LOAD_NAMES
 from .response import TransmittedForces, check_static, frequency_grid, solve_displacements
 

@@ -28,7 +28,7 @@ if TYPE_CHECKING:
     from .static import LoadCase, StaticResult
 
 __all__ = ["GROUND", "DOF_NAMES", "LOAD_NAMES", "DEFAULT_AXES", "FORMULATIONS", "RigidBody",
-           "Isolator", "System", "isolator_axes"]
+           "Isolator", "System", "isolator_axes", "check_references"]
 
 GROUND = "ground"
 DOF_NAMES = ("x", "y", "z", "rx", "ry", "rz")
@@ -335,15 +335,7 @@ class System:
             raise ModelError("a system needs at least one body", key="bodies")
         _unique([b.name for b in self.bodies], "bodies", "body")
         _unique([i.name for i in self.isolators], "isolators", "isolator")
-        known = {b.name for b in self.bodies}
-        for n, iso in enumerate(self.isolators):
-            for key in ("body_a", "body_b"):
-                target = getattr(iso, key)
-                if target != GROUND and target not in known:
-                    raise ModelError(
-                        f'unknown body "{target}"{did_you_mean(target, [*known, GROUND])}; '
-                        f"bodies are: {', '.join(sorted(known))}, or {GROUND}",
-                        element=f'isolators[{n}] "{iso.name}"', key=key)
+        check_references([b.name for b in self.bodies], self.isolators)
 
     @cached_property
     def dof_labels(self) -> tuple[str, ...]:
@@ -415,6 +407,23 @@ class System:
         """Bodies and isolators as HTML tables, for Jupyter."""
         from ._html import system_html
         return system_html(self)
+
+
+def check_references(bodies: Sequence[str], isolators: Sequence[object]) -> None:
+    """Every isolator's ``body_a`` and ``body_b`` names a body or the ground.
+
+    ``isolators`` are anything with ``name``, ``body_a`` and ``body_b`` (the
+    model file checks its own entries, so that the index is the file's).
+    """
+    known = set(bodies)
+    for n, iso in enumerate(isolators):
+        for key in ("body_a", "body_b"):
+            target = getattr(iso, key)
+            if target != GROUND and target not in known:
+                raise ModelError(
+                    f'unknown body "{target}"{did_you_mean(target, [*bodies, GROUND])}; '
+                    f"bodies are: {', '.join(bodies)}, or {GROUND}",
+                    element=f'isolators[{n}] "{iso.name}"', key=key)
 
 
 def _unique(names: list[str], key: str, what: str) -> None:

@@ -22,7 +22,8 @@ from ..errors import AnalysisError, ModelError, did_you_mean
 from ..excitation import PointLoad
 from ..forcing import Forcing
 from ..frequency_table import FrequencyTable, read_table_csv
-from ..model import GROUND, LOAD_NAMES, Isolator, RigidBody, System, isolator_axes
+from ..model import (LOAD_NAMES, Isolator, RigidBody, System, check_references,
+                     isolator_axes)
 from ..response import load_vector
 from ..static import LoadCase
 from .schema import ForcingEntry, FrequencyTableEntry, IsolatorEntry, ModelFile, PointLoadEntry
@@ -284,15 +285,7 @@ def _check_names(model: ModelFile) -> None:
                     f'a two-stage isolator adds the name "{made}", which {key}[{taken[key][made]}] '
                     "already has; rename one of them",
                     element=f'isolators[{n}] "{entry.name}"', key="name")
-    known = [body.name for body in model.bodies]
-    for n, entry in enumerate(model.isolators):
-        for key in ("body_a", "body_b"):
-            target = getattr(entry, key)
-            if target != GROUND and target not in known:
-                raise ModelError(
-                    f'unknown body "{target}"{did_you_mean(target, [*known, GROUND])}; '
-                    f"bodies are: {', '.join(known)}, or {GROUND}",
-                    element=f'isolators[{n}] "{entry.name}"', key=key)
+    check_references([body.name for body in model.bodies], model.isolators)
 
 
 def _schema_error(err: ValidationError, data: Mapping[str, Any], file: str | None) -> ModelError:
