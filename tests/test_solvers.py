@@ -145,3 +145,31 @@ def test_sparse_lowest_modes_are_the_dense_ones(paper_system):
     below = paper_system.modes(fmax=15.0).frequencies_hz
     np.testing.assert_allclose(below, dense.frequencies_hz[dense.frequencies_hz <= 15.0],
                                rtol=1e-10)
+
+
+def test_condensation_by_mount_type_matches_direct():
+    """Identical mounts between the same bodies are eliminated once per type."""
+    machine = vibiso.RigidBody("machine", 2000.0, [300.0, 500.0, 600.0], [0, 0, 1.0])
+    raft = vibiso.RigidBody("raft", 3000.0, [900.0, 1500.0, 2300.0], [0, 0, 0.2])
+    table = FrequencyTable([1.0, 100.0, 1000.0], [1.0, 1.5, 2.0], [0.05, 0.1, 0.15])
+    stiffness = [2e6, 6e5, 6e5, 1e3, 1e3, 1e3]
+    parts = []
+    for n, (x, y) in enumerate([(-0.8, -0.4), (-0.8, 0.4), (0.8, -0.4), (0.8, 0.4)]):
+        parts.append(vibiso.two_stage_isolator(f"U{n}", "machine", [x, y, 0.5], stiffness,
+                                               body_b="raft", mass=15.0, inertia=[0.1] * 3,
+                                               table=table))
+        parts.append(vibiso.two_stage_isolator(f"L{n}", "raft", [1.2 * x, 1.5 * y, 0.0],
+                                               stiffness, mass=10.0, inertia=[0.1] * 3,
+                                               table=table, lower_table=table))
+    single = vibiso.Isolator("S", "raft", [0.0, 0.0, 0.0], stiffness, damping=[50.0] * 6)
+    system = vibiso.System((machine, raft, *[p[0] for p in parts]),
+                           tuple(s for p in parts for s in p[1:]) + (single,))
+    assert solvers.choose_method(system) == "condensed"
+    assert solvers._mount_groups(system, solvers._two_stage_plan(system))["count"] == 2
+    _compare(system, np.geomspace(1.0, 1000.0, 23), "condensed")
+    # loads on the ordinary bodies only, so the by-type elimination is the one used
+    freq = np.geomspace(1.0, 1000.0, 17)
+    loads = ["machine.Fz", "machine.My", "raft.Fy"]
+    by_type = system.frf(freq, loads, list(system.dof_labels), method="condensed")
+    _close(by_type.values, system.frf(freq, loads, list(system.dof_labels),
+                                      method="direct").values)

@@ -310,10 +310,125 @@ def _stiffness_stack(isolators, omega):
     return out
 
 
+def _mount_groups(system: System, plan) -> dict | None:
+    """Identical two-stage mounts, for eliminating each kind once per frequency.
+
+    Mounts are of one *type* when their springs (stiffness, damping, loss
+    factor, table), intermediate mass and own-side maps are equal; a *group*
+    is a type between the same two bodies.  For each group the sums
+    ``sum_i A_i^T X B_i`` over its mounts are linear in ``X``: a real 36x36
+    operator, built here once.
+    """
+    cache = system.__dict__.setdefault("_solver_cache", {})
+    if "groups" in cache:
+        return cache["groups"]
+    types: dict[bytes, int] = {}
+    type_of = []
+    for n in range(len(plan["inner"])):
+        up, low = plan["upper"][n], plan["lower"][n]
+        key = b"".join([up.stiffness.tobytes(), low.stiffness.tobytes(), up.damping.tobytes(),
+                        low.damping.tobytes(), np.array([up.loss_factor, low.loss_factor,
+                                                         id(up.table), id(low.table)]).tobytes(),
+                        plan["mass"][n].tobytes(), plan["iu"][n].tobytes(),
+                        plan["il"][n].tobytes()])
+        type_of.append(types.setdefault(key, len(types)))
+    type_of = np.array(type_of)
+    first = {t: int(np.flatnonzero(type_of == t)[0]) for t in range(len(types))}
+
+    def operator(left, right, members):
+        # vec(A^T X B) = T vec(X) with T[p, q, r, s] = sum_i A_i[r, p] B_i[s, q]
+        return np.einsum("irp,isq->pqrs", left[members], right[members]).reshape(36, 36)
+
+    groups = []
+    for t in range(len(types)):
+        for a_body in np.unique(plan["a"][type_of == t]):
+            for b_body in np.unique(plan["b"][(type_of == t) & (plan["a"] == a_body)]):
+                members = np.flatnonzero((type_of == t) & (plan["a"] == a_body)
+                                         & (plan["b"] == b_body))
+                au, bl = plan["au"], plan["bl"]
+                groups.append({"type": t, "a": int(a_body), "b": int(b_body),
+                               "aa": operator(au, au, members), "ab": operator(au, bl, members),
+                               "ba": operator(bl, au, members), "bb": operator(bl, bl, members)})
+    result = {"type_of": type_of, "first": first, "groups": groups, "count": len(types)}
+    cache["groups"] = result
+    return result
+
+
+def _condensed_by_type(system, plan, groups, freq, loads, observe):
+    """Eliminate the intermediate masses once per mount type (no loads on them)."""
+    inner, outer, a, b = plan["inner"], plan["outer"], plan["a"], plan["b"]
+    n_outer, nl = len(outer), loads.shape[1]
+    t = lambda m: np.swapaxes(m, -1, -2)  # noqa: E731  (complex symmetric: transpose)
+    out = np.empty((len(freq), observe.shape[0], nl), dtype=complex)
+    omega_all = 2 * np.pi * freq
+    chunk = max(1, CHUNK_ENTRIES // (len(inner) * 6 * nl + (6 * n_outer) ** 2
+                                     + 36 * 8 * groups["count"]))
+    for start in range(0, len(freq), chunk):
+        part = slice(start, start + chunk)
+        omega = omega_all[part]
+        nf = len(omega)
+        per_type = []
+        for ty in range(groups["count"]):
+            n = groups["first"][ty]
+            k_up = _stiffness_stack([plan["upper"][n]], omega)[0]
+            k_low = _stiffness_stack([plan["lower"][n]], omega)[0]
+            g_iu, g_il = plan["iu"][n], plan["il"][n]
+            u, low = k_up @ g_iu, k_low @ g_il
+            z_ii = g_iu.T @ u + g_il.T @ low - omega[:, None, None] ** 2 * plan["mass"][n]
+            w = np.linalg.inv(z_ii)
+            w_ut, w_lt = w @ t(u), w @ t(low)
+            per_type.append({"u": u, "l": low, "w_ut": w_ut, "w_lt": w_lt,
+                             "aa": k_up - u @ w_ut, "ab": -(u @ w_lt), "ba": -(low @ w_ut),
+                             "bb": k_low - low @ w_lt})
+        schur = np.zeros((n_outer, n_outer, nf, 6, 6), dtype=complex)
+        for g in groups["groups"]:
+            x = per_type[g["type"]]
+            pairs = [("aa", g["a"], g["a"])]
+            if g["b"] >= 0:
+                pairs += [("ab", g["a"], g["b"]), ("ba", g["b"], g["a"]), ("bb", g["b"], g["b"])]
+            for name, r, c in pairs:
+                schur[r, c] += (x[name].reshape(nf, 36) @ g[name].T).reshape(nf, 6, 6)
+        for k, n in enumerate(outer):
+            schur[k, k] -= omega[:, None, None] ** 2 * system.bodies[n].mass_matrix
+        for iso, emap in plan["others"]:
+            block = t(emap.local) @ _stiffness_stack([iso], omega)[0] @ emap.local
+            ks = [plan["where"][d // 6] for d in emap.dofs[::6]]
+            for r, kr in enumerate(ks):
+                for c, kc in enumerate(ks):
+                    schur[kr, kc] += block[:, 6 * r:6 * r + 6, 6 * c:6 * c + 6]
+        rhs = np.broadcast_to(np.stack([loads[6 * n:6 * n + 6] for n in outer])[None],
+                              (nf, n_outer, 6, nl)).reshape(nf, 6 * n_outer, nl)
+        dense = schur.transpose(2, 0, 3, 1, 4).reshape(nf, 6 * n_outer, 6 * n_outer)
+        q_outer = np.linalg.solve(dense, rhs).reshape(nf, n_outer, 6, nl)
+        # q_i = -W (U^T G_au q_a + L^T G_bl q_b), one mount type at a time
+        q = np.zeros((nf, system.ndof, nl), dtype=complex)
+        for k, n in enumerate(outer):
+            q[:, 6 * n:6 * n + 6] = q_outer[:, k]
+        q_inner = np.empty((len(inner), nf, 6, nl), dtype=complex)
+        for ty in range(groups["count"]):
+            x = per_type[ty]
+            members = np.flatnonzero(groups["type_of"] == ty)
+            at_a = np.einsum("mij,fmjl->mfil", plan["au"][members], q_outer[:, a[members]])
+            value = -np.einsum("fij,mfjl->mfil", x["w_ut"], at_a)
+            has_b = b[members] >= 0
+            if has_b.any():
+                with_b = members[has_b]
+                at_b = np.einsum("mij,fmjl->mfil", plan["bl"][with_b], q_outer[:, b[with_b]])
+                value[has_b] -= np.einsum("fij,mfjl->mfil", x["w_lt"], at_b)
+            q_inner[members] = value
+        q.reshape(nf, -1, 6, nl)[:, inner] = q_inner.transpose(1, 0, 2, 3)
+        out[part] = _observe(observe, q)
+    return out
+
+
 def _condensed(system, freq, loads, observe):
     plan = _two_stage_plan(system)
     if plan is None:
         return _condensed_generic(system, freq, loads, observe)
+    if not np.any([loads[6 * i:6 * i + 6] for i in plan["inner"]]):
+        groups = _mount_groups(system, plan)
+        if groups["count"] < len(plan["inner"]):  # worth it: some mounts are alike
+            return _condensed_by_type(system, plan, groups, freq, loads, observe)
     inner, outer, a, b = plan["inner"], plan["outer"], plan["a"], plan["b"]
     n_inner, n_outer, nl = len(inner), len(outer), loads.shape[1]
     has_b = b >= 0
