@@ -173,3 +173,18 @@ def test_condensation_by_mount_type_matches_direct():
     by_type = system.frf(freq, loads, list(system.dof_labels), method="condensed")
     _close(by_type.values, system.frf(freq, loads, list(system.dof_labels),
                                       method="direct").values)
+
+
+def test_the_summary_is_the_full_result_reduced(rafted):
+    """Chunked reduced output equals reducing the full result."""
+    from vibiso.response import transmitted_summary
+
+    freq = np.geomspace(1, 300, 37)
+    full = rafted.transmitted_forces(freq, "machine.Mx")
+    summary = transmitted_summary(rafted, freq, "machine.Mx", about=[0.1, 0.0, -1.0], chunk=5)
+    for n, name in enumerate(full.components):
+        np.testing.assert_allclose(summary.summed_magnitude[:, n], full.summed_magnitude(name),
+                                   rtol=1e-13)
+    np.testing.assert_allclose(summary.resultant, full.resultant([0.1, 0.0, -1.0]), rtol=1e-13,
+                               atol=1e-13 * np.abs(full.resultant()).max())
+    assert summary.isolators == full.isolators and summary.method == full.method

@@ -29,7 +29,8 @@ if TYPE_CHECKING:
 
 __all__ = ["FrequencyResponse", "TransmittedForces", "frf", "transmitted_forces",
            "load_vector", "load_resultant", "default_frequencies", "frequency_grid",
-           "check_static", "solve_displacements", "KINDS"]
+           "check_static", "solve_displacements", "TransmittedSummary", "transmitted_summary",
+           "KINDS"]
 
 #: Power of ``i w`` that turns a receptance into each kind of FRF.
 KINDS = {"receptance": 0, "mobility": 1, "accelerance": 2}
@@ -353,3 +354,54 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
                              isolators=tuple(iso.name for iso in grounded),
                              points=np.array([iso.force_points[1] for iso in grounded]),
                              excitation=excitation, method=used)
+
+
+@dataclass(frozen=True, eq=False)
+class TransmittedSummary:
+    """The reduced quantities of the forces on the foundation, per frequency.
+
+    Attributes
+    ----------
+    frequencies_hz : (nfreq,) ndarray
+    summed_magnitude : (nfreq, 6) ndarray
+        Sum over the isolators of ``|Fx|`` ... ``|Mz|`` (the paper's Figure 9
+        quantity is the ``Fz`` column).
+    resultant : (nfreq, 6) complex ndarray
+        Total force and moment on the foundation about ``about``.
+    isolators : tuple of str
+    about : (3,) ndarray
+    method : str
+    """
+
+    frequencies_hz: NDArray[np.float64]
+    summed_magnitude: NDArray[np.float64]
+    resultant: NDArray[np.complex128]
+    isolators: tuple[str, ...]
+    about: NDArray[np.float64]
+    method: str
+
+
+def transmitted_summary(system: System, frequencies_hz: ArrayLike,
+                        input: str | Mapping[str, complex],
+                        isolators: Sequence[str] | None = None,
+                        about: ArrayLike = (0.0, 0.0, 0.0), method: str = "auto",
+                        chunk: int = 500) -> TransmittedSummary:
+    """Summed and resultant forces on the foundation, computed ``chunk`` frequencies at
+    a time so that memory does not grow with the number of isolators times frequencies.
+
+    Parameters are those of :func:`transmitted_forces`, plus ``about`` (the
+    reference point of the resultant moment) and ``chunk``.
+    """
+    freq = frequency_grid(frequencies_hz)
+    if chunk < 1:
+        raise AnalysisError(f"chunk must be >= 1, got {chunk}")
+    summed = np.empty((len(freq), 6))
+    resultant = np.empty((len(freq), 6), dtype=complex)
+    for start in range(0, len(freq), chunk):
+        part = slice(start, start + chunk)
+        forces = transmitted_forces(system, freq[part], input, isolators, method)
+        summed[part] = np.abs(forces.values).sum(axis=1)
+        resultant[part] = forces.resultant(about)
+    return TransmittedSummary(frequencies_hz=freq, summed_magnitude=summed, resultant=resultant,
+                              isolators=forces.isolators, about=np.asarray(about, dtype=float),
+                              method=forces.method)
