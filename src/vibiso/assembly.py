@@ -26,7 +26,7 @@ if TYPE_CHECKING:
     from .model import Isolator, System
 
 __all__ = ["Matrices", "ElementMap", "assemble", "assemble_sparse", "element_map",
-           "isolator_gather", "element_stiffness"]
+           "isolator_gather", "element_stiffness", "element_dynamic_stiffness"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -115,6 +115,13 @@ def element_stiffness(iso: Isolator, omega: NDArray[np.float64]) -> NDArray[np.c
         return _static_complex(iso, w)
     ratio, loss = iso.table.at(w / (2 * np.pi), iso.name)
     return iso.stiffness * complex_scaling(ratio, loss, w)
+
+
+def element_dynamic_stiffness(iso: Isolator, omega: NDArray[np.float64]
+                              ) -> NDArray[np.complex128]:
+    """``(nfreq, 6, 6)`` the element's local dynamic stiffness, ``K*(w) + i w C``."""
+    w = np.asarray(omega, dtype=float)
+    return element_stiffness(iso, w) + 1j * w[:, None, None] * iso.damping
 
 
 def isolator_gather(system: System, isolator: Isolator) -> list[tuple[int, float,

@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _coerce
-from .assembly import element_map, element_stiffness
+from .assembly import element_dynamic_stiffness, element_map
 from .errors import AnalysisError, ModelError, did_you_mean
 from .excitation import LoadResponse, _complex_array, _element_results
 from .response import frequency_grid
@@ -168,7 +168,7 @@ def base_motion_response(system: System, frequencies_hz: ArrayLike,
     ground_deflection = np.empty_like(ground)
     for n, iso in enumerate(iso for iso in system.isolators if iso.grounded):
         emap = element_map(system, iso)
-        z = element_stiffness(iso, omega) + 1j * omega[:, None, None] * iso.damping
+        z = element_dynamic_stiffness(iso, omega)
         d_ground = np.einsum("ab,fbn->fan", _ground_map(system, iso), ground[:, n])
         ground_deflection[:, n] = d_ground
         rhs[:, emap.dofs] -= np.einsum("ba,fbc,fcn->fan", emap.local, z, d_ground)

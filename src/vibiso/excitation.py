@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _coerce
-from .assembly import element_map, element_stiffness
+from .assembly import element_dynamic_stiffness, element_map
 from .errors import AnalysisError, ModelError, did_you_mean
 from .geometry import block_rotation, point_transfer
 from .model import LOAD_NAMES
@@ -392,7 +392,7 @@ def _element_results(system: System, freq: NDArray[np.float64], q: NDArray[np.co
         d = np.einsum("ab,fbn->fan", emap.local, q[:, emap.dofs, :])
         if iso.grounded and ground is not None:
             d += ground[:, len(grounded)]
-        z = element_stiffness(iso, omega) + 1j * omega[:, None, None] * iso.damping
+        z = element_dynamic_stiffness(iso, omega)
         deflections[:, n], forces[:, n] = d, np.einsum("fab,fbn->fan", z, d)
         if iso.grounded:
             transmitted.append(np.einsum("ab,fbn->fan", block_rotation(iso.axes), forces[:, n]))

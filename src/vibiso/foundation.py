@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _coerce
-from .assembly import element_map, element_stiffness
+from .assembly import element_dynamic_stiffness, element_map
 from .errors import AnalysisError, ModelError, did_you_mean
 from .geometry import block_rotation, point_transfer
 from .model import DOF_NAMES, LOAD_NAMES
@@ -366,7 +366,7 @@ def _solve_coupled(system: System, maps: list, omega: NDArray[np.float64],
     z_uq = np.zeros((nfreq, nc, ndof), dtype=complex)
     z_uu = np.zeros((nfreq, nc, nc), dtype=complex)
     for iso, emap, cols, g_u in maps:
-        z_e = element_stiffness(iso, omega) + 1j * omega[:, None, None] * iso.damping
+        z_e = element_dynamic_stiffness(iso, omega)
         z_qu[:, emap.dofs[:, None], cols[None, :]] += emap.local.T @ z_e @ g_u
         z_uq[:, cols[:, None], emap.dofs[None, :]] += g_u.T @ z_e @ emap.local
         z_uu[:, cols[:, None], cols[None, :]] += g_u.T @ z_e @ g_u

@@ -35,7 +35,7 @@ import scipy.linalg
 import scipy.sparse
 from numpy.typing import NDArray
 
-from .assembly import element_map, element_stiffness
+from .assembly import element_dynamic_stiffness, element_map
 from .frequency_table import complex_scaling
 from .errors import AnalysisError
 
@@ -229,7 +229,7 @@ def _element_blocks(system: System, omega: NDArray[np.float64]):
         blocks[n, n] -= omega[:, None, None] ** 2 * body.mass_matrix
     for iso in system.isolators:
         emap = element_map(system, iso)
-        stiffness = element_stiffness(iso, omega) + 1j * omega[:, None, None] * iso.damping
+        stiffness = element_dynamic_stiffness(iso, omega)
         block = np.einsum("ai,fab,bj->fij", emap.local, stiffness, emap.local)
         bodies = [d // 6 for d in emap.dofs[::6]]
         for r, body_r in enumerate(bodies):
