@@ -354,6 +354,21 @@ def _mount_groups(system: System, plan) -> dict | None:
     return result
 
 
+def _add_outer(system, plan, omega, schur) -> None:
+    """Add the ordinary bodies' masses and the isolators joining only them to ``schur``.
+
+    ``schur`` is ``(n_outer, n_outer, nfreq, 6, 6)``, by pairs of ordinary bodies.
+    """
+    for k, n in enumerate(plan["outer"]):
+        schur[k, k] -= omega[:, None, None] ** 2 * system.bodies[n].mass_matrix
+    for iso, emap in plan["others"]:
+        block = emap.local.T @ _stiffness_stack([iso], omega)[0] @ emap.local
+        ks = [plan["where"][d // 6] for d in emap.dofs[::6]]
+        for r, kr in enumerate(ks):
+            for c, kc in enumerate(ks):
+                schur[kr, kc] += block[:, 6 * r:6 * r + 6, 6 * c:6 * c + 6]
+
+
 def _condensed_by_type(system, plan, groups, freq, loads, observe):
     """Eliminate the intermediate masses once per mount type (no loads on them)."""
     inner, outer, a, b = plan["inner"], plan["outer"], plan["a"], plan["b"]
@@ -388,14 +403,7 @@ def _condensed_by_type(system, plan, groups, freq, loads, observe):
                 pairs += [("ab", g["a"], g["b"]), ("ba", g["b"], g["a"]), ("bb", g["b"], g["b"])]
             for name, r, c in pairs:
                 schur[r, c] += (x[name].reshape(nf, 36) @ g[name].T).reshape(nf, 6, 6)
-        for k, n in enumerate(outer):
-            schur[k, k] -= omega[:, None, None] ** 2 * system.bodies[n].mass_matrix
-        for iso, emap in plan["others"]:
-            block = t(emap.local) @ _stiffness_stack([iso], omega)[0] @ emap.local
-            ks = [plan["where"][d // 6] for d in emap.dofs[::6]]
-            for r, kr in enumerate(ks):
-                for c, kc in enumerate(ks):
-                    schur[kr, kc] += block[:, 6 * r:6 * r + 6, 6 * c:6 * c + 6]
+        _add_outer(system, plan, omega, schur)
         rhs = np.broadcast_to(np.stack([loads[6 * n:6 * n + 6] for n in outer])[None],
                               (nf, n_outer, 6, nl)).reshape(nf, 6 * n_outer, nl)
         dense = schur.transpose(2, 0, 3, 1, 4).reshape(nf, 6 * n_outer, 6 * n_outer)
@@ -462,14 +470,7 @@ def _condensed(system, freq, loads, observe):
         rhs += np.stack([loads[6 * n:6 * n + 6] for n in outer])[:, None]
         np.add.at(rhs, a, -(z_ai @ x_f))
         np.add.at(rhs, b[has_b], -(z_bi @ x_f)[has_b])
-        for k, n in enumerate(outer):
-            schur[k, k] -= omega[:, None, None] ** 2 * system.bodies[n].mass_matrix
-        for iso, emap in plan["others"]:
-            block = t(emap.local) @ _stiffness_stack([iso], omega)[0] @ emap.local
-            ks = [plan["where"][d // 6] for d in emap.dofs[::6]]
-            for r, kr in enumerate(ks):
-                for c, kc in enumerate(ks):
-                    schur[kr, kc] += block[:, 6 * r:6 * r + 6, 6 * c:6 * c + 6]
+        _add_outer(system, plan, omega, schur)
         dense = schur.transpose(2, 0, 3, 1, 4).reshape(nf, 6 * n_outer, 6 * n_outer)
         q_outer = np.linalg.solve(dense, rhs.transpose(1, 0, 2, 3).reshape(nf, 6 * n_outer, nl))
         q_outer = q_outer.reshape(nf, n_outer, 6, nl).transpose(1, 0, 2, 3)  # (no, nf, 6, nl)
