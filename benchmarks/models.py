@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 import vibiso
-from vibiso.frequency_table import FrequencyTable
+from vibiso.model.frequency_table import FrequencyTable
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 #: A rubber mount that stiffens 1.0 -> 2.2 times and grows more lossy from 1 Hz to 10 kHz.

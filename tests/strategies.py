@@ -10,7 +10,7 @@ The ranges are those of real installations, 1 to 1e4 kg and 1e4 to 1e7 N/m.
 A single model, though, spans at most :data:`MASS_SPREAD` in mass and
 :data:`STIFFNESS_SPREAD` in stiffness: a 1 kg body on 1e7 N/m springs next to
 a 1e4 kg body on 1e4 N/m ones would put the eigenvalues 1e10 apart, where the
-rigid-mode tolerance (``vibiso.modal.RIGID_TOLERANCE``) and double precision
+rigid-mode tolerance (``vibiso.engine.modes.RIGID_TOLERANCE``) and double precision
 both give out.  For the same reason the attachment points lie near their
 body (within 1.5 half-widths of its box, along its principal axes), and the
 rotational stiffness of an element is its translational stiffness acting at
@@ -34,7 +34,7 @@ from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
 import vibiso
-from vibiso.model import DEFAULT_AXES, GROUND
+from vibiso.model.system import DEFAULT_AXES, GROUND
 
 __all__ = [
     "MASS_RANGE",
@@ -358,7 +358,7 @@ def systems(draw: st.DrawFn, *, max_bodies: int = 3, max_two_stage: int = 2,
 
 
 def natural_frequencies(system: vibiso.System) -> NDArray[np.float64]:
-    """Natural frequencies (Hz), ascending, straight from scipy rather than vibiso.modal."""
+    """Natural frequencies (Hz), ascending, straight from scipy rather than vibiso.engine.modes."""
     mats = system.matrices
     eigenvalues = scipy.linalg.eigh(mats.stiffness, mats.mass, eigvals_only=True)
     return np.sqrt(np.clip(eigenvalues, 0.0, None)) / (2 * np.pi)

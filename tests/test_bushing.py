@@ -26,9 +26,9 @@ from test_model_file import changed, expect_error, single_stage, two_stage, writ
 
 import vibiso
 from vibiso import Isolator, ModelError, RigidBody, System
-from vibiso.assembly import element_map
-from vibiso.model import LOAD_NAMES
-from vibiso.static import LoadCase, solve_static
+from vibiso.engine.assembly import element_map
+from vibiso.model.system import LOAD_NAMES
+from vibiso.analysis.static import LoadCase, solve_static
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 PROPERTY = settings(max_examples=30, deadline=None)
@@ -202,7 +202,7 @@ def test_rafted_bushing_file_is_the_replaced_system(rafted, rafted_bushing) -> N
 def test_rafted_bushing_strain_energy_adds_up_to_each_mode(rafted_bushing) -> None:
     """modal.strain_energy sees the bushing's deflection: with mass-normalised
     shapes the isolators' ``d^T K_e d`` sum to ``w^2`` of the eigensolution."""
-    from vibiso.modal import strain_energy
+    from vibiso.engine.modes import strain_energy
 
     modes = rafted_bushing.modes()
     omega2 = (2 * np.pi * modes.frequencies_hz) ** 2

@@ -12,12 +12,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import vibiso
-from vibiso.base_motion import BaseMotion, acceleration_transmissibility, base_motion_response
+from vibiso.analysis.base_motion import BaseMotion, acceleration_transmissibility, base_motion_response
 from vibiso.errors import AnalysisError, ModelError
-from vibiso.excitation import (EngineOrder, PointLoad, Unbalance, load_response,
+from vibiso.analysis.excitation import (EngineOrder, PointLoad, Unbalance, load_response,
                                order_response, point_load_vector, unbalance_response)
-from vibiso.random_vibration import random_response
-from vibiso.response import load_resultant
+from vibiso.analysis.random_vibration import random_response
+from vibiso.analysis.response import load_resultant
 
 from strategies import off_resonance_frequencies, systems
 
@@ -201,7 +201,7 @@ def test_slow_ground_motion_carries_the_bodies_rigidly(rafted, single_stage):
     about = np.array([2.0, -1.0, 0.5])
     t = acceleration_transmissibility(single_stage, freq, about=about)
     body = single_stage.bodies[0]
-    rigid = vibiso.geometry.point_transfer(body.cog - about)
+    rigid = vibiso.model.geometry.point_transfer(body.cog - about)
     got = np.array([[t.motion(f"{body.name}.{d}", label, kind="acceleration")[0]
                      for label in t.inputs] for d in ("x", "y", "z", "rx", "ry", "rz")])
     np.testing.assert_allclose(got, rigid, atol=1e-6)
@@ -218,7 +218,7 @@ def test_slow_ground_rotation_leaves_offset_bushings_unstrained():
     about = np.array([0.3, -0.2, 0.1])
     t = acceleration_transmissibility(system, [1e-3], about=about)
     got = t.displacements[0] * -(2 * np.pi * 1e-3) ** 2
-    np.testing.assert_allclose(got, vibiso.geometry.point_transfer(body.cog - about), atol=1e-6)
+    np.testing.assert_allclose(got, vibiso.model.geometry.point_transfer(body.cog - about), atol=1e-6)
     assert np.abs(t.deflections[0]).max() < 1e-6 * np.abs(t.displacements[0]).max()
 
 

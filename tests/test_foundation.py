@@ -14,13 +14,13 @@ from hypothesis import strategies as st
 from strategies import log_uniform, off_resonance_frequencies, systems
 
 import vibiso
-from vibiso.assembly import element_map, element_stiffness
+from vibiso.engine.assembly import element_map, element_stiffness
 from vibiso.errors import AnalysisError, ModelError
-from vibiso.foundation import Foundation, foundation_response
-from vibiso.foundation_sources import (plate_point_mobility, read_foundation_csv,
+from vibiso.analysis.foundation.coupling import Foundation, foundation_response
+from vibiso.analysis.foundation.sources import (plate_point_mobility, read_foundation_csv,
                                        read_foundation_uff)
-from vibiso.geometry import block_rotation, point_transfer
-from vibiso.insertion import bolted_response, insertion_loss, rigid_insertion_loss
+from vibiso.model.geometry import block_rotation, point_transfer
+from vibiso.analysis.foundation.insertion import bolted_response, insertion_loss, rigid_insertion_loss
 
 ROOT = Path(__file__).resolve().parent.parent
 FREQ = np.array([0.5, 2.0, 4.5, 9.0, 30.0, 120.0])
@@ -209,7 +209,7 @@ def test_power_balance(paper_system, foundation_kind):
                                                coupled=True)
     load = {"machine.Fz": 1.0, "machine.Mx": 0.4 - 0.2j, "machine.Fy": 0.3}
     result = foundation_response(system, foundation, FREQ, load)
-    vector = sum(a * vibiso.response.load_vector(system, l) for l, a in load.items())
+    vector = sum(a * vibiso.analysis.response.load_vector(system, l) for l, a in load.items())
     velocity = 1j * 2 * np.pi * FREQ[:, None] * result.displacements
     power_in = 0.5 * np.real(vector[None] * np.conj(velocity)).sum(axis=1)
     np.testing.assert_allclose(result.input_power, power_in, rtol=1e-12)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import vibiso
-from vibiso.modal import effective_mass, strain_energy
+from vibiso.engine.modes import effective_mass, strain_energy
 
 
 def test_effective_masses_sum_to_total_mass_and_rotary_inertia(paper_system):

@@ -10,7 +10,7 @@ import pytest
 from scipy.signal import argrelmax
 
 import vibiso
-from vibiso.geometry import skew
+from vibiso.model.geometry import skew
 
 TABLE6_LOWEST = [3.46, 4.93, 7.55, 9.96, 10.90, 10.97]
 TABLE6_GROUP_MEANS = [14.53, 17.17, 32.37, 120.83, 174.38, 193.47]

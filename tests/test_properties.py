@@ -26,7 +26,7 @@ from scipy.spatial.transform import Rotation
 from strategies import box_inertia, off_resonance_frequencies, rotations, systems
 
 import vibiso
-from vibiso.model import DEFAULT_AXES, DOF_NAMES, GROUND, LOAD_NAMES
+from vibiso.model.system import DEFAULT_AXES, DOF_NAMES, GROUND, LOAD_NAMES
 
 PROPERTY = settings(max_examples=30, deadline=None)
 
@@ -55,7 +55,7 @@ def _assert_close_scaled(actual: NDArray[np.complex128], desired: NDArray[np.com
 def _local_deflections(system: vibiso.System, isolator: vibiso.Isolator) -> NDArray[np.float64]:
     """``(6, ndof)``: the isolator's deflection in its local axes per unit of each DOF.
 
-    Written from first principles, without vibiso.geometry: a point at lever
+    Written from first principles, without vibiso.model.geometry: a point at lever
     arm ``r`` from the CoG of a body moving by ``x`` and turning by ``alpha``
     moves by ``x + alpha x r`` and turns by ``alpha``; the deflection is
     body_a's motion at point_a minus body_b's at point_b, turned into p, q, r.

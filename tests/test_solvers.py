@@ -8,8 +8,8 @@ from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 
 import vibiso
-from vibiso import solvers
-from vibiso.frequency_table import FrequencyTable
+from vibiso.engine import solvers
+from vibiso.model.frequency_table import FrequencyTable
 
 from strategies import off_resonance_frequencies, systems
 
@@ -177,7 +177,7 @@ def test_condensation_by_mount_type_matches_direct():
 
 def test_the_summary_is_the_full_result_reduced(rafted):
     """Chunked reduced output equals reducing the full result."""
-    from vibiso.response import transmitted_summary
+    from vibiso.analysis.response import transmitted_summary
 
     freq = np.geomspace(1, 300, 37)
     full = rafted.transmitted_forces(freq, "machine.Mx")

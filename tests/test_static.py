@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import vibiso
-from vibiso.static import LoadCase
+from vibiso.analysis.static import LoadCase
 
 G = 9.81
 

@@ -12,20 +12,20 @@ array([3.46, 4.93, 7.55])
 
 from importlib.metadata import PackageNotFoundError, version
 
-from .assembly import Matrices, assemble
-from .base_motion import BaseMotion, acceleration_transmissibility, base_motion_response
-from .builders import rafted, single_stage, two_stage, two_stage_isolator
+from .engine.assembly import Matrices, assemble
+from .analysis.base_motion import BaseMotion, acceleration_transmissibility, base_motion_response
+from .model.builders import rafted, single_stage, two_stage, two_stage_isolator
 from .errors import (AnalysisError, ModelError, RigidBodyModeWarning, VibisoError,
                      VibisoWarning)
-from .excitation import (EngineOrder, LoadResponse, PointLoad, Unbalance, load_response,
+from .analysis.excitation import (EngineOrder, LoadResponse, PointLoad, Unbalance, load_response,
                          order_response, unbalance_response)
-from .foundation import Foundation, FoundationResponse, foundation_response
-from .insertion import InsertionLoss, insertion_loss, rigid_insertion_loss
+from .analysis.foundation.coupling import Foundation, FoundationResponse, foundation_response
+from .analysis.foundation.insertion import InsertionLoss, insertion_loss, rigid_insertion_loss
 from .io import load
-from .modal import Modes, solve_modes
-from .model import GROUND, Isolator, RigidBody, System, isolator_axes
-from .random_vibration import RandomResponse, random_response
-from .response import FrequencyResponse, TransmittedForces, frf, transmitted_forces
+from .engine.modes import Modes, solve_modes
+from .model.system import GROUND, Isolator, RigidBody, System, isolator_axes
+from .analysis.random_vibration import RandomResponse, random_response
+from .analysis.response import FrequencyResponse, TransmittedForces, frf, transmitted_forces
 
 try:
     __version__ = version("vibiso")

@@ -31,9 +31,9 @@ import numpy as np
 from . import __version__
 from .errors import VibisoError, VibisoWarning
 from .io import load
-from .model import LOAD_NAMES
-from .response import KINDS, default_frequencies
-from .static import LOCAL_COMPONENTS
+from .model.system import LOAD_NAMES
+from .analysis.response import KINDS, default_frequencies
+from .analysis.static import LOCAL_COMPONENTS
 
 __all__ = ["main"]
 

@@ -1,4 +1,4 @@
-"""The model file's ``[foundation]`` table as a :class:`~vibiso.foundation.Foundation`.
+"""The model file's ``[foundation]`` table as a :class:`~vibiso.analysis.foundation.coupling.Foundation`.
 
 The table is described in ``docs/model-file.md``.  ``vibiso.load`` builds
 the system and leaves the foundation alone (a model is the machine and its
@@ -15,9 +15,9 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ModelError, did_you_mean
-from ..foundation import Foundation
-from ..foundation_sources import read_foundation_csv, read_foundation_uff
-from ..model import System
+from ..analysis.foundation.coupling import Foundation
+from ..analysis.foundation.sources import read_foundation_csv, read_foundation_uff
+from ..model.system import System
 from .model_file import load
 from .schema import FoundationEntry, ModelFile
 

@@ -16,23 +16,23 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel, ValidationError
 
-from .. import _coerce
-from ..builders import two_stage_isolator
+from ..model import coerce
+from ..model.builders import two_stage_isolator
 from ..errors import AnalysisError, ModelError, did_you_mean
-from ..excitation import PointLoad
-from ..forcing import Forcing
-from ..frequency_table import FrequencyTable, read_table_csv
-from ..model import (LOAD_NAMES, Isolator, RigidBody, System, check_references,
+from ..analysis.excitation import PointLoad
+from ..analysis.forcing import Forcing
+from ..model.frequency_table import FrequencyTable, read_table_csv
+from ..model.system import (LOAD_NAMES, Isolator, RigidBody, System, check_references,
                      isolator_axes)
-from ..response import load_vector
-from ..static import LoadCase
+from ..analysis.response import load_vector
+from ..analysis.static import LoadCase
 from .schema import ForcingEntry, FrequencyTableEntry, IsolatorEntry, ModelFile, PointLoadEntry
 
 __all__ = ["load", "load_dict"]
 
 
 def load(source: str | PathLike[str] | Mapping[str, Any]) -> System:
-    """Build a :class:`~vibiso.model.System` from a TOML model file or a dict.
+    """Build a :class:`~vibiso.model.system.System` from a TOML model file or a dict.
 
     Parameters
     ----------
@@ -68,7 +68,7 @@ def load(source: str | PathLike[str] | Mapping[str, Any]) -> System:
 
 
 def load_dict(data: Mapping[str, Any], file: str | None = None) -> System:
-    """Build a :class:`~vibiso.model.System` from a model-file dict.
+    """Build a :class:`~vibiso.model.system.System` from a model-file dict.
 
     Parameters
     ----------
@@ -111,7 +111,7 @@ def _build(model: ModelFile, base: Path) -> System:
             mass, upper, lower = built
             intermediates.append(mass)
             springs += [upper, lower]
-    gravity = _coerce.as_vector(model.gravity, "gravity")
+    gravity = coerce.as_vector(model.gravity, "gravity")
     load_cases = []
     for n, entry in enumerate(model.load_cases):
         try:
@@ -141,8 +141,8 @@ def _forcing(entry: ForcingEntry, bodies: list[RigidBody]) -> Forcing:
     if entry.frequency_hz is not None:
         frequency = entry.frequency_hz
     else:
-        rpm = _coerce.as_scalar(entry.rpm, "rpm", minimum=0.0, strict=True)
-        order = 1.0 if entry.order is None else _coerce.as_scalar(entry.order, "order",
+        rpm = coerce.as_scalar(entry.rpm, "rpm", minimum=0.0, strict=True)
+        order = 1.0 if entry.order is None else coerce.as_scalar(entry.order, "order",
                                                                    minimum=0.0, strict=True)
         frequency = rpm * order / 60.0
     if (entry.input is None) == (entry.load is None):
@@ -191,7 +191,7 @@ def _table(entry: FrequencyTableEntry | None, stiffness: Any, loss_factor: float
     if entry is None:
         return None
     try:
-        static = _coerce.as_six_by_six(stiffness, "stiffness", "stiffness")
+        static = coerce.as_six_by_six(stiffness, "stiffness", "stiffness")
         if entry.file is not None:
             extra = [k for k, v in entry.model_dump().items() if v is not None and k != "file"]
             if extra:
@@ -206,7 +206,7 @@ def _table(entry: FrequencyTableEntry | None, stiffness: Any, loss_factor: float
         n = len(entry.frequency_hz)
         ratio: Any = np.ones(n) if entry.stiffness_ratio is None else entry.stiffness_ratio
         if entry.stiffness is not None:
-            absolute = _coerce.as_float_array(entry.stiffness, "stiffness")
+            absolute = coerce.as_float_array(entry.stiffness, "stiffness")
             diagonal = np.diag(static)
             if absolute.shape != (n, 6):
                 raise ModelError(f"expected {n} rows of 6 values (along p, q, r, about p, q, "

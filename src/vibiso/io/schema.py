@@ -3,7 +3,7 @@
 It checks structure only (unknown and missing keys, strings versus numbers,
 finite scalars); the physics of the values (array shapes, positive mass,
 valid inertia and orientation) is checked once, by the core types in
-:mod:`vibiso.model`, whichever way a model is built.
+:mod:`vibiso.model.system`, whichever way a model is built.
 """
 
 from __future__ import annotations

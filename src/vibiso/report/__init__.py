@@ -21,8 +21,8 @@ from . import figures
 from .data import STEPS, ReportData, collect
 
 if TYPE_CHECKING:
-    from ..model import System
-    from ..static import StaticResult
+    from ..model.system import System
+    from ..analysis.static import StaticResult
 
 __all__ = ["write_report", "render_report", "collect", "ReportData", "STEPS"]
 

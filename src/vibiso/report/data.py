@@ -17,14 +17,14 @@ from numpy.typing import NDArray
 
 from .. import __version__
 from ..errors import AnalysisError
-from ..forcing import ForcingCheck
-from ..modal import EffectiveMass, Modes, effective_mass, strain_energy
-from ..model import LOAD_NAMES
-from ..response import FrequencyResponse, TransmittedForces, default_frequencies
+from ..analysis.forcing import ForcingCheck
+from ..engine.modes import EffectiveMass, Modes, effective_mass, strain_energy
+from ..model.system import LOAD_NAMES
+from ..analysis.response import FrequencyResponse, TransmittedForces, default_frequencies
 
 if TYPE_CHECKING:
-    from ..model import System
-    from ..static import StaticResult
+    from ..model.system import System
+    from ..analysis.static import StaticResult
 
 __all__ = ["ReportData", "collect", "STEPS"]
 
@@ -91,7 +91,7 @@ def collect(system: System, source: str | Path | None = None,
         The model file, for the report's name and hash.
     frequencies_hz : (nfreq,) array_like, optional
         The grid of the FRF and transmissibility plots; default
-        :func:`vibiso.response.default_frequencies`.
+        :func:`vibiso.analysis.response.default_frequencies`.
     on_step : callable, optional
         Called with each name of :data:`STEPS` once that step is done
         (a progress bar's hook).

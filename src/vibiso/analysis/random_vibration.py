@@ -16,12 +16,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .base_motion import BaseMotion, base_motion_response
-from .errors import AnalysisError
+from ..errors import AnalysisError
 from .excitation import PointLoad, _load_columns, _pick, load_response
 from .response import frequency_grid
 
 if TYPE_CHECKING:
-    from .model import System
+    from ..model.system import System
 
 __all__ = ["RandomResponse", "random_response"]
 

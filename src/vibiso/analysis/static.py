@@ -15,15 +15,15 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
-from . import _coerce
-from .assembly import element_map
-from .errors import AnalysisError, ModelError
-from .geometry import block_rotation
-from .modal import is_rigid
+from ..model import coerce
+from ..engine.assembly import element_map
+from ..errors import AnalysisError, ModelError
+from ..model.geometry import block_rotation
+from ..engine.modes import is_rigid
 from .response import load_resultant, load_vector
 
 if TYPE_CHECKING:
-    from .model import Isolator, System
+    from ..model.system import Isolator, System
 
 __all__ = ["STANDARD_GRAVITY", "LOCAL_COMPONENTS", "LoadCase", "IsolatorLoads", "StaticResult",
            "solve_static"]
@@ -60,9 +60,9 @@ class LoadCase:
             if not isinstance(self.name, str) or not self.name:
                 raise ModelError(f"expected a non-empty name, got {self.name!r}", key="name")
             object.__setattr__(self, "acceleration",
-                               _coerce.as_vector(self.acceleration, "acceleration"))
+                               coerce.as_vector(self.acceleration, "acceleration"))
             object.__setattr__(self, "loads", {
-                str(label): _coerce.as_scalar(value, f"loads.{label}")
+                str(label): coerce.as_scalar(value, f"loads.{label}")
                 for label, value in dict(self.loads).items()})
         except ModelError as err:
             raise err.located(element=f'load case "{self.name}"') from None
@@ -165,7 +165,7 @@ def solve_static(system: System, gravity: ArrayLike = (0.0, 0.0, -STANDARD_GRAVI
     -------
     tuple of StaticResult
     """
-    gravity = _coerce.as_vector(gravity, "gravity")
+    gravity = coerce.as_vector(gravity, "gravity")
     mats = system.matrices
     if is_rigid(scipy.linalg.eigh(mats.stiffness, mats.mass, eigvals_only=True)).any():
         raise AnalysisError("no static equilibrium: the model has rigid-body modes "

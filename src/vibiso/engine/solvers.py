@@ -36,11 +36,11 @@ import scipy.sparse
 from numpy.typing import NDArray
 
 from .assembly import element_dynamic_stiffness, element_map
-from .frequency_table import complex_scaling
-from .errors import AnalysisError
+from ..model.frequency_table import complex_scaling
+from ..errors import AnalysisError
 
 if TYPE_CHECKING:
-    from .model import System
+    from ..model.system import System
 
 __all__ = ["METHODS", "choose_method", "solve"]
 

@@ -10,14 +10,14 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from . import _coerce
-from .errors import ModelError
-from .model import LOAD_NAMES
+from ..model import coerce
+from ..errors import ModelError
+from ..model.system import LOAD_NAMES
 from .response import load_resultant, load_vector
 
 if TYPE_CHECKING:
-    from .modal import Modes
-    from .model import System
+    from ..engine.modes import Modes
+    from ..model.system import System
 
 __all__ = ["Forcing", "ForcingCheck", "check_forcing", "DEFAULT_BAND", "EXCITED_SHARE"]
 
@@ -53,10 +53,10 @@ class Forcing:
 
     def __post_init__(self) -> None:
         try:
-            object.__setattr__(self, "frequency_hz", _coerce.as_scalar(
+            object.__setattr__(self, "frequency_hz", coerce.as_scalar(
                 self.frequency_hz, "frequency_hz", minimum=0.0, strict=True))
-            object.__setattr__(self, "amplitude", _coerce.as_scalar(self.amplitude, "amplitude"))
-            band = _coerce.as_vector(self.band, "band", length=2)
+            object.__setattr__(self, "amplitude", coerce.as_scalar(self.amplitude, "amplitude"))
+            band = coerce.as_vector(self.band, "band", length=2)
             if not 0 < band[0] < 1 < band[1]:
                 raise ModelError(f"expected [low, high] with 0 < low < 1 < high, got {band.tolist()}",
                                  key="band")

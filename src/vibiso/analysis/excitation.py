@@ -3,10 +3,10 @@ rotating unbalance and engine orders, and the response to them.
 
 A load anywhere on a body becomes a generalised load at its CoG: a force
 ``f`` at ``p`` gives ``f`` and the moment ``(p - cog) x f``; a moment stays a
-moment.  The DOF response comes from :func:`vibiso.response.solve_displacements`,
+moment.  The DOF response comes from :func:`vibiso.analysis.response.solve_displacements`,
 and from it every isolator's deflection and force and the forces on the
 foundation (:class:`LoadResponse`).  Base motion is in
-:mod:`vibiso.base_motion`, random vibration in :mod:`vibiso.random_vibration`.
+:mod:`vibiso.analysis.base_motion`, random vibration in :mod:`vibiso.analysis.random_vibration`.
 
 Amplitudes are complex and peak, with time dependence ``exp(i w t)``; speeds
 are in rpm and an engine order ``n`` runs at ``n rpm / 60`` Hz.
@@ -22,15 +22,15 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _coerce
-from .assembly import element_dynamic_stiffness, element_map
-from .errors import AnalysisError, ModelError, did_you_mean
-from .geometry import block_rotation, point_transfer
-from .model import LOAD_NAMES
+from ..model import coerce
+from ..engine.assembly import element_dynamic_stiffness, element_map
+from ..errors import AnalysisError, ModelError, did_you_mean
+from ..model.geometry import block_rotation, point_transfer
+from ..model.system import LOAD_NAMES
 from .response import TransmittedForces, check_static, frequency_grid, solve_displacements
 
 if TYPE_CHECKING:
-    from .model import System
+    from ..model.system import System
 
 __all__ = ["PointLoad", "Unbalance", "EngineOrder", "LoadResponse", "OrderResponse",
            "point_load_vector", "load_response", "unbalance_response", "order_response",
@@ -58,7 +58,7 @@ def _complex_array(value: object, key: str) -> NDArray[np.complex128]:
 
 
 def _unit(value: object, key: str) -> NDArray[np.float64]:
-    vec = _coerce.as_vector(value, key)
+    vec = coerce.as_vector(value, key)
     norm = np.linalg.norm(vec)
     if norm == 0:
         raise ModelError("must not be the zero vector", key=key)
@@ -109,7 +109,7 @@ class PointLoad:
         try:
             if not isinstance(self.body, str) or not self.body:
                 raise ModelError(f"expected a body name, got {self.body!r}", key="body")
-            object.__setattr__(self, "point", _coerce.as_vector(self.point, "point"))
+            object.__setattr__(self, "point", coerce.as_vector(self.point, "point"))
             object.__setattr__(self, "direction", _unit(self.direction, "direction"))
             if self.kind not in _LOAD_KINDS:
                 raise ModelError(f'expected "force" or "moment", got {self.kind!r}'
@@ -179,11 +179,11 @@ class Unbalance:
         try:
             if not isinstance(self.body, str) or not self.body:
                 raise ModelError(f"expected a body name, got {self.body!r}", key="body")
-            object.__setattr__(self, "point", _coerce.as_vector(self.point, "point"))
+            object.__setattr__(self, "point", coerce.as_vector(self.point, "point"))
             object.__setattr__(self, "axis", _unit(self.axis, "axis"))
-            object.__setattr__(self, "mass_eccentricity", _coerce.as_scalar(
+            object.__setattr__(self, "mass_eccentricity", coerce.as_scalar(
                 self.mass_eccentricity, "mass_eccentricity", minimum=0.0, strict=True))
-            object.__setattr__(self, "phase_deg", _coerce.as_scalar(self.phase_deg, "phase_deg"))
+            object.__setattr__(self, "phase_deg", coerce.as_scalar(self.phase_deg, "phase_deg"))
         except ModelError as err:
             raise err.located(element=f'unbalance on "{self.body}"') from None
 
@@ -237,25 +237,25 @@ class EngineOrder:
     def __post_init__(self) -> None:
         where = f'engine order "{self.name or self.order}"'
         try:
-            object.__setattr__(self, "order", _coerce.as_scalar(self.order, "order", minimum=0.0,
+            object.__setattr__(self, "order", coerce.as_scalar(self.order, "order", minimum=0.0,
                                                                 strict=True))
             if not self.name:
                 object.__setattr__(self, "name", f"order {self.order:g}")
             if not isinstance(self.body, str) or not self.body:
                 raise ModelError(f"expected a body name, got {self.body!r}", key="body")
             if self.point is not None:
-                object.__setattr__(self, "point", _coerce.as_vector(self.point, "point"))
-            object.__setattr__(self, "phase_deg", _coerce.as_scalar(self.phase_deg, "phase_deg"))
+                object.__setattr__(self, "point", coerce.as_vector(self.point, "point"))
+            object.__setattr__(self, "phase_deg", coerce.as_scalar(self.phase_deg, "phase_deg"))
             rows = None
             if self.speeds_rpm is not None:
-                speeds = _coerce.as_float_array(self.speeds_rpm, "speeds_rpm")
+                speeds = coerce.as_float_array(self.speeds_rpm, "speeds_rpm")
                 if speeds.ndim != 1 or speeds.size < 2 or np.any(np.diff(speeds) <= 0):
                     raise ModelError("expected at least two strictly increasing speeds, got "
                                      f"{np.asarray(self.speeds_rpm).tolist()}", key="speeds_rpm")
                 object.__setattr__(self, "speeds_rpm", speeds)
                 rows = speeds.size
             for key in ("force", "moment"):
-                arr = _coerce.as_float_array(getattr(self, key), key)
+                arr = coerce.as_float_array(getattr(self, key), key)
                 if arr.shape != (3,) and arr.shape != (rows, 3):
                     table = f" or {rows}x3 (one row per table speed)" if rows else ""
                     raise ModelError(f"expected 3 values{table}, got shape {arr.shape}", key=key)
@@ -357,7 +357,7 @@ class LoadResponse:
                            _pick(self.inputs, input, "input")]
 
     def transmitted_forces(self, input: str | None = None) -> TransmittedForces:
-        """One input's forces on the foundation, a :class:`~vibiso.response.TransmittedForces`."""
+        """One input's forces on the foundation, a :class:`~vibiso.analysis.response.TransmittedForces`."""
         n = _pick(self.inputs, input, "input")
         return TransmittedForces(frequencies_hz=self.frequencies_hz,
                                  values=self.transmitted[..., n], isolators=self.grounded,
@@ -379,7 +379,7 @@ def _element_results(system: System, freq: NDArray[np.float64], q: NDArray[np.co
     ``ground`` is ``(nfreq, ngrounded, 6, nloads)``: the part of each grounded
     isolator's local deflection made by the ground's motion, or None for a
     still foundation.  The element force is the one
-    :func:`vibiso.response.transmitted_forces` computes: ``(K*(w) + i w C) d``.
+    :func:`vibiso.analysis.response.transmitted_forces` computes: ``(K*(w) + i w C) d``.
     """
     omega = 2 * np.pi * freq
     nfreq, nloads = len(freq), q.shape[2]

@@ -13,19 +13,19 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _coerce
-from .errors import ModelError, did_you_mean
+from . import coerce
+from ..errors import ModelError, did_you_mean
 from .geometry import compose_rotations
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
 
-    from .assembly import Matrices
-    from .forcing import Forcing, ForcingCheck
+    from ..engine.assembly import Matrices
+    from ..analysis.forcing import Forcing, ForcingCheck
     from .frequency_table import FrequencyTable
-    from .modal import Modes
-    from .response import FrequencyResponse, TransmittedForces
-    from .static import LoadCase, StaticResult
+    from ..engine.modes import Modes
+    from ..analysis.response import FrequencyResponse, TransmittedForces
+    from ..analysis.static import LoadCase, StaticResult
 
 __all__ = ["GROUND", "DOF_NAMES", "LOAD_NAMES", "DEFAULT_AXES", "FORMULATIONS", "RigidBody",
            "Isolator", "System", "isolator_axes", "check_references"]
@@ -76,10 +76,10 @@ class RigidBody:
     def __post_init__(self) -> None:
         try:
             _check_name(self.name, "a body")
-            object.__setattr__(self, "mass", _coerce.as_scalar(self.mass, "mass", minimum=0.0,
+            object.__setattr__(self, "mass", coerce.as_scalar(self.mass, "mass", minimum=0.0,
                                                                strict=True))
-            object.__setattr__(self, "inertia", _coerce.as_inertia(self.inertia))
-            object.__setattr__(self, "cog", _coerce.as_vector(self.cog, "cog"))
+            object.__setattr__(self, "inertia", coerce.as_inertia(self.inertia))
+            object.__setattr__(self, "cog", coerce.as_vector(self.cog, "cog"))
         except ModelError as err:
             raise err.located(element=f'body "{self.name}"') from None
 
@@ -126,14 +126,14 @@ def isolator_axes(
             if step[0] not in ("x", "y", "z"):
                 raise ModelError(f'unknown axis "{step[0]}"; the axis is "x", "y" or "z"',
                                  key=key)
-            steps.append((step[0], _coerce.as_scalar(step[1], key)))
+            steps.append((step[0], coerce.as_scalar(step[1], key)))
         return compose_rotations(steps) @ DEFAULT_AXES
     if axes is not None:
         if set(axes) != {"p", "q"}:
             raise ModelError(f"expected the keys p and q, got {', '.join(sorted(axes)) or 'none'}",
                              key="orientation.axes")
-        p = _coerce.as_vector(axes["p"], "orientation.axes.p")
-        q = _coerce.as_vector(axes["q"], "orientation.axes.q")
+        p = coerce.as_vector(axes["p"], "orientation.axes.p")
+        q = coerce.as_vector(axes["q"], "orientation.axes.q")
         for name, vec in (("p", p), ("q", q)):
             if np.linalg.norm(vec) == 0:
                 raise ModelError("must not be the zero vector", key=f"orientation.axes.{name}")
@@ -144,7 +144,7 @@ def isolator_axes(
                              key="orientation.axes")
         return np.column_stack([p, q, np.cross(p, q)])
     if matrix is not None:
-        return _coerce.as_axes(matrix, "orientation.matrix")
+        return coerce.as_axes(matrix, "orientation.matrix")
     return DEFAULT_AXES.copy()
 
 
@@ -192,7 +192,7 @@ class Isolator:
         The largest translational deflection allowed (m).
     table : FrequencyTable, optional
         Dynamic stiffness ratio and loss factor against frequency
-        (:mod:`vibiso.frequency_table`); it replaces ``loss_factor`` in the
+        (:mod:`vibiso.model.frequency_table`); it replaces ``loss_factor`` in the
         frequency response.  Static and modal analyses use ``stiffness``.
     formulation : {"paper", "bushing"}
         Where the deflection is measured and the forces act (above).
@@ -227,7 +227,7 @@ class Isolator:
                                  key="frequency_table")
             for key in ("rated_load", "max_deflection"):
                 if getattr(self, key) is not None:
-                    object.__setattr__(self, key, _coerce.as_scalar(
+                    object.__setattr__(self, key, coerce.as_scalar(
                         getattr(self, key), key, minimum=0.0, strict=True))
             for key in ("body_a", "body_b"):
                 value = getattr(self, key)
@@ -237,19 +237,19 @@ class Isolator:
                 raise ModelError('must be a body; the ground goes on body_b', key="body_a")
             if self.body_a == self.body_b:
                 raise ModelError(f'joins body "{self.body_a}" to itself', key="body_b")
-            point_a = _coerce.as_vector(self.point_a, "point_a")
-            point_b = point_a if self.point_b is None else _coerce.as_vector(self.point_b,
+            point_a = coerce.as_vector(self.point_a, "point_a")
+            point_b = point_a if self.point_b is None else coerce.as_vector(self.point_b,
                                                                             "point_b")
             object.__setattr__(self, "point_a", point_a)
             object.__setattr__(self, "point_b", point_b.copy())
             object.__setattr__(self, "elastic_centre", self._checked_centre())
             object.__setattr__(self, "stiffness",
-                               _coerce.as_six_by_six(self.stiffness, "stiffness", "stiffness"))
+                               coerce.as_six_by_six(self.stiffness, "stiffness", "stiffness"))
             object.__setattr__(self, "damping",
-                               _coerce.as_six_by_six(self.damping, "damping", "damping"))
-            object.__setattr__(self, "axes", _coerce.as_axes(self.axes, "orientation"))
+                               coerce.as_six_by_six(self.damping, "damping", "damping"))
+            object.__setattr__(self, "axes", coerce.as_axes(self.axes, "orientation"))
             object.__setattr__(self, "loss_factor",
-                               _coerce.as_scalar(self.loss_factor, "loss_factor", minimum=0.0))
+                               coerce.as_scalar(self.loss_factor, "loss_factor", minimum=0.0))
         except ModelError as err:
             raise err.located(element=f'isolator "{self.name}"') from None
 
@@ -268,7 +268,7 @@ class Isolator:
         # copy with moved points or the other formulation stays consistent.
         if self.elastic_centre is None:
             return None
-        return _coerce.as_vector(self.elastic_centre, "elastic_centre")
+        return coerce.as_vector(self.elastic_centre, "elastic_centre")
 
     @property
     def force_points(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -276,7 +276,7 @@ class Isolator:
 
         ``(point_a, point_b)`` for the paper's formulation, the elastic centre
         twice for a bushing (``elastic_centre``, or the midpoint of
-        ``point_a`` and ``point_b``).  :func:`vibiso.assembly.isolator_gather`
+        ``point_a`` and ``point_b``).  :func:`vibiso.engine.assembly.isolator_gather`
         evaluates each body's motion at its point; transmitted forces and the
         static ground reaction are reported at ``on_b``.
         """
@@ -305,9 +305,9 @@ class System:
     gravity : (3,) array_like
         m/s^2, for the static analysis; default ``[0, 0, -9.81]``.
     load_cases : sequence of LoadCase
-        Extra quasi-static load cases (:mod:`vibiso.static`).
+        Extra quasi-static load cases (:mod:`vibiso.analysis.static`).
     forcing : sequence of Forcing
-        The machine's forcing frequencies (:mod:`vibiso.forcing`).
+        The machine's forcing frequencies (:mod:`vibiso.analysis.forcing`).
     """
 
     bodies: tuple[RigidBody, ...]
@@ -318,14 +318,14 @@ class System:
     forcing: tuple[Forcing, ...] = ()
 
     def __post_init__(self) -> None:
-        from .forcing import Forcing
-        from .static import LoadCase
+        from ..analysis.forcing import Forcing
+        from ..analysis.static import LoadCase
 
         object.__setattr__(self, "bodies", tuple(self.bodies))
         object.__setattr__(self, "isolators", tuple(self.isolators))
         object.__setattr__(self, "load_cases", tuple(self.load_cases))
         object.__setattr__(self, "forcing", tuple(self.forcing))
-        object.__setattr__(self, "gravity", _coerce.as_vector(self.gravity, "gravity"))
+        object.__setattr__(self, "gravity", coerce.as_vector(self.gravity, "gravity"))
         for key, kind in (("load_cases", LoadCase), ("forcing", Forcing)):
             for n, item in enumerate(getattr(self, key)):
                 if not isinstance(item, kind):
@@ -358,7 +358,7 @@ class System:
     @cached_property
     def matrices(self) -> Matrices:
         """The assembled mass, stiffness and damping matrices (computed once)."""
-        from .assembly import assemble
+        from ..engine.assembly import assemble
         return assemble(self)
 
     @property
@@ -372,26 +372,26 @@ class System:
         With ``reference_hz`` the isolators with a frequency table take their
         stiffness at that frequency; by default every isolator its static one.
         ``n`` and ``fmax`` ask for the lowest modes only (a sparse solver);
-        see :func:`vibiso.modal.solve_modes`.
+        see :func:`vibiso.engine.modes.solve_modes`.
         """
-        from .modal import solve_modes
+        from ..engine.modes import solve_modes
         return solve_modes(self, reference_hz, n, fmax)
 
     def frf(self, frequencies_hz: ArrayLike, inputs: Sequence[str], outputs: Sequence[str],
             kind: str = "receptance", method: str = "auto") -> FrequencyResponse:
-        """Frequency response between unit loads and DOFs; see :func:`vibiso.response.frf`."""
-        from .response import frf
+        """Frequency response between unit loads and DOFs; see :func:`vibiso.analysis.response.frf`."""
+        from ..analysis.response import frf
         return frf(self, frequencies_hz, inputs, outputs, kind, method)
 
     def static(self) -> tuple[StaticResult, ...]:
         """Static equilibrium under gravity, then each load case; see
-        :func:`vibiso.static.solve_static`."""
-        from .static import solve_static
+        :func:`vibiso.analysis.static.solve_static`."""
+        from ..analysis.static import solve_static
         return solve_static(self, self.gravity, self.load_cases)
 
     def check_forcing(self) -> list[ForcingCheck]:
-        """Each forcing frequency against the modes; see :func:`vibiso.forcing.check_forcing`."""
-        from .forcing import check_forcing
+        """Each forcing frequency against the modes; see :func:`vibiso.analysis.forcing.check_forcing`."""
+        from ..analysis.forcing import check_forcing
         modes = self.modes() if self.forcing else None
         return [check_forcing(self, forcing, modes) for forcing in self.forcing]
 
@@ -399,13 +399,13 @@ class System:
                            input: str | Mapping[str, complex],
                            isolators: Sequence[str] | None = None,
                            method: str = "auto") -> TransmittedForces:
-        """Forces on the foundation; see :func:`vibiso.response.transmitted_forces`."""
-        from .response import transmitted_forces
+        """Forces on the foundation; see :func:`vibiso.analysis.response.transmitted_forces`."""
+        from ..analysis.response import transmitted_forces
         return transmitted_forces(self, frequencies_hz, input, isolators, method)
 
     def _repr_html_(self) -> str:
         """Bodies and isolators as HTML tables, for Jupyter."""
-        from ._html import system_html
+        from ..notebook import system_html
         return system_html(self)
 
 

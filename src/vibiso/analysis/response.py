@@ -17,15 +17,15 @@ import scipy.linalg
 import scipy.sparse
 from numpy.typing import ArrayLike, NDArray
 
-from . import solvers
-from .assembly import element_map, element_stiffness
-from .geometry import block_rotation
-from .errors import AnalysisError, did_you_mean
-from .modal import is_rigid
-from .model import DOF_NAMES, LOAD_NAMES
+from ..engine import solvers
+from ..engine.assembly import element_map, element_stiffness
+from ..model.geometry import block_rotation
+from ..errors import AnalysisError, did_you_mean
+from ..engine.modes import is_rigid
+from ..model.system import DOF_NAMES, LOAD_NAMES
 
 if TYPE_CHECKING:
-    from .model import System
+    from ..model.system import System
 
 __all__ = ["FrequencyResponse", "TransmittedForces", "frf", "transmitted_forces",
            "load_vector", "load_resultant", "default_frequencies", "frequency_grid",
@@ -52,7 +52,7 @@ class FrequencyResponse:
         DOF labels and load labels, in the order of ``values``' axes.
     kind : {"receptance", "mobility", "accelerance"}
     method : str
-        The solver path that computed it (:mod:`vibiso.solvers`).
+        The solver path that computed it (:mod:`vibiso.engine.solvers`).
     """
 
     frequencies_hz: NDArray[np.float64]
@@ -69,7 +69,7 @@ class FrequencyResponse:
 
     def _repr_html_(self) -> str:
         """A summary as HTML, for Jupyter."""
-        from ._html import frf_html
+        from ..notebook import frf_html
         return frf_html(self)
 
 
@@ -89,7 +89,7 @@ class TransmittedForces:
     excitation : dict of str to complex
         The load case: load label to complex amplitude.
     method : str
-        The solver path that computed it (:mod:`vibiso.solvers`).
+        The solver path that computed it (:mod:`vibiso.engine.solvers`).
     """
 
     frequencies_hz: NDArray[np.float64]
@@ -118,7 +118,7 @@ class TransmittedForces:
 
     def _repr_html_(self) -> str:
         """A summary as HTML, for Jupyter."""
-        from ._html import transmitted_html
+        from ..notebook import transmitted_html
         return transmitted_html(self)
 
 
@@ -241,7 +241,7 @@ def frf(system: System, frequencies_hz: ArrayLike, inputs: Sequence[str],
     kind : {"receptance", "mobility", "accelerance"}
     method : {"auto", "direct", "modal", "complex-modal", "condensed"}
         The solver path; ``"auto"`` picks the fastest exact one
-        (:func:`vibiso.solvers.choose_method`).
+        (:func:`vibiso.engine.solvers.choose_method`).
 
     Returns
     -------
@@ -294,7 +294,7 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
         Only these grounded isolators (memory and time grow with their
         number); default all of them.
     method : {"auto", "direct", "modal", "complex-modal", "condensed"}
-        The solver path (:mod:`vibiso.solvers`).
+        The solver path (:mod:`vibiso.engine.solvers`).
 
     Returns
     -------

@@ -26,10 +26,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from .model import DOF_NAMES
+from ..model.system import DOF_NAMES
 
 if TYPE_CHECKING:
-    from .model import System
+    from ..model.system import System
 
 __all__ = ["describe_mode", "COUPLED_SHARE", "DIRECTION_SHARE", "MEMBER_SHARE", "LEAD_SHARE"]
 

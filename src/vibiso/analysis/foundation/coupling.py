@@ -5,14 +5,14 @@ the force that reaches it depends on its receptance at the points where the
 isolators stand.  A :class:`Foundation` is that receptance matrix against
 frequency, for three translations or all six DOFs per point, in global axes;
 it comes from a table (arrays, or the files read by
-:mod:`vibiso.foundation_sources`) or from an analytic model
+:mod:`vibiso.analysis.foundation.sources`) or from an analytic model
 (:meth:`Foundation.springs`, :meth:`Foundation.infinite_plate`).
 
 :func:`foundation_response` couples it to a system by frequency-based
 substructuring at the attachment DOFs and gives the forces into the
 foundation, its motion there and the power transmitted into it.  The
 comparison with a machine bolted down without the mounting, the insertion
-loss, is in :mod:`vibiso.insertion`.
+loss, is in :mod:`vibiso.analysis.foundation.insertion`.
 """
 
 from __future__ import annotations
@@ -24,16 +24,16 @@ from typing import TYPE_CHECKING, Protocol
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _coerce
-from .assembly import element_dynamic_stiffness, element_map
-from .errors import AnalysisError, ModelError, did_you_mean
-from .geometry import block_rotation, point_transfer
-from .model import DOF_NAMES, LOAD_NAMES
-from .response import check_static, frequency_grid, load_vector
-from .solvers import CHUNK_ENTRIES
+from ...model import coerce
+from ...engine.assembly import element_dynamic_stiffness, element_map
+from ...errors import AnalysisError, ModelError, did_you_mean
+from ...model.geometry import block_rotation, point_transfer
+from ...model.system import DOF_NAMES, LOAD_NAMES
+from ..response import check_static, frequency_grid, load_vector
+from ...engine.solvers import CHUNK_ENTRIES
 
 if TYPE_CHECKING:
-    from .model import Isolator, System
+    from ...model.system import Isolator, System
 
 __all__ = ["Foundation", "FoundationResponse", "foundation_response", "POINT_DOFS"]
 
@@ -80,7 +80,7 @@ class Foundation:
         point at its ``point_b`` (several isolators may share one).
     model : AnalyticReceptance, optional
         Instead of ``frequencies_hz`` and ``receptance``: a model evaluated
-        at each frequency (see :mod:`vibiso.foundation_sources`).
+        at each frequency (see :mod:`vibiso.analysis.foundation.sources`).
     source : str
         Where the data came from, for messages.
     """
@@ -104,7 +104,7 @@ class Foundation:
         if self.dofs not in POINT_DOFS:
             raise ModelError(f"expected 3 or 6 DOFs per point, got {self.dofs!r}", key="dofs")
         if self.positions is not None:
-            pos = _coerce.as_float_array(self.positions, "positions")
+            pos = coerce.as_float_array(self.positions, "positions")
             if pos.shape != (len(points), 3):
                 raise ModelError(f"expected {len(points)} rows of 3 coordinates, got shape "
                                  f"{pos.shape}", key="positions")
@@ -114,7 +114,7 @@ class Foundation:
                              "an analytic model", key="receptance")
         if self.receptance is None:
             return
-        freq = _coerce.as_float_array(self.frequencies_hz, "frequencies_hz")
+        freq = coerce.as_float_array(self.frequencies_hz, "frequencies_hz")
         if freq.ndim != 1 or freq.size == 0 or freq[0] < 0 or np.any(np.diff(freq) <= 0):
             raise ModelError("frequencies must be a list >= 0 Hz, strictly increasing",
                              key="frequencies_hz")
@@ -147,7 +147,7 @@ class Foundation:
 
         0 Hz is not allowed: a mobility says nothing about the static receptance.
         """
-        freq = _coerce.as_float_array(frequencies_hz, "frequencies_hz")
+        freq = coerce.as_float_array(frequencies_hz, "frequencies_hz")
         if np.any(freq <= 0):
             raise ModelError("a mobility needs frequencies > 0 Hz to become a receptance",
                              key="frequencies_hz")
@@ -162,8 +162,8 @@ class Foundation:
     @classmethod
     def springs(cls, points: Sequence[str], stiffness: ArrayLike, loss_factor: float = 0.0,
                 *, positions: ArrayLike | None = None) -> Foundation:
-        """Uncoupled springs: see :class:`vibiso.foundation_sources.Springs`."""
-        from .foundation_sources import Springs
+        """Uncoupled springs: see :class:`vibiso.analysis.foundation.sources.Springs`."""
+        from .sources import Springs
         model = Springs(stiffness=stiffness, loss_factor=loss_factor, npoints=len(points))
         return cls(points=tuple(points), dofs=model.dofs, positions=positions, model=model,
                    source="uncoupled springs")
@@ -173,12 +173,12 @@ class Foundation:
                        density: float, poisson_ratio: float = 0.3, *,
                        positions: ArrayLike | None = None, normal: ArrayLike = (0, 0, 1),
                        coupled: bool = False) -> Foundation:
-        """An infinite thin plate: see :class:`vibiso.foundation_sources.InfinitePlate`.
+        """An infinite thin plate: see :class:`vibiso.analysis.foundation.sources.InfinitePlate`.
 
         With ``coupled`` the points' transfer receptances are included, which
         needs their ``positions``.
         """
-        from .foundation_sources import InfinitePlate
+        from .sources import InfinitePlate
         if coupled and positions is None:
             raise ModelError("the coupled plate needs the points' positions", key="positions")
         model = InfinitePlate(thickness=thickness, youngs_modulus=youngs_modulus,
@@ -338,7 +338,7 @@ def _ground_side(iso: Isolator) -> NDArray[np.float64]:
     """(6, 6): the isolator's local deflection from the motion of its ground point.
 
     The ground's motion is evaluated where the isolator's formulation
-    measures it (:attr:`~vibiso.model.Isolator.force_points`): at
+    measures it (:attr:`~vibiso.model.system.Isolator.force_points`): at
     ``point_b`` itself in the paper's formulation, carried rigidly from
     ``point_b`` to the elastic centre for a bushing.
     """
@@ -403,7 +403,7 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     frequencies_hz : (nfreq,) array_like
     input : str or mapping of str to complex
         A unit load label (``"machine.Fz"``) or a load case, as for
-        :func:`vibiso.response.transmitted_forces`.
+        :func:`vibiso.analysis.response.transmitted_forces`.
 
     Returns
     -------

@@ -1,4 +1,4 @@
-"""Where a :class:`~vibiso.foundation.Foundation` comes from: files and analytic models.
+"""Where a :class:`~vibiso.analysis.foundation.coupling.Foundation` comes from: files and analytic models.
 
 * :func:`read_foundation_csv`: a CSV file in long format, one matrix entry at
   one frequency per row.
@@ -21,10 +21,10 @@ import numpy as np
 import scipy.special
 from numpy.typing import ArrayLike, NDArray
 
-from . import _coerce
-from .errors import AnalysisError, ModelError, did_you_mean
-from .foundation import POINT_DOFS, Foundation
-from .model import DOF_NAMES
+from ...model import coerce
+from ...errors import AnalysisError, ModelError, did_you_mean
+from .coupling import POINT_DOFS, Foundation
+from ...model.system import DOF_NAMES
 
 __all__ = ["Springs", "InfinitePlate", "plate_point_mobility", "read_foundation_csv",
            "read_foundation_uff", "FRF_KINDS"]
@@ -55,7 +55,7 @@ class Springs:
     npoints: int
 
     def __post_init__(self) -> None:
-        k = _coerce.as_float_array(self.stiffness, "stiffness")
+        k = coerce.as_float_array(self.stiffness, "stiffness")
         if k.ndim == 1:
             k = np.tile(k, (self.npoints, 1))
         if k.shape not in ((self.npoints, 3), (self.npoints, 6)):
@@ -65,7 +65,7 @@ class Springs:
             raise ModelError("spring stiffnesses must be > 0", key="stiffness")
         object.__setattr__(self, "stiffness", k)
         object.__setattr__(self, "loss_factor",
-                           _coerce.as_scalar(self.loss_factor, "loss_factor", minimum=0.0))
+                           coerce.as_scalar(self.loss_factor, "loss_factor", minimum=0.0))
 
     @property
     def dofs(self) -> int:
@@ -89,10 +89,10 @@ def plate_point_mobility(thickness: float, youngs_modulus: float, density: float
     the mass per area; the mobility is real (a resistance) and independent of
     frequency (Cremer, Heckl and Petersson, *Structure-borne sound*).
     """
-    h = _coerce.as_scalar(thickness, "thickness", minimum=0.0, strict=True)
-    e = _coerce.as_scalar(youngs_modulus, "youngs_modulus", minimum=0.0, strict=True)
-    rho = _coerce.as_scalar(density, "density", minimum=0.0, strict=True)
-    nu = _coerce.as_scalar(poisson_ratio, "poisson_ratio")
+    h = coerce.as_scalar(thickness, "thickness", minimum=0.0, strict=True)
+    e = coerce.as_scalar(youngs_modulus, "youngs_modulus", minimum=0.0, strict=True)
+    rho = coerce.as_scalar(density, "density", minimum=0.0, strict=True)
+    nu = coerce.as_scalar(poisson_ratio, "poisson_ratio")
     if not -1 < nu < 0.5:
         raise ModelError(f"must be between -1 and 0.5, got {nu:g}", key="poisson_ratio")
     bending = e * h**3 / (12 * (1 - nu**2))
@@ -134,13 +134,13 @@ class InfinitePlate:
     npoints: int
 
     def __post_init__(self) -> None:
-        normal = _coerce.as_vector(self.normal, "normal")
+        normal = coerce.as_vector(self.normal, "normal")
         if np.linalg.norm(normal) == 0:
             raise ModelError("must not be the zero vector", key="normal")
         object.__setattr__(self, "normal", normal / np.linalg.norm(normal))
         if self.positions is not None:
             object.__setattr__(self, "positions",
-                               _coerce.as_float_array(self.positions, "positions"))
+                               coerce.as_float_array(self.positions, "positions"))
         self.mobility  # validates the material
 
     @property
@@ -227,7 +227,7 @@ def _assemble(entries: dict[tuple[tuple[str, int], tuple[str, int]],
         if absent:
             raise ModelError(f"no position for the points {', '.join(absent)}",
                              key="positions")
-        pos = np.array([_coerce.as_vector(positions[p], f"positions.{p}") for p in points])
+        pos = np.array([coerce.as_vector(positions[p], f"positions.{p}") for p in points])
     return Foundation(points=tuple(points), dofs=dofs, frequencies_hz=freq,
                       receptance=_to_receptance(matrix, freq, kind, source), positions=pos,
                       source=source)

@@ -1,4 +1,4 @@
-"""Global mass, stiffness and damping matrices of a :class:`~vibiso.model.System`.
+"""Global mass, stiffness and damping matrices of a :class:`~vibiso.model.system.System`.
 
 Each isolator's local matrices are turned to global axes (the paper's eq. 7,
 ``K_x = A K_p A^T`` for translations and rotations alike), then carried to
@@ -8,7 +8,7 @@ is one map per isolator, :class:`ElementMap`, from the DOFs of the bodies it
 joins to its local deflection; every element matrix is ``G^T K_local G``.
 A bushing (``formulation="bushing"``) is the same rule with both bodies'
 motions evaluated at its elastic centre instead of at their own points
-(:attr:`~vibiso.model.Isolator.force_points`).
+(:attr:`~vibiso.model.system.Isolator.force_points`).
 """
 
 from __future__ import annotations
@@ -19,11 +19,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from .frequency_table import complex_scaling
-from .geometry import block_rotation, point_transfer
+from ..model.frequency_table import complex_scaling
+from ..model.geometry import block_rotation, point_transfer
 
 if TYPE_CHECKING:
-    from .model import Isolator, System
+    from ..model.system import Isolator, System
 
 __all__ = ["Matrices", "ElementMap", "assemble", "assemble_sparse", "element_map",
            "isolator_gather", "element_stiffness", "element_dynamic_stiffness"]
@@ -107,7 +107,7 @@ def element_stiffness(iso: Isolator, omega: NDArray[np.float64]) -> NDArray[np.c
 
     ``K (1 + i eta sign(w))``, or with a frequency table ``K`` scaled per
     axis by its stiffness ratio and loss factor at each frequency (see
-    :func:`vibiso.frequency_table.complex_scaling`).  Viscous damping is not
+    :func:`vibiso.model.frequency_table.complex_scaling`).  Viscous damping is not
     included.
     """
     w = np.asarray(omega, dtype=float)
@@ -132,10 +132,10 @@ def isolator_gather(system: System, isolator: Isolator) -> list[tuple[int, float
     -------
     list of (body_index, sign, transfer)
         The deflection is ``sum(sign * transfer @ q[body])`` over the entries,
-        ``transfer`` being the (6, 6) :func:`~vibiso.geometry.point_transfer`
+        ``transfer`` being the (6, 6) :func:`~vibiso.model.geometry.point_transfer`
         of the point where that body's motion is evaluated: its attachment
         point for the paper's formulation, the elastic centre for a bushing
-        (:attr:`~vibiso.model.Isolator.force_points`).  The ground
+        (:attr:`~vibiso.model.system.Isolator.force_points`).  The ground
         contributes no entry.  A bushing's two transfers then carry the same
         point, so a rigid motion of both bodies gives no deflection.
     """

@@ -18,15 +18,15 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
-from .errors import AnalysisError, did_you_mean
-from .foundation import (POINT_DOFS, Foundation, FoundationResponse, _attachments,
+from ...errors import AnalysisError, did_you_mean
+from .coupling import (POINT_DOFS, Foundation, FoundationResponse, _attachments,
                          _check_load, _excitation, _power, foundation_response)
-from .geometry import point_transfer
-from .model import LOAD_NAMES
-from .response import frequency_grid, load_resultant, transmitted_forces
+from ...model.geometry import point_transfer
+from ...model.system import LOAD_NAMES
+from ..response import frequency_grid, load_resultant, transmitted_forces
 
 if TYPE_CHECKING:
-    from .model import System
+    from ...model.system import System
 
 __all__ = ["InsertionLoss", "bolted_response", "insertion_loss", "rigid_insertion_loss"]
 
@@ -79,7 +79,7 @@ def bolted_response(system: System, foundation: Foundation, frequencies_hz: Arra
     The body ``body`` (default: the one body the loads act on) is joined
     rigidly to the foundation at every attachment point; the other bodies
     (a raft, intermediate masses) and all isolators are removed.  Its CoG
-    motion ``q`` moves each point by ``u = T q`` (:func:`~vibiso.geometry.point_transfer`)
+    motion ``q`` moves each point by ``u = T q`` (:func:`~vibiso.model.geometry.point_transfer`)
     and ``u = R_f f``::
 
         [[-w^2 M, T^T], [T, -R_f]] [q; f] = [F; 0]
@@ -208,7 +208,7 @@ def rigid_insertion_loss(system: System, frequencies_hz: ArrayLike,
     Parameters
     ----------
     system, frequencies_hz, input
-        As for :func:`vibiso.response.transmitted_forces`.
+        As for :func:`vibiso.analysis.response.transmitted_forces`.
     measure : {"force", "moment"} or a component ``"Fx"`` ... ``"Mz"``
         ``"force"``: the magnitude of the resultant force vector;
         ``"moment"``: of the resultant moment about ``about``.

@@ -19,8 +19,8 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _coerce
-from .errors import FrequencyTableWarning, ModelError, did_you_mean
+from . import coerce
+from ..errors import FrequencyTableWarning, ModelError, did_you_mean
 
 __all__ = ["FrequencyTable", "read_table_csv", "AXIS_NAMES", "complex_scaling"]
 
@@ -30,7 +30,7 @@ AXIS_NAMES = ("p", "q", "r", "rp", "rq", "rr")
 
 def _per_axis(value: object, key: str, rows: int) -> NDArray[np.float64]:
     """n values (the same for every axis) or n x 6, as an (n, 6) array."""
-    arr = _coerce.as_float_array(value, key)
+    arr = coerce.as_float_array(value, key)
     if arr.shape == (rows,):
         return np.repeat(arr[:, None], 6, axis=1)
     if arr.shape == (rows, 6):
@@ -62,7 +62,7 @@ class FrequencyTable:
     source: str = ""
 
     def __post_init__(self) -> None:
-        freq = _coerce.as_float_array(self.frequency_hz, "frequency_hz")
+        freq = coerce.as_float_array(self.frequency_hz, "frequency_hz")
         if freq.ndim != 1 or freq.size == 0:
             raise ModelError("expected a list of frequencies", key="frequency_hz")
         if freq[0] <= 0 or np.any(np.diff(freq) <= 0):

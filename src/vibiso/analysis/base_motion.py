@@ -18,17 +18,17 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _coerce
-from .assembly import element_dynamic_stiffness, element_map
-from .errors import AnalysisError, ModelError, did_you_mean
+from ..model import coerce
+from ..engine.assembly import element_dynamic_stiffness, element_map
+from ..errors import AnalysisError, ModelError, did_you_mean
 from .excitation import LoadResponse, _complex_array, _element_results
 from .response import frequency_grid
-from .solvers import CHUNK_ENTRIES
-from .geometry import point_transfer
-from .model import DOF_NAMES, RigidBody, System
+from ..engine.solvers import CHUNK_ENTRIES
+from ..model.geometry import point_transfer
+from ..model.system import DOF_NAMES, RigidBody, System
 
 if TYPE_CHECKING:
-    from .model import Isolator
+    from ..model.system import Isolator
 
 __all__ = ["BaseMotion", "base_motion_response", "acceleration_transmissibility",
            "BASE_INPUTS"]
@@ -65,7 +65,7 @@ class BaseMotion:
             if (self.acceleration is None) == (self.points is None):
                 raise ModelError("give exactly one of acceleration (uniform) or points "
                                  "(per ground attachment)", key="acceleration")
-            object.__setattr__(self, "about", _coerce.as_vector(self.about, "about"))
+            object.__setattr__(self, "about", coerce.as_vector(self.about, "about"))
             if self.acceleration is not None:
                 acc = _complex_array(self.acceleration, "acceleration")
                 if acc.shape != (6,):
@@ -107,7 +107,7 @@ def _dynamic_solve(system: System, freq: NDArray[np.float64],
                    rhs: NDArray[np.complex128]) -> NDArray[np.complex128]:
     """``(nfreq, ndof, nloads)`` response to loads that change with frequency.
 
-    :func:`vibiso.response.solve_displacements` takes one load matrix for the
+    :func:`vibiso.analysis.response.solve_displacements` takes one load matrix for the
     whole grid; base motion's load depends on ``w``, so this solves
     ``Z(w) q = rhs(w)`` with the same chunked dynamic stiffness.
     """
@@ -184,7 +184,7 @@ def acceleration_transmissibility(system: System, frequencies_hz: ArrayLike,
     about the point ``about``); ``result.motion("machine.z", "ground.z",
     kind="acceleration")`` is the vertical acceleration transmissibility.
     """
-    about = _coerce.as_vector(about, "about")
+    about = coerce.as_vector(about, "about")
     motions = {label: BaseMotion(acceleration=np.eye(6)[n], about=about)
                for n, label in enumerate(BASE_INPUTS)}
     return base_motion_response(system, frequencies_hz, motions)

@@ -14,10 +14,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _coerce
-from .errors import ModelError
+from . import coerce
+from ..errors import ModelError
 from .frequency_table import FrequencyTable
-from .model import DEFAULT_AXES, GROUND, Isolator, RigidBody, System
+from .system import DEFAULT_AXES, GROUND, Isolator, RigidBody, System
 
 __all__ = ["two_stage_isolator", "single_stage", "two_stage", "rafted"]
 
@@ -52,7 +52,7 @@ def two_stage_isolator(
     Parameters
     ----------
     name, body_a, point_a, body_b, point_b, stiffness, axes, loss_factor, damping
-        As for :class:`~vibiso.model.Isolator`; ``stiffness``, ``loss_factor``
+        As for :class:`~vibiso.model.system.Isolator`; ``stiffness``, ``loss_factor``
         and ``damping`` are the upper spring's.
     mass : float
         The intermediate mass (kg).
@@ -63,7 +63,7 @@ def two_stage_isolator(
     cog : (3,) array_like, optional
         Its CoG; default ``point_a``.
     rated_load, max_deflection : float, optional
-        The upper spring's ratings (see :class:`~vibiso.model.Isolator`).
+        The upper spring's ratings (see :class:`~vibiso.model.system.Isolator`).
     table : FrequencyTable, optional
         The upper spring's frequency table.
     lower_stiffness, lower_loss_factor, lower_damping, lower_rated_load, lower_max_deflection
@@ -85,16 +85,16 @@ def two_stage_isolator(
         # (body_a = ground is the upper spring's own error.)
         if body_a == body_b != GROUND:
             raise ModelError(f'joins body "{body_a}" to itself', key="body_b")
-        point_a = _coerce.as_vector(point_a, "point_a")
-        point_b = point_a if point_b is None else _coerce.as_vector(point_b, "point_b")
-        axes = _coerce.as_axes(axes, "orientation")
+        point_a = coerce.as_vector(point_a, "point_a")
+        point_b = point_a if point_b is None else coerce.as_vector(point_b, "point_b")
+        axes = coerce.as_axes(axes, "orientation")
     except ModelError as err:
         raise err.located(element=f'isolator "{name}"') from None
     # The inertia is given in the isolator's unrotated frame; the frame turns by
     # the rotation that takes the default axes to these axes.
     turn = axes @ DEFAULT_AXES.T
     try:
-        tensor = _coerce.as_inertia(inertia)
+        tensor = coerce.as_inertia(inertia)
         body = RigidBody(name=f"{name}.mass", mass=mass, inertia=turn @ tensor @ turn.T,
                          cog=point_a if cog is None else cog, intermediate_of=name)
     except ModelError as err:
@@ -148,7 +148,7 @@ def single_stage(
     axes : (3, 3) or (n, 3, 3) array_like, optional
         Local axes, one for all or one per isolator.
     loss_factor, damping
-        As for :class:`~vibiso.model.Isolator`, the same for every isolator.
+        As for :class:`~vibiso.model.system.Isolator`, the same for every isolator.
     name : str
 
     Returns

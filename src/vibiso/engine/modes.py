@@ -17,12 +17,12 @@ from numpy.typing import NDArray
 
 from .assembly import element_map
 from .describe import describe_mode
-from .errors import AnalysisError, RigidBodyModeWarning
-from .geometry import point_transfer
-from .model import DOF_NAMES
+from ..errors import AnalysisError, RigidBodyModeWarning
+from ..model.geometry import point_transfer
+from ..model.system import DOF_NAMES
 
 if TYPE_CHECKING:
-    from .model import System
+    from ..model.system import System
 
 __all__ = ["Modes", "solve_modes", "is_rigid", "RIGID_TOLERANCE", "EffectiveMass",
            "effective_mass", "strain_energy"]
@@ -90,7 +90,7 @@ class Modes:
 
     def _repr_html_(self) -> str:
         """The modes as an HTML table, for Jupyter."""
-        from ._html import modes_html
+        from ..notebook import modes_html
         return modes_html(self)
 
 

@@ -1,0 +1,1 @@
+"""Flexible foundations: receptance models, coupling and insertion loss."""

@@ -1,0 +1,1 @@
+"""The engine: assembly, the element layer, the solver dispatch and the modes."""
