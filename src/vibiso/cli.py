@@ -31,7 +31,7 @@ import numpy as np
 from . import __version__
 from .errors import VibisoError, VibisoWarning
 from .io import load
-from .model.system import LOAD_NAMES
+from .model.labels import LOAD_NAMES
 from .analysis.response import KINDS, default_frequencies
 from .analysis.static import LOCAL_COMPONENTS
 

@@ -26,7 +26,7 @@ from ..model import coerce
 from ..engine.assembly import element_dynamic_stiffness, element_map
 from ..errors import AnalysisError, ModelError, did_you_mean
 from ..model.geometry import block_rotation, point_transfer
-from ..model.system import LOAD_NAMES
+from ..model.labels import LOAD_NAMES
 from .response import TransmittedForces, check_static, frequency_grid, solve_displacements
 
 if TYPE_CHECKING:

@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 
 from ..model import coerce
 from ..errors import ModelError
-from ..model.system import LOAD_NAMES
+from ..model.labels import LOAD_NAMES
 from .response import load_resultant, load_vector
 
 if TYPE_CHECKING:

@@ -22,7 +22,7 @@ from ..engine.assembly import element_map, element_stiffness
 from ..model.geometry import block_rotation
 from ..errors import AnalysisError, did_you_mean
 from ..engine.modes import is_rigid
-from ..model.system import DOF_NAMES, LOAD_NAMES
+from ..model.labels import DOF_NAMES, LOAD_NAMES
 
 if TYPE_CHECKING:
     from ..model.system import System

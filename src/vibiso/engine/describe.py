@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from ..model.system import DOF_NAMES
+from ..model.labels import DOF_NAMES
 
 if TYPE_CHECKING:
     from ..model.system import System

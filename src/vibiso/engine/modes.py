@@ -19,7 +19,7 @@ from .assembly import element_map
 from .describe import describe_mode
 from ..errors import AnalysisError, RigidBodyModeWarning
 from ..model.geometry import point_transfer
-from ..model.system import DOF_NAMES
+from ..model.labels import DOF_NAMES
 
 if TYPE_CHECKING:
     from ..model.system import System

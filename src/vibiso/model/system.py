@@ -16,6 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import coerce
 from ..errors import ModelError, did_you_mean
 from .geometry import compose_rotations
+from .labels import DOF_NAMES, GROUND, LOAD_NAMES
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
@@ -30,9 +31,6 @@ if TYPE_CHECKING:
 __all__ = ["GROUND", "DOF_NAMES", "LOAD_NAMES", "DEFAULT_AXES", "FORMULATIONS", "RigidBody",
            "Isolator", "System", "isolator_axes", "check_references"]
 
-GROUND = "ground"
-DOF_NAMES = ("x", "y", "z", "rx", "ry", "rz")
-LOAD_NAMES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 #: An isolator's formulations: the paper's, and a bushing acting at an elastic centre.
 FORMULATIONS = ("paper", "bushing")
 #: Unrotated isolator axes, columns p, q, r: p = global z, q = global x, r = global y.

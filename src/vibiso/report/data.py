@@ -19,7 +19,7 @@ from .. import __version__
 from ..errors import AnalysisError
 from ..analysis.forcing import ForcingCheck
 from ..engine.modes import EffectiveMass, Modes, effective_mass, strain_energy
-from ..model.system import LOAD_NAMES
+from ..model.labels import LOAD_NAMES
 from ..analysis.response import FrequencyResponse, TransmittedForces, default_frequencies
 
 if TYPE_CHECKING:

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..model.system import DOF_NAMES, LOAD_NAMES
+from ..model.labels import DOF_NAMES, LOAD_NAMES
 from .data import ReportData
 
 __all__ = ["db", "mode_labels", "view3d_geometry", "mode_bars", "energy_heatmap",

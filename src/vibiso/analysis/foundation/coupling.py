@@ -28,7 +28,7 @@ from ...model import coerce
 from ...engine.assembly import element_dynamic_stiffness, element_map
 from ...errors import AnalysisError, ModelError, did_you_mean
 from ...model.geometry import block_rotation, point_transfer
-from ...model.system import DOF_NAMES, LOAD_NAMES
+from ...model.labels import DOF_NAMES, LOAD_NAMES
 from ..response import check_static, frequency_grid, load_vector
 from ...engine.solvers import CHUNK_ENTRIES
 

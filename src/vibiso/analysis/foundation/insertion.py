@@ -22,7 +22,7 @@ from ...errors import AnalysisError, did_you_mean
 from .coupling import (POINT_DOFS, Foundation, FoundationResponse, _attachments,
                          _check_load, _excitation, _power, foundation_response)
 from ...model.geometry import point_transfer
-from ...model.system import LOAD_NAMES
+from ...model.labels import LOAD_NAMES
 from ..response import frequency_grid, load_resultant, transmitted_forces
 
 if TYPE_CHECKING:

@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 from ...model import coerce
 from ...errors import AnalysisError, ModelError, did_you_mean
 from .coupling import POINT_DOFS, Foundation
-from ...model.system import DOF_NAMES
+from ...model.labels import DOF_NAMES
 
 __all__ = ["Springs", "InfinitePlate", "plate_point_mobility", "read_foundation_csv",
            "read_foundation_uff", "FRF_KINDS"]
