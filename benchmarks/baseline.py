@@ -10,9 +10,9 @@ from __future__ import annotations
 import numpy as np
 
 import vibiso
+from vibiso.analysis.response import load_vector
 from vibiso.engine.assembly import element_map, element_stiffness
 from vibiso.model.geometry import block_rotation
-from vibiso.analysis.response import load_vector
 
 
 def transmitted_forces(system: vibiso.System, frequencies_hz, load: str) -> np.ndarray:

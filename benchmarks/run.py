@@ -39,10 +39,10 @@ def _peak_mb() -> float:
 
 
 def run_case(model: str, what: str, count: int, baseline_count: int) -> dict:
-    import models
     import baseline
+    import models
 
-    system = eval(model, vars(models))  # noqa: S307 - our own generator names
+    system = eval(model, vars(models))
     load = f"{system.bodies[0].name}.Fz"
     out = {"ndof": system.ndof, "isolators": len(system.isolators)}
     if what == "modes":

@@ -25,6 +25,7 @@ hypothesis strategies anew on every draw costs more than drawing from them.
 from __future__ import annotations
 
 import functools
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -77,12 +78,12 @@ _OFFSET = _SIGNED_VECTOR.map(lambda v: 0.3 * np.array(v))
 _BOOLEANS = st.booleans()
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _integers(low: int, high: int) -> st.SearchStrategy[int]:
     return st.integers(low, high)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _choice(options: tuple) -> st.SearchStrategy:
     return st.sampled_from(options)
 
@@ -376,7 +377,7 @@ def off_resonance_frequencies(draw: st.DrawFn, system: vibiso.System,
     """
     natural = natural_frequencies(system)
     edges = np.concatenate([[0.0], natural, [2 * natural[-1]]])
-    gaps = [(lo, hi) for lo, hi in zip(edges[:-1], edges[1:]) if hi - lo >= 0.01 * hi]
+    gaps = [(lo, hi) for lo, hi in itertools.pairwise(edges) if hi - lo >= 0.01 * hi]
     out = []
     for _ in range(count):
         lo, hi = gaps[draw(st.integers(0, len(gaps) - 1))]

@@ -21,14 +21,14 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 from numpy.typing import NDArray
-from strategies import rotations, spd_matrices, systems
-from test_model_file import changed, expect_error, single_stage, two_stage, write
 
 import vibiso
+from strategies import rotations, spd_matrices, systems
+from test_model_file import changed, expect_error, single_stage, two_stage, write
 from vibiso import Isolator, ModelError, RigidBody, System
+from vibiso.analysis.static import LoadCase, solve_static
 from vibiso.engine.assembly import element_map
 from vibiso.model.system import LOAD_NAMES
-from vibiso.analysis.static import LoadCase, solve_static
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 PROPERTY = settings(max_examples=30, deadline=None)

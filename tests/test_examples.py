@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 import vibiso
-
 from conftest import EXAMPLES
 
 G = 9.81

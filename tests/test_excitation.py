@@ -12,14 +12,24 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import vibiso
-from vibiso.analysis.base_motion import BaseMotion, acceleration_transmissibility, base_motion_response
-from vibiso.errors import AnalysisError, ModelError
-from vibiso.analysis.excitation import (EngineOrder, PointLoad, Unbalance, load_response,
-                               order_response, point_load_vector, unbalance_response)
+from strategies import off_resonance_frequencies, systems
+from vibiso.analysis.base_motion import (
+    BaseMotion,
+    acceleration_transmissibility,
+    base_motion_response,
+)
+from vibiso.analysis.excitation import (
+    EngineOrder,
+    PointLoad,
+    Unbalance,
+    load_response,
+    order_response,
+    point_load_vector,
+    unbalance_response,
+)
 from vibiso.analysis.random_vibration import random_response
 from vibiso.analysis.response import load_resultant
-
-from strategies import off_resonance_frequencies, systems
+from vibiso.errors import AnalysisError, ModelError
 
 MASS = 250.0
 K_LOCAL = [2e6, 8e5, 1.2e6, 3e4, 4e4, 5e4]  # along p = z, q = x, r = y; about them
@@ -218,7 +228,8 @@ def test_slow_ground_rotation_leaves_offset_bushings_unstrained():
     about = np.array([0.3, -0.2, 0.1])
     t = acceleration_transmissibility(system, [1e-3], about=about)
     got = t.displacements[0] * -(2 * np.pi * 1e-3) ** 2
-    np.testing.assert_allclose(got, vibiso.model.geometry.point_transfer(body.cog - about), atol=1e-6)
+    expected = vibiso.model.geometry.point_transfer(body.cog - about)
+    np.testing.assert_allclose(got, expected, atol=1e-6)
     assert np.abs(t.deflections[0]).max() < 1e-6 * np.abs(t.displacements[0]).max()
 
 

@@ -11,16 +11,23 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from strategies import log_uniform, off_resonance_frequencies, systems
 
 import vibiso
+from strategies import log_uniform, off_resonance_frequencies, systems
+from vibiso.analysis.foundation.coupling import Foundation, foundation_response
+from vibiso.analysis.foundation.insertion import (
+    bolted_response,
+    insertion_loss,
+    rigid_insertion_loss,
+)
+from vibiso.analysis.foundation.sources import (
+    plate_point_mobility,
+    read_foundation_csv,
+    read_foundation_uff,
+)
 from vibiso.engine.assembly import element_map, element_stiffness
 from vibiso.errors import AnalysisError, ModelError
-from vibiso.analysis.foundation.coupling import Foundation, foundation_response
-from vibiso.analysis.foundation.sources import (plate_point_mobility, read_foundation_csv,
-                                       read_foundation_uff)
 from vibiso.model.geometry import block_rotation, point_transfer
-from vibiso.analysis.foundation.insertion import bolted_response, insertion_loss, rigid_insertion_loss
 
 ROOT = Path(__file__).resolve().parent.parent
 FREQ = np.array([0.5, 2.0, 4.5, 9.0, 30.0, 120.0])
@@ -146,11 +153,12 @@ def test_block_on_springs_as_receptance_equals_block_as_body(formulation):
     block = vibiso.RigidBody("block", 3000.0, [400.0, 700.0, 900.0], cog=[0.0, 0.05, -0.3])
     corners = np.array([[0.6, 0.4, 0.0], [0.6, -0.4, 0.0], [-0.6, 0.4, 0.0], [-0.6, -0.4, 0.0]])
     mount = dict(stiffness=[1e6, 4e5, 5e5, 2e3, 3e3, 4e3], loss_factor=0.1)
-    upper = [vibiso.Isolator(f"U{n}", "machine", p + [0, 0, 0.1], body_b="block", point_b=p,
+    up, down = np.array([0.0, 0.0, 0.1]), np.array([0.0, 0.0, -0.6])  # from each corner
+    upper = [vibiso.Isolator(f"U{n}", "machine", p + up, body_b="block", point_b=p,
                              axes=vibiso.isolator_axes(rotations_deg=[["x", 10.0 * n]]),
                              formulation=formulation, **mount)
              for n, p in enumerate(corners)]
-    lower = [vibiso.Isolator(f"L{n}", "block", p + [0, 0, -0.6],
+    lower = [vibiso.Isolator(f"L{n}", "block", p + down,
                              stiffness=[2e7, 8e6, 9e6, 0, 0, 0], loss_factor=0.3)
              for n, p in enumerate(corners)]
     whole = vibiso.System((machine, block), (*upper, *lower))
@@ -419,7 +427,7 @@ def test_singular_and_undefined_cases_are_analysis_errors(single_stage):
     with pytest.raises(AnalysisError, match="the load has no resultant force"):
         rigid_insertion_loss(single_stage, FREQ, "machine.Mx")
     lossless = Foundation.springs(names, [1e8] * 3)
-    with pytest.raises(AnalysisError, match='absorbs no power .* measure="velocity"'):
+    with pytest.raises(AnalysisError, match=r'absorbs no power .* measure="velocity"'):
         insertion_loss(single_stage, lossless, FREQ, "machine.Fz")
     with pytest.raises(AnalysisError, match='unknown measure "powr" \\(did you mean "power"'):
         insertion_loss(single_stage, lossless, FREQ, "machine.Fz", measure="powr")

@@ -52,7 +52,7 @@ def test_plot_modes_default_groups_the_lowest_six(two_stage_modes):
     for k, bars in enumerate(ax.containers):
         # 42 DOF: the intermediate masses are left out, the machine's six DOFs remain.
         assert np.array_equal(_heights(bars), two_stage_modes.shapes[:6, k])
-    assert [t.get_text() for t in ax.get_legend().get_texts()][0] == "mode 1: 3.46 Hz"
+    assert ax.get_legend().get_texts()[0].get_text() == "mode 1: 3.46 Hz"
 
 
 def test_plot_modes_on_given_axes_and_chosen_dofs(two_stage_modes):

@@ -23,9 +23,9 @@ from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
-from strategies import box_inertia, off_resonance_frequencies, rotations, systems
 
 import vibiso
+from strategies import box_inertia, off_resonance_frequencies, rotations, systems
 from vibiso.model.system import DEFAULT_AXES, DOF_NAMES, GROUND, LOAD_NAMES
 
 PROPERTY = settings(max_examples=30, deadline=None)

@@ -8,10 +8,9 @@ import numpy as np
 import pytest
 
 import vibiso
+from conftest import EXAMPLES
 from vibiso.report import collect, render_report
 from vibiso.report.figures import box_size, db
-
-from conftest import EXAMPLES
 
 pytestmark = pytest.mark.slow
 
@@ -31,7 +30,7 @@ def report(request):
 
 
 def test_curves_are_the_api_numbers_to_the_last_digit(report):
-    path, system, data, html = report
+    _, system, data, html = report
     figures = _embedded(html, "figures-data")
     f = data.frequencies_hz
     seen = 0

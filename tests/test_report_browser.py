@@ -13,9 +13,8 @@ import numpy as np
 import pytest
 
 import vibiso
-from vibiso.report import write_report
-
 from conftest import EXAMPLES
+from vibiso.report import write_report
 
 CHROMIUM = Path("/usr/bin/chromium")
 playwright = pytest.importorskip("playwright.sync_api", reason="Playwright for Python is not "
@@ -78,7 +77,8 @@ def test_every_plot_is_drawn(page):
                              "document.getElementById('figures-data').textContent)).length")
     drawn = page.evaluate("document.querySelectorAll('.js-plotly-plot').length")
     assert drawn == expected + 1  # and the 3D view
-    lines = page.evaluate("document.querySelectorAll('#fig-transmitted-0 .scatterlayer path.js-line').length")
+    lines = page.evaluate(
+        "document.querySelectorAll('#fig-transmitted-0 .scatterlayer path.js-line').length")
     assert lines >= 6
 
 

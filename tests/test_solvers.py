@@ -8,10 +8,9 @@ from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 
 import vibiso
+from strategies import off_resonance_frequencies, systems
 from vibiso.engine import solvers
 from vibiso.model.frequency_table import FrequencyTable
-
-from strategies import off_resonance_frequencies, systems
 
 RTOL = 1e-9
 # Shrinking these models takes minutes; a failure is reported as drawn.
@@ -99,7 +98,8 @@ def test_the_paper_examples_choose_and_agree(two_stage, rafted):
     assert solvers.choose_method(rafted_tabled) == "direct"  # no intermediate masses
     _compare(rafted_tabled, freq, "direct")
     mixed = dataclasses.replace(two_stage, isolators=tuple(
-        dataclasses.replace(i, loss_factor=0.02 * (n % 5)) for n, i in enumerate(two_stage.isolators)))
+        dataclasses.replace(i, loss_factor=0.02 * (n % 5))
+        for n, i in enumerate(two_stage.isolators)))
     method = solvers.choose_method(mixed)
     assert method in ("complex-modal", "condensed")
     _compare(mixed, np.concatenate([[0.0], freq]), method)
@@ -123,7 +123,8 @@ def test_a_path_that_does_not_apply_is_refused(two_stage):
 
 def test_chosen_isolators_only(two_stage):
     all_of_them = two_stage.transmitted_forces([5.0, 50.0], "machine.Fz")
-    two = two_stage.transmitted_forces([5.0, 50.0], "machine.Fz", isolators=["I3.lower", "I1.lower"])
+    two = two_stage.transmitted_forces([5.0, 50.0], "machine.Fz",
+                                       isolators=["I3.lower", "I1.lower"])
     assert two.isolators == ("I3.lower", "I1.lower")
     np.testing.assert_allclose(two.values[:, 0], all_of_them.values[:, 2], rtol=1e-12)
     with pytest.raises(vibiso.AnalysisError, match=r'unknown grounded isolator "I1.upper"'):
@@ -163,7 +164,7 @@ def test_condensation_by_mount_type_matches_direct():
                                                table=table, lower_table=table))
     single = vibiso.Isolator("S", "raft", [0.0, 0.0, 0.0], stiffness, damping=[50.0] * 6)
     system = vibiso.System((machine, raft, *[p[0] for p in parts]),
-                           tuple(s for p in parts for s in p[1:]) + (single,))
+                           (*[s for p in parts for s in p[1:]], single))
     assert solvers.choose_method(system) == "condensed"
     assert solvers._mount_groups(system, solvers._two_stage_plan(system))["count"] == 2
     _compare(system, np.geomspace(1.0, 1000.0, 23), "condensed")

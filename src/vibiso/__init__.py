@@ -12,20 +12,26 @@ array([3.46, 4.93, 7.55])
 
 from importlib.metadata import PackageNotFoundError, version
 
-from .engine.assembly import Matrices, assemble
 from .analysis.base_motion import BaseMotion, acceleration_transmissibility, base_motion_response
-from .model.builders import rafted, single_stage, two_stage, two_stage_isolator
-from .errors import (AnalysisError, ModelError, RigidBodyModeWarning, VibisoError,
-                     VibisoWarning)
-from .analysis.excitation import (EngineOrder, LoadResponse, PointLoad, Unbalance, load_response,
-                         order_response, unbalance_response)
+from .analysis.excitation import (
+    EngineOrder,
+    LoadResponse,
+    PointLoad,
+    Unbalance,
+    load_response,
+    order_response,
+    unbalance_response,
+)
 from .analysis.foundation.coupling import Foundation, FoundationResponse, foundation_response
 from .analysis.foundation.insertion import InsertionLoss, insertion_loss, rigid_insertion_loss
-from .io import load
-from .engine.modes import Modes, solve_modes
-from .model.system import GROUND, Isolator, RigidBody, System, isolator_axes
 from .analysis.random_vibration import RandomResponse, random_response
 from .analysis.response import FrequencyResponse, TransmittedForces, frf, transmitted_forces
+from .engine.assembly import Matrices, assemble
+from .engine.modes import Modes, solve_modes
+from .errors import AnalysisError, ModelError, RigidBodyModeWarning, VibisoError, VibisoWarning
+from .io import load
+from .model.builders import rafted, single_stage, two_stage, two_stage_isolator
+from .model.system import GROUND, Isolator, RigidBody, System, isolator_axes
 
 try:
     __version__ = version("vibiso")

@@ -29,11 +29,11 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .analysis.response import KINDS, default_frequencies
+from .analysis.static import LOCAL_COMPONENTS
 from .errors import VibisoError, VibisoWarning
 from .io import load
 from .model.labels import LOAD_NAMES
-from .analysis.response import KINDS, default_frequencies
-from .analysis.static import LOCAL_COMPONENTS
 
 __all__ = ["main"]
 
@@ -125,7 +125,8 @@ def _cmd_transmitted(args: argparse.Namespace) -> None:
         writer.writerow(["frequency_hz", *[f"sum|{c}|" for c in result.components], *columns])
         for n, f in enumerate(freq):
             values = result.values[n]
-            writer.writerow([repr(float(f)), *[repr(float(summed[c][n])) for c in result.components],
+            sums = [repr(float(summed[c][n])) for c in result.components]
+            writer.writerow([repr(float(f)), *sums,
                              *[repr(float(v)) for row in values for z in row
                                for v in (z.real, z.imag)]])
     else:
@@ -259,9 +260,10 @@ def _sweep(compute, freq: np.ndarray, what: str):
 
 def _cmd_report(args: argparse.Namespace) -> None:
     try:
-        from .report import STEPS, write_report
         import jinja2  # noqa: F401
         import plotly  # noqa: F401
+
+        from .report import STEPS, write_report
     except ImportError:
         raise VibisoError('vibiso report needs the "report" extra: '
                           'pip install "vibiso[report]"') from None

@@ -57,7 +57,7 @@ class ModelError(VibisoError, ValueError):
 
     def located(
         self, *, file: str | None = None, element: str | None = None
-    ) -> "ModelError":
+    ) -> ModelError:
         """Return a copy that also names the file and/or the element."""
         return ModelError(
             self.message,

@@ -14,9 +14,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
+    from .analysis.response import FrequencyResponse, TransmittedForces
     from .engine.modes import Modes
     from .model.system import System
-    from .analysis.response import FrequencyResponse, TransmittedForces
 
 __all__ = ["system_html", "modes_html", "frf_html", "transmitted_html"]
 

@@ -22,8 +22,8 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from .engine.modes import Modes
     from .analysis.response import FrequencyResponse, TransmittedForces
+    from .engine.modes import Modes
 
 __all__ = ["plot_modes", "plot_mode_grid", "plot_frf", "plot_transmitted",
            "MAX_ALL_DOFS", "MAX_GROUPED_MODES", "MAX_GRID_MODES"]

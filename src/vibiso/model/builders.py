@@ -10,12 +10,11 @@ the intermediate mass itself adds no lever-arm coupling of its own.
 
 from __future__ import annotations
 
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import coerce
 from ..errors import ModelError
+from . import coerce
 from .frequency_table import FrequencyTable
 from .system import DEFAULT_AXES, GROUND, Isolator, RigidBody, System
 

@@ -1,7 +1,8 @@
 """The design report: one self-contained HTML file that works offline.
 
     >>> from vibiso.report import write_report
-    >>> write_report(vibiso.load("model.toml"), "report.html", source="model.toml")  # doctest: +SKIP
+    >>> system = vibiso.load("model.toml")                              # doctest: +SKIP
+    >>> write_report(system, "report.html", source="model.toml")        # doctest: +SKIP
 
 Needs the ``report`` extra (plotly for its JavaScript, jinja2 for the page):
 ``pip install "vibiso[report]"``.
@@ -21,8 +22,8 @@ from . import figures
 from .data import STEPS, ReportData, collect
 
 if TYPE_CHECKING:
-    from ..model.system import System
     from ..analysis.static import StaticResult
+    from ..model.system import System
 
 __all__ = ["write_report", "render_report", "collect", "ReportData", "STEPS"]
 

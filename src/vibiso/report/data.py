@@ -16,15 +16,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import __version__
-from ..errors import AnalysisError
 from ..analysis.forcing import ForcingCheck
-from ..engine.modes import EffectiveMass, Modes, effective_mass, strain_energy
-from ..model.labels import LOAD_NAMES
 from ..analysis.response import FrequencyResponse, TransmittedForces, default_frequencies
+from ..engine.modes import EffectiveMass, Modes, effective_mass, strain_energy
+from ..errors import AnalysisError
+from ..model.labels import LOAD_NAMES
 
 if TYPE_CHECKING:
-    from ..model.system import System
     from ..analysis.static import StaticResult
+    from ..model.system import System
 
 __all__ = ["ReportData", "collect", "STEPS"]
 

@@ -61,7 +61,7 @@ def view3d_geometry(data: ReportData) -> dict[str, Any]:
         bodies.append({"name": body.name, "cog": body.cog.tolist(),
                        "vertices": vertices.tolist(),
                        "intermediate": body.intermediate_of is not None})
-    points = np.vstack(extent_points + [np.array([iso.point_a for iso in system.isolators]
+    points = np.vstack([*extent_points, np.array([iso.point_a for iso in system.isolators]
                                                  or np.zeros((0, 3)))])
     extent = float(np.ptp(points, axis=0).max()) or 1.0
     index = system.body_index
@@ -194,7 +194,7 @@ def frf_figure(data: ReportData, body: str) -> Figure:
     """The body's six driving-point receptances in dB."""
     result = data.frf[body]
     traces = []
-    for n, (dof, load) in enumerate(zip(DOF_NAMES, LOAD_NAMES)):
+    for dof, load in zip(DOF_NAMES, LOAD_NAMES):
         output, input = f"{body}.{dof}", f"{body}.{load}"
         traces.append({"type": "scatter", "mode": "lines",
                        "x": result.frequencies_hz.tolist(),
