@@ -16,21 +16,44 @@ from .analysis.base_motion import BaseMotion, acceleration_transmissibility, bas
 from .analysis.excitation import (
     EngineOrder,
     LoadResponse,
+    OrderResponse,
     PointLoad,
     Unbalance,
     load_response,
     order_response,
     unbalance_response,
 )
-from .analysis.foundation.coupling import Foundation, FoundationResponse, foundation_response
+from .analysis.forcing import Forcing, ForcingCheck, check_forcing
+from .analysis.foundation.coupling import (
+    AnalyticReceptance,
+    Foundation,
+    FoundationResponse,
+    foundation_response,
+)
 from .analysis.foundation.insertion import InsertionLoss, insertion_loss, rigid_insertion_loss
 from .analysis.random_vibration import RandomResponse, random_response
-from .analysis.response import FrequencyResponse, TransmittedForces, frf, transmitted_forces
-from .engine.assembly import Matrices, assemble
-from .engine.modes import Modes, solve_modes
-from .errors import AnalysisError, ModelError, RigidBodyModeWarning, VibisoError, VibisoWarning
+from .analysis.response import (
+    FrequencyResponse,
+    TransmittedForces,
+    TransmittedSummary,
+    frf,
+    transmitted_forces,
+    transmitted_summary,
+)
+from .analysis.static import IsolatorLoads, LoadCase, StaticResult, solve_static
+from .engine.assembly import ElementMap, Matrices, assemble
+from .engine.modes import EffectiveMass, Modes, effective_mass, solve_modes
+from .errors import (
+    AnalysisError,
+    FrequencyTableWarning,
+    ModelError,
+    RigidBodyModeWarning,
+    VibisoError,
+    VibisoWarning,
+)
 from .io import load
 from .model.builders import rafted, single_stage, two_stage, two_stage_isolator
+from .model.frequency_table import FrequencyTable
 from .model.system import GROUND, Isolator, RigidBody, System, isolator_axes
 
 try:
@@ -46,23 +69,37 @@ __all__ = [
     "Isolator",
     "GROUND",
     "isolator_axes",
+    "FrequencyTable",
     "single_stage",
     "two_stage",
     "two_stage_isolator",
     "rafted",
     "Matrices",
+    "ElementMap",
     "assemble",
     "Modes",
+    "EffectiveMass",
     "solve_modes",
+    "effective_mass",
+    "LoadCase",
+    "StaticResult",
+    "IsolatorLoads",
+    "solve_static",
+    "Forcing",
+    "ForcingCheck",
+    "check_forcing",
     "FrequencyResponse",
     "TransmittedForces",
+    "TransmittedSummary",
     "frf",
     "transmitted_forces",
+    "transmitted_summary",
     "PointLoad",
     "Unbalance",
     "EngineOrder",
     "BaseMotion",
     "LoadResponse",
+    "OrderResponse",
     "RandomResponse",
     "load_response",
     "unbalance_response",
@@ -71,6 +108,7 @@ __all__ = [
     "acceleration_transmissibility",
     "random_response",
     "Foundation",
+    "AnalyticReceptance",
     "FoundationResponse",
     "foundation_response",
     "InsertionLoss",
@@ -81,4 +119,5 @@ __all__ = [
     "AnalysisError",
     "VibisoWarning",
     "RigidBodyModeWarning",
+    "FrequencyTableWarning",
 ]
