@@ -367,8 +367,10 @@ def test_every_name_in_all_resolves():
             continue
         try:
             module = importlib.import_module(name)
-        except ImportError as err:  # an optional extra that is not installed
-            pytest.skip(f"{name}: {err}")
+        except ImportError as err:
+            if (err.name or "vibiso").startswith("vibiso"):
+                raise
+            continue  # an optional extra that is not installed
         exported = getattr(module, "__all__", None)
         if name == "vibiso":
             assert exported is not None
