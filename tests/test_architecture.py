@@ -205,19 +205,74 @@ def test_every_known_cycle_edge_is_on_a_cycle(graph):
         assert a in reachable(graph, b), f"{a} -> {b} is on no cycle: not an exception"
 
 
-def test_model_imports_nothing_above_it_at_module_level(graph):
-    """model/ is the bottom layer (with errors): at import time it needs nothing above."""
-    for name, path in module_names(SRC, "vibiso").items():
-        if not name.startswith("vibiso.model"):
-            continue
-        tree = ast.parse(path.read_text(encoding="utf-8"))
-        top = [n for n in tree.body if isinstance(n, ast.ImportFrom | ast.Import)]
-        for node in top:
-            imp = imports_of(ast.unparse(node), name, path.name == "__init__.py",
-                             set(graph), "vibiso")
-            for i in imp:
-                assert i.target == "vibiso.errors" or i.target.startswith("vibiso.model"), (
-                    f"{path.relative_to(ROOT)}:{node.lineno} imports {i.target}")
+# The layers, lowest first (docs/develop.md, "Layers").  A module-level import goes to the
+# same layer or a lower one.  An import inside a function may go up (System.modes() runs
+# the engine, _repr_html_ draws with notebook) as long as it closes no circle, which
+# test_no_import_cycles checks.
+LAYERS: tuple[tuple[str, ...], ...] = (
+    ("vibiso.errors",),
+    ("vibiso.model",),
+    ("vibiso.engine",),
+    ("vibiso.analysis",),
+    ("vibiso.io",),
+    ("vibiso",),  # __init__: the public API, re-exported
+    ("vibiso.report", "vibiso.plot", "vibiso.notebook"),
+    ("vibiso.cli", "vibiso.__main__"),
+)
+
+
+def layer_of(module: str) -> int:
+    """The layer of a module: that of the longest layer prefix of its name."""
+    best, rank = "", -1
+    for n, prefixes in enumerate(LAYERS):
+        for prefix in prefixes:
+            if (module == prefix or module.startswith(prefix + ".")) and len(prefix) > len(best):
+                best, rank = prefix, n
+    return rank
+
+
+def module_level_imports(root: Path, package: str) -> Iterator[tuple[str, Import, str]]:
+    """(module, import, "file:line") for each run-time import outside any function."""
+    modules = module_names(root, package)
+    known = set(modules)
+    for name, path in modules.items():
+        is_package = path.name == "__init__.py"
+        todo: list[ast.AST] = [ast.parse(path.read_text(encoding="utf-8"))]
+        while todo:
+            for node in ast.iter_child_nodes(todo.pop()):
+                if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.Lambda):
+                    continue
+                if isinstance(node, ast.If) and _is_type_checking(node.test):
+                    todo.extend(node.orelse)
+                    continue
+                if isinstance(node, ast.Import | ast.ImportFrom):
+                    for imp in imports_of(ast.unparse(node), name, is_package, known, package):
+                        yield name, imp, f"{path.relative_to(root.parent)}:{node.lineno}"
+                todo.append(node)
+
+
+def test_every_module_is_in_a_layer():
+    unplaced = [name for name in module_names(SRC, "vibiso") if layer_of(name) < 0]
+    assert not unplaced, f"add to LAYERS here and to docs/develop.md: {unplaced}"
+
+
+def test_module_level_imports_go_down_the_layers():
+    upward = [f"{where}: {name} imports {imp.target}"
+              for name, imp, where in module_level_imports(SRC, "vibiso")
+              if layer_of(imp.target) > layer_of(name)]
+    assert not upward, "imports up the layers at module level (move the shared code " \
+        "down, or import inside the function that needs it):\n  " + "\n  ".join(upward)
+
+
+def test_layer_check_on_a_synthetic_package(tmp_path):
+    root = _package(tmp_path, {
+        "model/__init__.py": "",
+        "model/system.py": "def modes():\n    from ..engine import solve\n",
+        "engine/__init__.py": "from ..model.system import modes\n",
+        "errors.py": "from .model import system\n",
+    })
+    found = sorted((name, imp.target) for name, imp, _ in module_level_imports(root, "pkg"))
+    assert found == [("pkg.engine", "pkg.model.system"), ("pkg.errors", "pkg.model.system")]
 
 
 # --- the detector itself, on graphs and packages made to fail ---------------------------
