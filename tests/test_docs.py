@@ -67,3 +67,88 @@ def test_model_file_doc_lists_every_schema_key():
                   schema.LoadCaseEntry, schema.ForcingEntry, schema.FrequencyTableEntry):
         for key in entry.model_fields:
             assert f"`{key}" in text or f"`[[{key}]]`" in text, (entry.__name__, key)
+
+
+def _inline_code(path: Path) -> list[str]:
+    """The `code spans` of a markdown file, fenced blocks left out."""
+    text = re.sub(r"```.*?```", "", path.read_text(), flags=re.S)
+    return re.findall(r"`([^`\n]+)`", text)
+
+
+def _resolves(dotted: str) -> bool:
+    """``vibiso.a.b.name.attr``: the longest importable prefix, then attributes (or
+    dataclass fields, which a class does not always have as attributes)."""
+    import dataclasses
+    import importlib
+
+    parts = dotted.split(".")
+    for cut in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:cut]))
+        except ImportError:
+            continue
+        for attr in parts[cut:]:
+            fields = {f.name for f in dataclasses.fields(obj)} if dataclasses.is_dataclass(
+                obj) else set()
+            if not hasattr(obj, attr) and attr not in fields:
+                return False
+            obj = getattr(obj, attr, None)
+        return True
+    return False
+
+
+def test_develop_md_names_only_modules_and_names_that_exist():
+    """docs/develop.md: every path, vibiso.* name, Exported.attr and test it names exists."""
+    import vibiso
+
+    page = ROOT / "docs" / "develop.md"
+    tests_text = "".join(p.read_text() for p in (ROOT / "tests").glob("test_*.py"))
+    checked = 0
+    for span in _inline_code(page):
+        span = span.removesuffix("()")
+        if re.fullmatch(r"[\w.-]+(/[\w.-]*)*", span) and ("/" in span or span.endswith(".py")):
+            top = span.split("/")[0]
+            base = ROOT if top in {"tests", "docs", "benchmarks", "examples", ".ci"} else (
+                ROOT / "src" / "vibiso")
+            assert (base / span).exists(), f"docs/develop.md names {span}, which does not exist"
+        elif re.fullmatch(r"vibiso(\.\w+)+", span):
+            assert _resolves(span), f"docs/develop.md names {span}, which does not exist"
+        elif re.fullmatch(r"[A-Z]\w+\.\w+", span) and span.split(".")[0] in vibiso.__all__:
+            assert _resolves(f"vibiso.{span}"), f"docs/develop.md names {span}"
+        elif re.fullmatch(r"test_\w+", span):
+            assert f"def {span}(" in tests_text, f"docs/develop.md names the test {span}"
+        else:
+            continue
+        checked += 1
+    assert checked >= 20  # the page is checked, not skipped
+
+
+def test_develop_md_names_every_layer():
+    """Each layer the architecture test enforces is in docs/develop.md's table."""
+    from test_architecture import LAYERS
+
+    table = (ROOT / "docs" / "develop.md").read_text().split("## Layers")[1].split("###")[0]
+    for prefixes in LAYERS:
+        for prefix in prefixes:
+            path = prefix.replace("vibiso", "", 1).lstrip(".").replace(".", "/")
+            module = ROOT / "src" / "vibiso" / path
+            name = "__init__.py" if not path else (f"{path}/" if module.is_dir() else f"{path}.py")
+            assert f"`{name}`" in table, f"the layer table does not name {name}"
+
+
+def test_readme_layout_names_only_what_exists():
+    """The README's layout block: every file and folder it lists is there."""
+    readme = (ROOT / "README.md").read_text()
+    block = readme.split("## Layout")[1].split("```")[1]
+    parents: list[tuple[int, Path]] = []
+    named = 0
+    for line in block.strip("\n").splitlines():
+        entry = line.split()[0]
+        indent = len(line) - len(line.lstrip())
+        parents = [(i, p) for i, p in parents if i < indent]
+        path = (parents[-1][1] if parents else ROOT) / entry
+        assert path.exists(), f"the README's layout names {path.relative_to(ROOT)}"
+        named += 1
+        if entry.endswith("/"):
+            parents.append((indent, path))
+    assert named >= 10
