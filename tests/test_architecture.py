@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ast
 import dataclasses
+import functools
 import importlib
 import inspect
 import itertools
@@ -53,6 +54,12 @@ def module_names(root: Path, package: str) -> dict[str, Path]:
     return modules
 
 
+@functools.lru_cache(maxsize=256)
+def parse(path: Path) -> ast.Module:
+    """A module's syntax tree, parsed once per test session (the trees are not modified)."""
+    return ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+
+
 def _is_type_checking(test: ast.expr) -> bool:
     return (isinstance(test, ast.Name) and test.id == "TYPE_CHECKING") or (
         isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING")
@@ -70,9 +77,10 @@ def _run_time_nodes(tree: ast.AST) -> Iterator[ast.AST]:
         stack.extend(ast.iter_child_nodes(node))
 
 
-def imports_of(source: str, module: str, is_package: bool, known: set[str],
+def imports_of(source: str | ast.AST, module: str, is_package: bool, known: set[str],
                package: str = "vibiso") -> list[Import]:
-    """The run-time imports of ``package`` modules in one module's source.
+    """The run-time imports of ``package`` modules in one module's source (or in one
+    node of its tree).
 
     Relative imports are resolved against ``module``.  ``from a import b`` where ``a.b``
     is a module imports ``a.b`` (and runs ``a``'s ``__init__``); ``import a.b.c`` runs
@@ -84,7 +92,8 @@ def imports_of(source: str, module: str, is_package: bool, known: set[str],
     """
     found = []
     here = module if is_package else module.rpartition(".")[0]
-    for node in _run_time_nodes(ast.parse(source)):
+    tree = ast.parse(source) if isinstance(source, str) else source
+    for node in _run_time_nodes(tree):
         if isinstance(node, ast.Import):
             for alias in node.names:
                 if alias.name == package or alias.name.startswith(package + "."):
@@ -115,7 +124,7 @@ def module_graph(root: Path, package: str) -> dict[str, dict[str, list[str]]]:
     graph: dict[str, dict[str, list[str]]] = {name: {} for name in modules}
     for name, path in modules.items():
         where = path.relative_to(root.parent)
-        for imp in imports_of(path.read_text(encoding="utf-8"), name,
+        for imp in imports_of(parse(path), name,
                               path.name == "__init__.py", known, package):
             graph[name].setdefault(imp.target, []).append(f"{where}:{imp.line}")
     return graph
@@ -237,7 +246,7 @@ def module_level_imports(root: Path, package: str) -> Iterator[tuple[str, Import
     known = set(modules)
     for name, path in modules.items():
         is_package = path.name == "__init__.py"
-        todo: list[ast.AST] = [ast.parse(path.read_text(encoding="utf-8"))]
+        todo: list[ast.AST] = [parse(path)]
         while todo:
             for node in ast.iter_child_nodes(todo.pop()):
                 if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.Lambda):
@@ -246,7 +255,7 @@ def module_level_imports(root: Path, package: str) -> Iterator[tuple[str, Import
                     todo.extend(node.orelse)
                     continue
                 if isinstance(node, ast.Import | ast.ImportFrom):
-                    for imp in imports_of(ast.unparse(node), name, is_package, known, package):
+                    for imp in imports_of(node, name, is_package, known, package):
                         yield name, imp, f"{path.relative_to(root.parent)}:{node.lineno}"
                 todo.append(node)
 
@@ -348,18 +357,17 @@ def private_uses(root: Path, package: str) -> dict[tuple[str, str], str]:
     known = set(modules)
     found: dict[tuple[str, str], str] = {}
     for name, path in modules.items():
-        source = path.read_text(encoding="utf-8")
         is_package = path.name == "__init__.py"
         where = path.relative_to(root.parent)
         module_aliases: dict[str, str] = {}
-        for imp in imports_of(source, name, is_package, known, package):
+        tree = parse(path)
+        for imp in imports_of(tree, name, is_package, known, package):
             for taken in imp.names:
                 if _private(taken):
                     found.setdefault((name, f"{imp.target}.{taken}"), f"{where}:{imp.line}")
-        tree = ast.parse(source)
         for node in _run_time_nodes(tree):
             if isinstance(node, ast.ImportFrom | ast.Import):
-                for imp in imports_of(ast.unparse(node), name, is_package, known, package):
+                for imp in imports_of(node, name, is_package, known, package):
                     if not imp.names and imp.target in known:
                         alias = next((a.asname or a.name.split(".")[-1] for a in node.names
                                       if imp.target.endswith(a.name)), None)
