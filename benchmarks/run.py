@@ -42,7 +42,7 @@ def run_case(model: str, what: str, count: int, baseline_count: int) -> dict:
     import baseline
     import models
 
-    system = eval(model, vars(models))
+    system = eval(model, vars(models))  # our own generator expressions, not user input
     load = f"{system.bodies[0].name}.Fz"
     out = {"ndof": system.ndof, "isolators": len(system.isolators)}
     if what == "modes":
