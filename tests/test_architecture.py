@@ -368,11 +368,14 @@ def private_uses(root: Path, package: str) -> dict[tuple[str, str], str]:
         for node in _run_time_nodes(tree):
             if isinstance(node, ast.ImportFrom | ast.Import):
                 for imp in imports_of(node, name, is_package, known, package):
-                    if not imp.names and imp.target in known:
-                        alias = next((a.asname or a.name.split(".")[-1] for a in node.names
-                                      if imp.target.endswith(a.name)), None)
-                        if alias:
-                            module_aliases[alias] = imp.target
+                    if imp.names or imp.target not in known:
+                        continue
+                    for a in node.names:  # the name the module is bound to here
+                        if isinstance(node, ast.ImportFrom) and \
+                                imp.target.rpartition(".")[2] == a.name:
+                            module_aliases[a.asname or a.name] = imp.target
+                        elif isinstance(node, ast.Import) and a.asname and a.name == imp.target:
+                            module_aliases[a.asname] = imp.target
         for node in ast.walk(tree):
             if (isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name)
                     and node.value.id in module_aliases and _private(node.attr)):
@@ -414,9 +417,13 @@ def test_private_use_detector_on_a_synthetic_package(tmp_path):
         "b.py": "from .a import _hidden, public, __version__\n",
         "c.py": "from . import a\nx = a._hidden\ny = a.public\n",
         "d.py": "_mine = 1\nz = _mine\n",
+        "data.py": "_table = 1\n",
+        "e.py": "from . import a as first, data\nimport pkg.data as d\nx = data._table + d._table\n"
+                "y = first.public\n",
     })
     assert private_uses(root, "pkg") == {("pkg.b", "pkg.a._hidden"): "pkg/b.py:1",
-                                         ("pkg.c", "pkg.a._hidden"): "pkg/c.py:2"}
+                                         ("pkg.c", "pkg.a._hidden"): "pkg/c.py:2",
+                                         ("pkg.e", "pkg.data._table"): "pkg/e.py:3"}
 
 
 # --------------------------------------------------------------------------------------

@@ -260,8 +260,8 @@ def _sweep(compute, freq: np.ndarray, what: str):
 
 def _cmd_report(args: argparse.Namespace) -> None:
     try:
-        import jinja2  # noqa: F401
-        import plotly  # noqa: F401
+        import jinja2  # noqa: F401  (only to fail here, with the fix, when missing)
+        import plotly  # noqa: F401  (likewise)
 
         from .report import STEPS, write_report
     except ImportError:
