@@ -239,7 +239,7 @@ def test_cards_match_the_model(name: str) -> None:
             continue
         eid, gn, cm, *gm = rbe2[2 * base + k]
         assert (gn, cm) == (k, 123456)
-        assert [g for g in gm if g is not None] and set(g for g in gm if g is not None) == want
+        assert [g for g in gm if g is not None] and {g for g in gm if g is not None} == want
 
     # SPC1: every ground grid, fixed in all six components, and nothing else.
     spcs = [f for c, f in cards if c == "SPC1"]
@@ -305,7 +305,7 @@ def test_sol_111_cards() -> None:
     assert rload[1][:5] == [1, 1, None, None, 1] and rload[2][:5] == [2, 2, None, None, 1]
     tables = by_name(cards, "TABLED1")
     assert _line(tables[1], 1)[:5] == [0.0, 1.0, 1.0, 1.0, "ENDT"]
-    base, j = numbering(system), 7
+    j = 7
     pbusht = by_name(cards, "PBUSHT")[j]
     k_ids, ge_id = _line(pbusht, 0)[2:8], _line(pbusht, 1)[2]
     assert _line(pbusht, 1)[1] == "GE"
@@ -334,7 +334,7 @@ def test_writes_to_a_path_and_a_stream(tmp_path: Path) -> None:
 
 
 def test_eigrl_for_the_lowest_modes() -> None:
-    case, cards = parse_deck(to_bdf(SYSTEMS["paper_two_stage"], nmodes=10))
+    _case, cards = parse_deck(to_bdf(SYSTEMS["paper_two_stage"], nmodes=10))
     assert by_name(cards, "EIGRL")[1] == [1, None, None, 10]
     assert "EIGR" not in {c for c, _ in cards}
 
@@ -370,16 +370,16 @@ def test_per_axis_loss_table_refused_for_sol_111_only() -> None:
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    (dict(sol=101), "sol: expected 103"),
-    (dict(nmodes=0), "nmodes: expected a whole number from 1 to 6"),
-    (dict(nmodes=7), "nmodes"),
-    (dict(nmodes=2.5), "nmodes"),
-    (dict(frequencies_hz=[1.0]), "go with sol=111"),
-    (dict(sol=111, frequencies_hz=[0.0, 1.0]), "> 0 Hz"),
-    (dict(sol=111, frequencies_hz=[]), "non-empty"),
-    (dict(sol=111, frequencies_hz=[1.0], inputs=["machine.Fq"]), 'unknown load "machine.Fq"'),
-    (dict(sol=111, frequencies_hz=[1.0], inputs=["engine.Fz"]), "a body among: machine"),
-    (dict(eigen="LAN"), "eigen"),
+    ({"sol": 101}, "sol: expected 103"),
+    ({"nmodes": 0}, "nmodes: expected a whole number from 1 to 6"),
+    ({"nmodes": 7}, "nmodes"),
+    ({"nmodes": 2.5}, "nmodes"),
+    ({"frequencies_hz": [1.0]}, "go with sol=111"),
+    ({"sol": 111, "frequencies_hz": [0.0, 1.0]}, "> 0 Hz"),
+    ({"sol": 111, "frequencies_hz": []}, "non-empty"),
+    ({"sol": 111, "frequencies_hz": [1.0], "inputs": ["machine.Fq"]}, 'unknown load "machine.Fq"'),
+    ({"sol": 111, "frequencies_hz": [1.0], "inputs": ["engine.Fz"]}, "a body among: machine"),
+    ({"eigen": "LAN"}, "eigen"),
 ])
 def test_bad_arguments(kwargs, message) -> None:
     with pytest.raises(AnalysisError, match=re.escape(message)):
@@ -439,7 +439,7 @@ def run_mystran(deck: str, tmp_path: Path) -> str:
     (tmp_path / "model.bdf").write_text(deck)
     try:
         result = subprocess.run([MYSTRAN, "model.bdf"], cwd=tmp_path, capture_output=True,
-                                text=True, timeout=300)
+                                text=True, timeout=300, check=False)
     except OSError as err:  # e.g. a binary for another platform
         pytest.skip(f"MYSTRAN at {MYSTRAN} cannot run here: {err}")
     f06 = tmp_path / "model.F06"

@@ -48,7 +48,7 @@ from numpy.typing import ArrayLike
 
 from ..errors import AnalysisError, ModelError
 
-__all__ = ["write_bdf", "to_bdf", "SOLS", "OFF_DIAGONAL_TOLERANCE", "LOAD_COMPONENTS"]
+__all__ = ["LOAD_COMPONENTS", "OFF_DIAGONAL_TOLERANCE", "SOLS", "to_bdf", "write_bdf"]
 
 #: The solution sequences the deck can be written for.
 SOLS = (103, 111)
@@ -106,6 +106,7 @@ class _Deck:
         self._tags = count(1)
 
     def comment(self, text: str = "") -> None:
+        text = text.encode("ascii", "replace").decode("ascii")
         for line in text.splitlines() or [""]:
             self.lines.append(("$ " + line).rstrip()[:80])
 
@@ -264,9 +265,9 @@ def to_bdf(system, sol: int = 103, frequencies_hz: ArrayLike | None = None,
         on_a, on_b = (np.asarray(p, dtype=float) for p in iso.force_points)
         grounded = iso.body_b == _GROUND
         image = (not grounded) and not np.array_equal(on_a, on_b)
-        plan.append(dict(j=j, iso=iso, k=k, c=c, on_a=on_a, on_b=on_b, grounded=grounded,
-                         image=image, ga=base + j, gb=2 * base + j,
-                         gi=3 * base + j if image else None))
+        plan.append({"j": j, "iso": iso, "k": k, "c": c, "on_a": on_a, "on_b": on_b,
+                     "grounded": grounded, "image": image, "ga": base + j, "gb": 2 * base + j,
+                     "gi": 3 * base + j if image else None})
         if sol == 111 and iso.table is not None:
             loss = np.asarray(iso.table.loss_factor, dtype=float)
             if not np.all(loss == loss[:, :1]):
@@ -277,7 +278,8 @@ def to_bdf(system, sol: int = 103, frequencies_hz: ArrayLike | None = None,
                     element=f'isolator "{iso.name}"', key="frequency_table")
 
     deck = _Deck()
-    title = (system.name or "vibiso model").replace("\n", " ")
+    title = " ".join((system.name or "vibiso model").split())
+    title = title.encode("ascii", "replace").decode("ascii")
     deck.comment(f"{title}: exported by vibiso.io.nastran (large-field format).")
     deck.comment("Units: kg, m, s, N (N/m, N m/rad, N s/m; inertia kg m^2).")
     deck.comment(f"{len(bodies)} bodies ({ndof} DOF), {len(isolators)} isolators; "
