@@ -475,3 +475,33 @@ def test_mystran_sees_the_inertia_sign(tmp_path: Path) -> None:
     got = read_f06_frequencies(run_mystran(to_bdf(wrong), tmp_path))
     want = system.modes().frequencies_hz
     assert np.max(np.abs(got / want - 1)) > 1e-3
+
+
+# ------------------------------------------------------------------ docs/nastran.md
+
+DOC = Path(__file__).resolve().parent.parent / "docs" / "nastran.md"
+
+
+def test_doc_example_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    (block,) = re.findall(r"```python\n(.*?)```", DOC.read_text(), flags=re.DOTALL)
+    (tmp_path / "examples").symlink_to(EXAMPLES)
+    monkeypatch.chdir(tmp_path)
+    exec(compile(block, str(DOC), "exec"), {})  # noqa: S102 - the doc's own example
+    rafted = vibiso.load(EXAMPLES / "paper_rafted.toml")
+    assert (tmp_path / "rafted.bdf").read_text() == to_bdf(rafted)
+    assert (tmp_path / "rafted_frf.bdf").read_text() == to_bdf(
+        rafted, sol=111, inputs=["machine.Fz", "machine.Mx"])
+
+
+def test_doc_describes_every_card() -> None:
+    table = FrequencyTable(frequency_hz=[10.0, 100.0], ratio=[1.0, 1.2], loss_factor=[0.1, 0.2])
+    rich = SYSTEMS["rich"]
+    tabled = System(rich.bodies, (*rich.isolators[:-1], Isolator(
+        "T", "raft", [-0.9, -0.6, -0.1], [1e6] * 6, table=table)))
+    names = set()
+    for deck in (to_bdf(rich), to_bdf(rich, nmodes=3),
+                 to_bdf(tabled, sol=111, frequencies_hz=[1.0, 10.0])):
+        names |= {card for card, _ in parse_deck(deck)[1]}
+    text = DOC.read_text()
+    for name in sorted(names):
+        assert f"| `{name}` |" in text, name

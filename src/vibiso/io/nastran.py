@@ -38,6 +38,7 @@ TABLED1 ``(2 + a) N + j`` for axis ``a`` = 1..6 (stiffness) and ``9N + j``
 from __future__ import annotations
 
 import math
+import textwrap
 from collections.abc import Iterable, Sequence
 from itertools import count
 from os import PathLike
@@ -108,7 +109,10 @@ class _Deck:
     def comment(self, text: str = "") -> None:
         text = text.encode("ascii", "replace").decode("ascii")
         for line in text.splitlines() or [""]:
-            self.lines.append(("$ " + line).rstrip()[:80])
+            indent = " " * (len(line) - len(line.lstrip()))
+            for piece in textwrap.wrap(line, 77, initial_indent="", subsequent_indent=indent + "  ",
+                                       break_long_words=True) or [""]:
+                self.lines.append(("$ " + piece).rstrip())
 
     def card(self, name: str, *fields: object) -> None:
         """One card: ``fields`` are fields 2, 3, ... of its logical lines,
