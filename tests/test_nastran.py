@@ -477,6 +477,34 @@ def test_mystran_sees_the_inertia_sign(tmp_path: Path) -> None:
     assert np.max(np.abs(got / want - 1)) > 1e-3
 
 
+# ------------------------------------------------------------------ the command
+
+def test_cli_export(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from vibiso import cli
+
+    model = str(EXAMPLES / "paper_rafted.toml")
+    try:
+        status = cli.main(["export", model, "--format", "nastran", "-o", str(tmp_path / "a.bdf")])
+    except SystemExit:  # argparse: no such command
+        if "invalid choice: 'export'" in capsys.readouterr().err:
+            pytest.skip("`vibiso export` is not in vibiso/cli.py yet")
+        raise
+    rafted = vibiso.load(model)
+    assert status == 0 and (tmp_path / "a.bdf").read_text() == to_bdf(rafted)
+    status = cli.main(["export", model, "--format", "nastran", "-o", str(tmp_path / "b.bdf"),
+                       "--sol", "111", "--input", "machine.Fz", "--input", "raft.My",
+                       "--freq", "1:100:5", "--log", "--nmodes", "8"])
+    assert status == 0
+    assert (tmp_path / "b.bdf").read_text() == to_bdf(
+        rafted, sol=111, frequencies_hz=np.logspace(0, 2, 5), inputs=["machine.Fz", "raft.My"],
+        nmodes=8)
+    capsys.readouterr()
+    assert cli.main(["export", model, "--format", "nastran", "-o", str(tmp_path / "c.bdf"),
+                     "--freq", "1:10:5"]) == 1
+    assert "--sol 111" in capsys.readouterr().err
+    assert not (tmp_path / "c.bdf").exists()
+
+
 # ------------------------------------------------------------------ docs/nastran.md
 
 DOC = Path(__file__).resolve().parent.parent / "docs" / "nastran.md"

@@ -284,7 +284,7 @@ def to_bdf(system, sol: int = 103, frequencies_hz: ArrayLike | None = None,
     deck = _Deck()
     title = " ".join((system.name or "vibiso model").split())
     title = title.encode("ascii", "replace").decode("ascii")
-    deck.comment(f"{title}: exported by vibiso.io.nastran (large-field format).")
+    deck.comment(f"{title}: exported by vibiso, large-field format.")
     deck.comment("Units: kg, m, s, N (N/m, N m/rad, N s/m; inertia kg m^2).")
     deck.comment(f"{len(bodies)} bodies ({ndof} DOF), {len(isolators)} isolators; "
                  "conventions: vibiso docs/nastran.md.")
