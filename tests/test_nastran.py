@@ -22,6 +22,7 @@ import os
 import re
 import shutil
 import subprocess
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -30,6 +31,7 @@ from numpy.testing import assert_allclose
 
 import vibiso
 from vibiso import AnalysisError, Isolator, ModelError, RigidBody, System, isolator_axes
+from vibiso.errors import FrequencyTableWarning
 from vibiso.io.nastran import to_bdf, write_bdf
 from vibiso.model.frequency_table import FrequencyTable
 
@@ -337,6 +339,165 @@ def test_eigrl_for_the_lowest_modes() -> None:
     _case, cards = parse_deck(to_bdf(SYSTEMS["paper_two_stage"], nmodes=10))
     assert by_name(cards, "EIGRL")[1] == [1, None, None, 10]
     assert "EIGR" not in {c for c, _ in cards}
+
+
+# ------------------------------------------------------------------ the deck as Nastran reads it
+
+def _skew(r: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+
+
+def _tabled1(fields: list, f: float) -> float:
+    """A TABLED1 at ``f``: interpolation on LINEAR or LOG axes (no extrapolation)."""
+    xaxis, yaxis = fields[1] or "LINEAR", fields[2] or "LINEAR"
+    pts = [v for v in fields[8:] if v is not None]
+    pts = pts[:pts.index("ENDT")]
+    xs, ys = np.array(pts[0::2], dtype=float), np.array(pts[1::2], dtype=float)
+    assert xs[0] <= f <= xs[-1], "the writer pads its tables to the SOL 111 frequencies"
+    fx = np.log(f) if xaxis == "LOG" else f
+    gx = np.log(xs) if xaxis == "LOG" else xs
+    if yaxis == "LOG":
+        return float(np.exp(np.interp(fx, gx, np.log(ys))))
+    return float(np.interp(fx, gx, ys))
+
+
+class Assembled:
+    """The deck's matrices as Nastran defines its cards, reduced to the
+    independent DOFs: CONM2 masses, zero-length CBUSHes in their CORD2R axes
+    (K, B, GE and the PBUSHT tables), RBE2 and MPC dependencies, SPC1."""
+
+    def __init__(self, text: str) -> None:
+        _, cards = parse_deck(text)
+        self.cards = cards
+        grids = {g: np.array(f[2:5], dtype=float) for g, f in by_name(cards, "GRID").items()}
+        order = sorted(grids)
+        col = {g: 6 * n for n, g in enumerate(order)}
+        ng = 6 * len(order)
+        self.mass = np.zeros((ng, ng))
+        for f in by_name(cards, "CONM2").values():
+            i11, i21, i22, i31, i32, i33 = (v or 0.0 for v in _line(f, 1)[:6])
+            block = np.zeros((6, 6))
+            block[:3, :3] = f[3] * np.eye(3)
+            block[3:, 3:] = [[i11, -i21, -i31], [-i21, i22, -i32], [-i31, -i32, i33]]
+            self.mass[col[f[1]]:col[f[1]] + 6, col[f[1]]:col[f[1]] + 6] += block
+        cords = {}
+        for cid, f in by_name(cards, "CORD2R").items():
+            a, b, c = (np.array(f[2 + 3 * n:5 + 3 * n], dtype=float) for n in range(3))
+            z = (b - a) / np.linalg.norm(b - a)
+            x = (c - a) - ((c - a) @ z) * z
+            x /= np.linalg.norm(x)
+            cords[cid] = np.column_stack([x, np.cross(z, x), z])
+        pbush, pbusht = by_name(cards, "PBUSH"), by_name(cards, "PBUSHT")
+        tables = by_name(cards, "TABLED1")
+        self.elements = []  # (dofs, T6, k, b, ge, k_tables, ge_table)
+        for f in by_name(cards, "CBUSH").values():
+            _, pid, ga, gb, *_, cid = _line(f, 0)
+            assert np.array_equal(grids[ga], grids[gb])
+            t = cords[cid]
+            t6 = np.kron(np.eye(2), t)
+            prop = pbush[pid]
+            k = np.array(_line(prop, 0)[2:8], dtype=float)
+            b = np.array(_line(prop, 1)[2:8], dtype=float)
+            ge = _line(prop, 2)[2]
+            k_tables, ge_table = [0] * 6, 0
+            if pid in pbusht:
+                k_tables, ge_table = _line(pbusht[pid], 0)[2:8], _line(pbusht[pid], 1)[2]
+            dofs = np.r_[col[ga]:col[ga] + 6, col[gb]:col[gb] + 6]
+            self.elements.append((dofs, t6, k, b, ge, k_tables, ge_table))
+        self.tables = tables
+        # u_g = G u_independent
+        fixed = {g for f in (fl for c, fl in cards if c == "SPC1") for g in f[2:] if g}
+        rigid = {}
+        for f in by_name(cards, "RBE2").values():
+            for g in (v for v in f[3:] if v is not None):
+                rigid[g] = f[1]
+        mpc: dict[int, dict[int, list]] = {}
+        for fields in (fl for c, fl in cards if c == "MPC"):
+            triples = [t for n in range(0, len(fields), 8)
+                       for t in (_line(fields, n // 8)[1:4], _line(fields, n // 8)[4:7])
+                       if t[0] is not None]
+            mpc.setdefault(triples[0][0], {})[triples[0][1]] = triples
+        free = [g for g in order if g not in fixed and g not in rigid and g not in mpc]
+        fcol = {g: 6 * n for n, g in enumerate(free)}
+        self.free = free
+        self.reduce = np.zeros((ng, 6 * len(free)))
+        for g in order:
+            rows = slice(col[g], col[g] + 6)
+            if g in fixed:
+                continue
+            if g in rigid:
+                n = rigid[g]
+                block = np.eye(6)
+                block[:3, 3:] = -_skew(grids[g] - grids[n])
+                self.reduce[rows, fcol[n]:fcol[n] + 6] = block
+            elif g in mpc:
+                for comp, ((_, _, a_dep), *rest) in mpc[g].items():
+                    for gi, ci, ai in rest:
+                        self.reduce[col[g] + comp - 1, fcol[gi] + ci - 1] += -ai / a_dep
+            else:
+                self.reduce[rows, fcol[g]:fcol[g] + 6] = np.eye(6)
+
+    def matrices(self, f: float | None = None):
+        """Reduced ``(M, K, K4, B)``; PBUSHT tables applied at ``f`` Hz if given."""
+        ng = self.mass.shape[0]
+        k_g, k4_g, b_g = (np.zeros((ng, ng)) for _ in range(3))
+        for dofs, t6, k, b, ge, k_tables, ge_table in self.elements:
+            k = k.copy()
+            if f is not None:
+                for axis, tid in enumerate(k_tables):
+                    if tid:
+                        k[axis] = _tabled1(self.tables[tid], f)
+                if ge_table:
+                    ge = _tabled1(self.tables[ge_table], f)
+            d = np.hstack([t6.T, -t6.T])  # local deflection from [u_a, u_b]
+            block = np.ix_(dofs, dofs)
+            k_g[block] += d.T @ np.diag(k) @ d
+            k4_g[block] += ge * d.T @ np.diag(k) @ d
+            b_g[block] += d.T @ np.diag(b) @ d
+        g = self.reduce
+        return tuple(g.T @ m @ g for m in (self.mass, k_g, k4_g, b_g))
+
+
+@pytest.mark.parametrize("name", list(SYSTEMS))
+def test_deck_as_read_gives_vibiso_modes(name: str) -> None:
+    """Without a solver: the deck's own matrices have vibiso's frequencies."""
+    system = SYSTEMS[name]
+    mass, stiffness, _, _ = Assembled(to_bdf(system)).matrices()
+    eigenvalues = np.sort(np.linalg.eigvals(np.linalg.solve(mass, stiffness)).real)
+    assert_allclose(np.sqrt(eigenvalues) / (2 * np.pi), system.modes().frequencies_hz,
+                    rtol=1e-9)
+
+
+def test_sol_111_deck_as_read_gives_vibiso_frf() -> None:
+    """The SOL 111 deck (damping, loss factors, a frequency table held past its
+    ends, unit loads) solved directly gives vibiso's receptances."""
+    rich = SYSTEMS["rich"]
+    table = FrequencyTable(frequency_hz=[10.0, 100.0, 1000.0],
+                           ratio=[[1.0, 1.1, 1.2, 1.0, 1.0, 1.3], [1.35] * 6, [1.9] * 6],
+                           loss_factor=[0.08, 0.11, 0.15])
+    g3 = rich.isolators[6]
+    system = System(rich.bodies, (*rich.isolators[:6], Isolator(
+        g3.name, g3.body_a, g3.point_a, g3.stiffness, loss_factor=0.3, table=table,
+        damping=[50.0] * 6), rich.isolators[7]))
+    freq = [2.0, 7.0, 31.6, 400.0, 3000.0]
+    inputs = ["engine.Fz", "raft.Mx", "engine.Fy"]
+    deck = Assembled(to_bdf(system, sol=111, frequencies_hz=freq, inputs=inputs))
+    outputs = [f"{b.name}.{d}" for b in system.bodies for d in ("x", "y", "z", "rx", "ry", "rz")]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FrequencyTableWarning)  # 2 and 3000 Hz: held ends
+        want = system.frf(freq, inputs=inputs, outputs=outputs).values
+    darea = by_name(deck.cards, "DAREA")
+    cog_cols = [6 * deck.free.index(k + 1) + d for k in range(len(system.bodies)) for d in range(6)]
+    for n, f in enumerate(freq):
+        mass, stiffness, k4, damping = deck.matrices(f)
+        w = 2 * np.pi * f
+        z = stiffness + 1j * k4 + 1j * w * damping - w ** 2 * mass
+        for load in range(len(inputs)):
+            _, grid, comp, scale = darea[load + 1]
+            p = np.zeros(z.shape[0], dtype=complex)
+            p[6 * deck.free.index(grid) + comp - 1] = scale
+            u = np.linalg.solve(z, p)[cog_cols]
+            assert_allclose(u, want[n, :, load], rtol=1e-8, atol=1e-12 * np.abs(u).max())
 
 
 # ------------------------------------------------------------------ errors
