@@ -9,10 +9,14 @@ Two kinds of check, neither of which trusts the writer:
   factor, CORD2R axes against the isolator's axes, RBE2 and MPC kinematics
   against rigid-body motion written out with ``np.cross``, SPCs;
 - where MYSTRAN (an independent, Nastran-compatible solver) can run, the
-  exported SOL 103 deck of each paper example and of a model with products
-  of inertia, bushings and offset attachments is solved and its natural
-  frequencies are compared with ``System.modes()`` to 1e-5 relative.
-  Without MYSTRAN those tests are skipped with the reason.
+  exported SOL 103 deck of each example (the three paper examples and the
+  genset) and of a model with products of inertia, bushings and offset
+  attachments is solved and its natural frequencies are compared with
+  ``System.modes()`` to 1e-5 relative.  Without MYSTRAN those tests are
+  skipped with the reason;
+- without any solver, the deck's matrices are assembled as the Nastran
+  cards define them and their modes and SOL 111 receptances are compared
+  with vibiso's.
 """
 
 from __future__ import annotations
@@ -36,7 +40,7 @@ from vibiso.io.nastran import to_bdf, write_bdf
 from vibiso.model.frequency_table import FrequencyTable
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
-PAPER = ["paper_single_stage", "paper_two_stage", "paper_rafted"]
+MODEL_FILES = ["paper_single_stage", "paper_two_stage", "paper_rafted", "genset_on_raft"]
 RTOL_FIELD = 1e-9  # 16-character reals keep 10-11 significant digits
 
 
@@ -129,7 +133,7 @@ RICH_PRODUCTS = {"engine": (3.0, -2.0, 5.0), "raft": (-4.0, 6.0, 2.5)}  # Ixy, I
 
 
 def systems():
-    out = {name: vibiso.load(EXAMPLES / f"{name}.toml") for name in PAPER}
+    out = {name: vibiso.load(EXAMPLES / f"{name}.toml") for name in MODEL_FILES}
     out["rich"] = rich_system()
     return out
 
@@ -532,6 +536,7 @@ def test_per_axis_loss_table_refused_for_sol_111_only() -> None:
 
 @pytest.mark.parametrize("kwargs, message", [
     ({"sol": 101}, "sol: expected 103"),
+    ({"sol": 103.0}, "sol: expected 103"),
     ({"nmodes": 0}, "nmodes: expected a whole number from 1 to 6"),
     ({"nmodes": 7}, "nmodes"),
     ({"nmodes": 2.5}, "nmodes"),

@@ -110,15 +110,14 @@ class _Deck:
         text = text.encode("ascii", "replace").decode("ascii")
         for line in text.splitlines() or [""]:
             indent = " " * (len(line) - len(line.lstrip()))
-            for piece in textwrap.wrap(line, 77, initial_indent="", subsequent_indent=indent + "  ",
-                                       break_long_words=True) or [""]:
+            for piece in textwrap.wrap(line, 77, subsequent_indent=indent + "  ") or [""]:
                 self.lines.append(("$ " + piece).rstrip())
 
     def card(self, name: str, *fields: object) -> None:
         """One card: ``fields`` are fields 2, 3, ... of its logical lines,
         eight to a line (pad with None to start a continuation)."""
         values = [_field(v) for v in fields]
-        values += [""] * (-len(values) % 8 or (8 if not values else 0))
+        values += [""] * (-len(values) % 8)
         halves = [values[n:n + 4] for n in range(0, len(values), 4)]
         while len(halves) > 1 and not any(halves[-1]):
             halves.pop()
@@ -226,9 +225,10 @@ def to_bdf(system, sol: int = 103, frequencies_hz: ArrayLike | None = None,
            nmodes: int | None = None, inputs: Sequence[str] | None = None,
            eigen: str | None = None) -> str:
     """The Nastran deck of ``system`` as a string; see :func:`write_bdf`."""
-    if sol not in SOLS:
+    if isinstance(sol, bool) or not isinstance(sol, (int, np.integer)) or sol not in SOLS:
         raise AnalysisError(f"sol: expected 103 (modes) or 111 (modal frequency response), "
                             f"got {sol!r}")
+    sol = int(sol)
     bodies, isolators = list(system.bodies), list(system.isolators)
     ndof = 6 * len(bodies)
     if nmodes is None:
