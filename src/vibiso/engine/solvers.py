@@ -113,8 +113,9 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
     ----------
     system : System
     frequencies_hz : (nfreq,) ndarray
-    loads : (ndof, nloads) array_like
-        Generalised loads at the CoGs.
+    loads : (ndof, nloads) or (nfreq, ndof, nloads) array_like
+        Generalised loads at the CoGs: the same at every frequency, or one
+        load matrix per frequency (base motion, unbalance ``w^2``, ...).
     observe : (nout, ndof) array_like or sparse matrix
         The output map.
     method : {"auto", "direct", "modal", "complex-modal", "condensed"}
@@ -125,7 +126,13 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
     method : str
         The path taken.
     """
+    freq = np.asarray(frequencies_hz, dtype=float)
     loads = np.asarray(loads, dtype=complex)
+    if loads.ndim not in (2, 3) or loads.shape[-2] != system.ndof \
+            or (loads.ndim == 3 and loads.shape[0] != len(freq)):
+        raise AnalysisError(f"loads must be (ndof, nloads) = ({system.ndof}, n) or (nfreq, "
+                            f"ndof, nloads) = ({len(freq)}, {system.ndof}, n), got shape "
+                            f"{loads.shape}")
     if not scipy.sparse.issparse(observe):
         observe = np.asarray(observe, dtype=float)
     chosen = choose_method(system) if method == "auto" else method
@@ -146,7 +153,8 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
         values = _complex_modal(basis, freq, loads, observe)
         static = freq == 0
         if static.any():
-            values[static] = _direct(system, freq[static], loads, observe)
+            values[static] = _direct(system, freq[static],
+                                     loads[static] if loads.ndim == 3 else loads, observe)
         return values, chosen
     if chosen == "condensed" and not _condensable(system):
         raise AnalysisError("the condensed path needs every intermediate mass to join only "
@@ -171,16 +179,21 @@ def _modal(basis, freq, loads, observe):
 
 
 def _superpose(observed, modal_receptance, modal_loads):
-    """``(nfreq, nout, nloads)``: ``observed @ diag(h(f)) @ modal_loads`` at each frequency."""
-    nloads = modal_loads.shape[1]
+    """``(nfreq, nout, nloads)``: ``observed @ diag(h(f)) @ modal_loads`` at each frequency.
+
+    ``modal_loads`` is ``(nmodes, nloads)``, or ``(nfreq, nmodes, nloads)`` for
+    loads that change with frequency.
+    """
+    nloads = modal_loads.shape[-1]
     if nloads == 1:  # one load: one product over all frequencies, real BLAS on each part
-        weighted = modal_receptance * modal_loads[:, 0]
+        weighted = modal_receptance * modal_loads[..., 0]
         if np.isrealobj(observed):
             product = weighted.real @ observed.T + 1j * (weighted.imag @ observed.T)
         else:
             product = weighted @ observed.T
         return product[:, :, None]
-    return observed @ (modal_receptance[:, :, None] * modal_loads[None])
+    per_freq = modal_loads if modal_loads.ndim == 3 else modal_loads[None]
+    return observed @ (modal_receptance[:, :, None] * per_freq)
 
 
 def _complex_modal(basis, freq, loads, observe):
@@ -197,15 +210,22 @@ def _observe(observe, q):
     return np.asarray(flat).reshape(-1, nf, nl).transpose(1, 0, 2)
 
 
+def _loads_at(loads, part, nf):
+    """``(nf, ndof, nloads)`` the loads of one frequency chunk (a view for constant loads)."""
+    if loads.ndim == 3:
+        return loads[part]
+    return np.broadcast_to(loads, (nf, *loads.shape))
+
+
 def _direct(system, freq, loads, observe):
     mats = system.matrices
     omega = 2 * np.pi * freq
-    out = np.empty((len(freq), observe.shape[0], loads.shape[1]), dtype=complex)
+    out = np.empty((len(freq), observe.shape[0], loads.shape[-1]), dtype=complex)
     chunk = max(1, CHUNK_ENTRIES // system.ndof**2)
     for start in range(0, len(freq), chunk):
         part = slice(start, start + chunk)
         z = mats.dynamic_stiffness(omega[part])
-        q = np.linalg.solve(z, np.broadcast_to(loads, (len(z), *loads.shape)))
+        q = np.linalg.solve(z, _loads_at(loads, part, len(z)))
         out[part] = _observe(observe, q)
     return out
 
@@ -372,7 +392,7 @@ def _add_outer(system, plan, omega, schur) -> None:
 def _condensed_by_type(system, plan, groups, freq, loads, observe):
     """Eliminate the intermediate masses once per mount type (no loads on them)."""
     inner, outer, a, b = plan["inner"], plan["outer"], plan["a"], plan["b"]
-    n_outer, nl = len(outer), loads.shape[1]
+    n_outer, nl = len(outer), loads.shape[-1]
     t = lambda m: np.swapaxes(m, -1, -2)  # noqa: E731  (complex symmetric: transpose)
     out = np.empty((len(freq), observe.shape[0], nl), dtype=complex)
     omega_all = 2 * np.pi * freq
@@ -404,8 +424,8 @@ def _condensed_by_type(system, plan, groups, freq, loads, observe):
             for name, r, c in pairs:
                 schur[r, c] += (x[name].reshape(nf, 36) @ g[name].T).reshape(nf, 6, 6)
         _add_outer(system, plan, omega, schur)
-        rhs = np.broadcast_to(np.stack([loads[6 * n:6 * n + 6] for n in outer])[None],
-                              (nf, n_outer, 6, nl)).reshape(nf, 6 * n_outer, nl)
+        rhs = _loads_at(loads, part, nf).reshape(nf, -1, 6, nl)[:, outer] \
+            .reshape(nf, 6 * n_outer, nl)
         dense = schur.transpose(2, 0, 3, 1, 4).reshape(nf, 6 * n_outer, 6 * n_outer)
         q_outer = np.linalg.solve(dense, rhs).reshape(nf, n_outer, 6, nl)
         # q_i = -W (U^T G_au q_a + L^T G_bl q_b), one mount type at a time
@@ -433,19 +453,19 @@ def _condensed(system, freq, loads, observe):
     plan = _two_stage_plan(system)
     if plan is None:
         return _condensed_generic(system, freq, loads, observe)
-    if not np.any([loads[6 * i:6 * i + 6] for i in plan["inner"]]):
+    if not np.any(loads.reshape(*loads.shape[:-2], -1, 6, loads.shape[-1])[..., plan["inner"],
+                                                                          :, :]):
         groups = _mount_groups(system, plan)
         if groups["count"] < len(plan["inner"]):  # worth it: some mounts are alike
             return _condensed_by_type(system, plan, groups, freq, loads, observe)
     inner, outer, a, b = plan["inner"], plan["outer"], plan["a"], plan["b"]
-    n_inner, n_outer, nl = len(inner), len(outer), loads.shape[1]
+    n_inner, n_outer, nl = len(inner), len(outer), loads.shape[-1]
     has_b = b >= 0
     t = lambda m: np.swapaxes(m, -1, -2)  # noqa: E731  (complex symmetric: transpose)
     out = np.empty((len(freq), observe.shape[0], nl), dtype=complex)
     omega_all = 2 * np.pi * freq
     chunk = max(1, CHUNK_ENTRIES // (n_inner * 6 * (24 + nl) + (6 * n_outer) ** 2))
     g_au, g_iu, g_il, g_bl = (plan[k][:, None] for k in ("au", "iu", "il", "bl"))
-    f_inner = np.stack([loads[6 * i:6 * i + 6] for i in inner])[:, None]  # (ni, 1, 6, nl)
     for start in range(0, len(freq), chunk):
         part = slice(start, start + chunk)
         omega = omega_all[part]
@@ -456,8 +476,9 @@ def _condensed(system, freq, loads, observe):
             - omega[None, :, None, None] ** 2 * plan["mass"][:, None]
         z_ia = t(g_iu) @ k_up @ g_au
         z_ib = t(g_il) @ k_low @ g_bl
-        solved = np.linalg.solve(z_ii, np.concatenate(
-            [z_ia, z_ib, np.broadcast_to(f_inner, (n_inner, nf, 6, nl))], axis=3))
+        by_body = _loads_at(loads, part, nf).reshape(nf, -1, 6, nl)
+        f_inner = by_body[:, inner].transpose(1, 0, 2, 3)  # (ni, nf, 6, nl)
+        solved = np.linalg.solve(z_ii, np.concatenate([z_ia, z_ib, f_inner], axis=3))
         x_a, x_b, x_f = solved[..., :6], solved[..., 6:12], solved[..., 12:]
         z_ai, z_bi = t(z_ia), t(z_ib)
         schur = np.zeros((n_outer, n_outer, nf, 6, 6), dtype=complex)
@@ -466,8 +487,7 @@ def _condensed(system, freq, loads, observe):
         np.add.at(schur, (b[has_b], a[has_b]), -(z_bi @ x_a)[has_b])
         np.add.at(schur, (b[has_b], b[has_b]),
                   (t(g_bl) @ k_low @ g_bl - z_bi @ x_b)[has_b])
-        rhs = np.zeros((n_outer, nf, 6, nl), dtype=complex)
-        rhs += np.stack([loads[6 * n:6 * n + 6] for n in outer])[:, None]
+        rhs = by_body[:, outer].transpose(1, 0, 2, 3).astype(complex)  # a copy
         np.add.at(rhs, a, -(z_ai @ x_f))
         np.add.at(rhs, b[has_b], -(z_bi @ x_f)[has_b])
         _add_outer(system, plan, omega, schur)
@@ -491,7 +511,8 @@ def _condensed_generic(system, freq, loads, observe):
     where = {n: k for k, n in enumerate(outer)}
     n_out = 6 * len(outer)
     ndof = system.ndof
-    out = np.empty((len(freq), observe.shape[0], loads.shape[1]), dtype=complex)
+    nl = loads.shape[-1]
+    out = np.empty((len(freq), observe.shape[0], nl), dtype=complex)
     omega_all = 2 * np.pi * freq
     # Memory per chunk: one 6x6 block per body pair and frequency, and the outer matrix.
     chunk = max(1, CHUNK_ENTRIES // max(36 * (len(bodies) + 2 * len(inner)), n_out**2))
@@ -501,8 +522,8 @@ def _condensed_generic(system, freq, loads, observe):
         nf = len(omega)
         blocks = _element_blocks(system, omega)
         schur = np.zeros((nf, n_out, n_out), dtype=complex)
-        rhs = np.broadcast_to(loads[[6 * n + d for n in outer for d in range(6)]],
-                              (nf, n_out, loads.shape[1])).copy()
+        part_loads = _loads_at(loads, part, nf)
+        rhs = part_loads[:, [6 * n + d for n in outer for d in range(6)]].copy()
         for (r, c), block in blocks.items():
             if r in where and c in where:
                 schur[:, 6 * where[r]:6 * where[r] + 6, 6 * where[c]:6 * where[c] + 6] += block
@@ -511,7 +532,7 @@ def _condensed_generic(system, freq, loads, observe):
         for i in inner:
             neighbours = [c for (r, c) in blocks if r == i and c != i]
             z_io = np.concatenate([blocks[i, c] for c in neighbours], axis=2)  # (nf, 6, 6k)
-            f_i = np.broadcast_to(loads[6 * i:6 * i + 6], (nf, 6, loads.shape[1]))
+            f_i = part_loads[:, 6 * i:6 * i + 6]
             solved = np.linalg.solve(blocks[i, i], np.concatenate([z_io, f_i], axis=2))
             x_io, x_f = solved[..., :z_io.shape[2]], solved[..., z_io.shape[2]:]
             eliminated[i] = (neighbours, x_io, x_f)
@@ -523,7 +544,7 @@ def _condensed_generic(system, freq, loads, observe):
                     cols = slice(6 * where[c_b], 6 * where[c_b] + 6)
                     schur[:, rows, cols] -= z_oi @ x_io[..., 6 * b:6 * b + 6]
         q_outer = np.linalg.solve(schur, rhs)                       # (nf, n_out, nloads)
-        q = np.zeros((nf, ndof, loads.shape[1]), dtype=complex)
+        q = np.zeros((nf, ndof, nl), dtype=complex)
         for k, n in enumerate(outer):
             q[:, 6 * n:6 * n + 6] = q_outer[:, 6 * k:6 * k + 6]
         for i, (neighbours, x_io, x_f) in eliminated.items():
