@@ -12,30 +12,29 @@ local axes).  The response is the bodies' absolute motion.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..model import coerce
-from ..engine.assembly import element_dynamic_stiffness, element_map
+from ..engine import elements
 from ..errors import AnalysisError, ModelError, did_you_mean
-from .excitation import LoadResponse, _complex_array, _element_results
-from .response import frequency_grid
-from ..engine.solvers import CHUNK_ENTRIES
+from ..model import coerce
 from ..model.geometry import point_transfer
-from ..model.system import DOF_NAMES, RigidBody, System
+from ..model.labels import DOF_NAMES
+from ..model.units import angular
+from .excitation import LoadResponse, complex_array, element_response
+from .response import frequency_grid
 
 if TYPE_CHECKING:
-    from ..model.system import Isolator
+    from ..model.system import System
 
 __all__ = ["BaseMotion", "base_motion_response", "acceleration_transmissibility",
            "BASE_INPUTS"]
 
 #: Input labels of :func:`acceleration_transmissibility`: unit foundation accelerations.
 BASE_INPUTS = tuple(f"ground.{name}" for name in DOF_NAMES)
-#: Complex entries per frequency chunk of dynamic stiffness (bounds memory).
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,7 +66,7 @@ class BaseMotion:
                                  "(per ground attachment)", key="acceleration")
             object.__setattr__(self, "about", coerce.as_vector(self.about, "about"))
             if self.acceleration is not None:
-                acc = _complex_array(self.acceleration, "acceleration")
+                acc = complex_array(self.acceleration, "acceleration")
                 if acc.shape != (6,):
                     raise ModelError(f"expected 6 values [ax, ay, az, alpha_x, alpha_y, alpha_z], "
                                      f"got shape {acc.shape}", key="acceleration")
@@ -78,7 +77,7 @@ class BaseMotion:
                                      "acceleration", key="points")
                 points = {}
                 for name, value in self.points.items():
-                    acc = _complex_array(value, f"points.{name}")
+                    acc = complex_array(value, f"points.{name}")
                     if acc.shape not in ((3,), (6,)):
                         raise ModelError(f"expected 3 or 6 values, got shape {acc.shape}",
                                          key=f"points.{name}")
@@ -103,40 +102,9 @@ class BaseMotion:
         return np.array([self.points.get(name, np.zeros(6)) for name in names])
 
 
-def _dynamic_solve(system: System, freq: NDArray[np.float64],
-                   rhs: NDArray[np.complex128]) -> NDArray[np.complex128]:
-    """``(nfreq, ndof, nloads)`` response to loads that change with frequency.
-
-    :func:`vibiso.analysis.response.solve_displacements` takes one load matrix for the
-    whole grid; base motion's load depends on ``w``, so this solves
-    ``Z(w) q = rhs(w)`` with the same chunked dynamic stiffness.
-    """
-    omega = 2 * np.pi * freq
-    out = np.empty(rhs.shape, dtype=complex)
-    chunk = max(1, CHUNK_ENTRIES // system.ndof**2)
-    for start in range(0, len(omega), chunk):
-        part = slice(start, start + chunk)
-        out[part] = np.linalg.solve(system.matrices.dynamic_stiffness(omega[part]), rhs[part])
-    return out
-
-
-def _ground_map(system: System, iso: Isolator) -> NDArray[np.float64]:
-    """``(6, 6)``: local deflection per ground motion (translations, rotations) at ``point_b``.
-
-    Found by standing a phantom body with its CoG at ``point_b`` in for the
-    ground, so it follows whatever formulation :func:`element_map` uses.
-    """
-    body = system.body(iso.body_a)
-    name = "ground motion" if body.name != "ground motion" else "ground motion 2"
-    phantom = RigidBody(name, 1.0, [1.0, 1.0, 1.0], cog=iso.point_b)
-    aux = System((body, phantom), (replace(iso, body_b=name),))
-    emap = element_map(aux, aux.isolators[0])
-    columns = [list(emap.dofs).index(6 + j) for j in range(6)]
-    return emap.local[:, columns]
-
-
 def base_motion_response(system: System, frequencies_hz: ArrayLike,
-                         motion: BaseMotion | Mapping[str, BaseMotion]) -> LoadResponse:
+                         motion: BaseMotion | Mapping[str, BaseMotion],
+                         method: str = "auto") -> LoadResponse:
     """Response of the bodies to a prescribed harmonic foundation acceleration.
 
     Each grounded isolator's deflection is its body side's motion minus the
@@ -149,6 +117,8 @@ def base_motion_response(system: System, frequencies_hz: ArrayLike,
         > 0 Hz.
     motion : BaseMotion or mapping of str to BaseMotion
         One input (``"base"``), or several named ones.
+    method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
+        The solver path (:mod:`vibiso.engine.solvers`).
 
     Returns
     -------
@@ -160,24 +130,24 @@ def base_motion_response(system: System, frequencies_hz: ArrayLike,
     if not named or not all(isinstance(m, BaseMotion) for m in named.values()):
         raise AnalysisError("expected a BaseMotion or a non-empty mapping of names to them")
     freq = frequency_grid(frequencies_hz, "frequencies_hz", positive=True)
-    omega = 2 * np.pi * freq
+    omega = angular(freq)
+    grounded = [iso for iso in system.isolators if iso.grounded]
     # (nfreq, ngrounded, 6, ninputs) ground displacement at each point_b
     acc = np.stack([m.at_isolators(system) for m in named.values()], axis=-1)
     ground = -acc[None] / omega[:, None, None, None] ** 2
-    rhs = np.zeros((len(freq), system.ndof, len(named)), dtype=complex)
-    ground_deflection = np.empty_like(ground)
-    for n, iso in enumerate(iso for iso in system.isolators if iso.grounded):
-        emap = element_map(system, iso)
-        z = element_dynamic_stiffness(iso, omega)
-        d_ground = np.einsum("ab,fbn->fan", _ground_map(system, iso), ground[:, n])
-        ground_deflection[:, n] = d_ground
-        rhs[:, emap.dofs] -= np.einsum("ba,fbc,fcn->fan", emap.local, z, d_ground)
-    q = _dynamic_solve(system, freq, rhs)
-    return _element_results(system, freq, q, tuple(named), ground_deflection)
+    d_ground = np.array([elements.ground_map(iso) for iso in grounded])[None] @ ground
+    # the ground's pull on the bodies, -G^T Z_e(w) G_g u_g = G^T (force on body_a)
+    pull = elements.isolator_forces(grounded, omega, d_ground)
+    nf, ng, nin = len(freq), len(grounded), len(named)
+    flat = pull.reshape(nf, 6 * ng, nin).transpose(1, 0, 2).reshape(6 * ng, nf * nin)
+    deflection_map = elements.deflection_map(system, grounded)
+    rhs = np.asarray(deflection_map.T @ flat).reshape(system.ndof, nf, nin).transpose(1, 0, 2)
+    return element_response(system, freq, rhs, tuple(named), method, ground=d_ground)
 
 
 def acceleration_transmissibility(system: System, frequencies_hz: ArrayLike,
-                                  about: ArrayLike = (0.0, 0.0, 0.0)) -> LoadResponse:
+                                  about: ArrayLike = (0.0, 0.0, 0.0),
+                                  method: str = "auto") -> LoadResponse:
     """Response to a unit acceleration of the rigid foundation in each of its six directions.
 
     Inputs are :data:`BASE_INPUTS` (``"ground.x"`` ... ``"ground.rz"``,
@@ -187,4 +157,4 @@ def acceleration_transmissibility(system: System, frequencies_hz: ArrayLike,
     about = coerce.as_vector(about, "about")
     motions = {label: BaseMotion(acceleration=np.eye(6)[n], about=about)
                for n, label in enumerate(BASE_INPUTS)}
-    return base_motion_response(system, frequencies_hz, motions)
+    return base_motion_response(system, frequencies_hz, motions, method)

@@ -3,9 +3,10 @@ rotating unbalance and engine orders, and the response to them.
 
 A load anywhere on a body becomes a generalised load at its CoG: a force
 ``f`` at ``p`` gives ``f`` and the moment ``(p - cog) x f``; a moment stays a
-moment.  The DOF response comes from :func:`vibiso.analysis.response.solve_displacements`,
-and from it every isolator's deflection and force and the forces on the
-foundation (:class:`LoadResponse`).  Base motion is in
+moment.  Every response is one call of the dispatch
+:func:`vibiso.engine.solvers.solve`, observing every DOF and every
+isolator's deflection at once; the isolator forces and the forces on the
+foundation follow from the element layer (:class:`LoadResponse`).  Base motion is in
 :mod:`vibiso.analysis.base_motion`, random vibration in :mod:`vibiso.analysis.random_vibration`.
 
 Amplitudes are complex and peak, with time dependence ``exp(i w t)``; speeds
@@ -22,30 +23,37 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..model import coerce
-from ..engine.assembly import element_dynamic_stiffness, element_map
+import scipy.sparse
+
+from ..engine import elements, solvers
 from ..errors import AnalysisError, ModelError, did_you_mean
-from ..model.geometry import block_rotation, point_transfer
+from ..model import coerce
+from ..model.geometry import point_transfer
 from ..model.labels import LOAD_NAMES
-from .response import TransmittedForces, check_static, frequency_grid, solve_displacements
+from ..model.units import angular
+from .harmonic import HarmonicResponse
+from .response import TransmittedForces, frequency_grid, grounded_forces
 
 if TYPE_CHECKING:
     from ..model.system import System
 
 __all__ = ["PointLoad", "Unbalance", "EngineOrder", "LoadResponse", "OrderResponse",
            "point_load_vector", "load_response", "unbalance_response", "order_response",
-           "MOTION_KINDS", "POINT_INPUTS"]
+           "element_response", "complex_array", "load_columns", "pick",
+           "MOTION_KINDS", "POINT_INPUTS", "LOCAL_AXES"]
 
 #: Power of ``i w`` that turns a displacement into each kind of motion.
 MOTION_KINDS = {"displacement": 0, "velocity": 1, "acceleration": 2}
 #: Labels of the six unit loads at a point.
 POINT_INPUTS = LOAD_NAMES
 _LOAD_KINDS = ("force", "moment")
+#: Names of an isolator's local axes, in the order of its deflections and forces.
+LOCAL_AXES = ("p", "q", "r", "rp", "rq", "rr")
 
 
 # --- coercion -----------------------------------------------------------------
 
-def _complex_array(value: object, key: str) -> NDArray[np.complex128]:
+def complex_array(value: object, key: str) -> NDArray[np.complex128]:
     """Finite complex numbers (real ones too); booleans and strings are refused."""
     items = np.asarray(value, dtype=object).ravel()
     bad = [v for v in items if isinstance(v, (bool, np.bool_)) or not isinstance(v, Number)]
@@ -114,7 +122,7 @@ class PointLoad:
             if self.kind not in _LOAD_KINDS:
                 raise ModelError(f'expected "force" or "moment", got {self.kind!r}'
                                  f"{did_you_mean(str(self.kind), _LOAD_KINDS)}", key="kind")
-            amplitude = _complex_array(self.amplitude, "amplitude")
+            amplitude = complex_array(self.amplitude, "amplitude")
             if amplitude.ndim != 0:
                 raise ModelError(f"expected one (complex) number, got {self.amplitude!r}",
                                  key="amplitude")
@@ -287,7 +295,8 @@ class EngineOrder:
 
 # --- results ------------------------------------------------------------------
 
-def _pick(labels: Sequence[str], label: str | None, what: str) -> int:
+def pick(labels: Sequence[str], label: str | None, what: str) -> int:
+    """The position of ``label`` in ``labels``; ``None`` picks the only one."""
     if label is None:
         if len(labels) == 1:
             return 0
@@ -307,8 +316,20 @@ def _motion_power(kind: str) -> int:
 
 
 @dataclass(frozen=True, eq=False)
-class LoadResponse:
+class LoadResponse(HarmonicResponse):
     """Response of every DOF and isolator to load columns (or base motions).
+
+    A :class:`~vibiso.analysis.harmonic.HarmonicResponse` whose outputs are,
+    in order, the DOF labels; ``"<isolator>.deflection.<axis>"`` for every
+    isolator, then ``"<isolator>.force.<axis>"`` for every isolator (local
+    axes p, q, r, rp, rq, rr); and ``"<isolator>.Fx"`` ... ``"<isolator>.Mz"``
+    for every grounded one.  The array attributes below are views of ``values``.
+
+    Sign convention (the same as static :class:`~vibiso.analysis.static.IsolatorLoads`
+    and :mod:`vibiso.engine.elements`): a deflection is the body_a side's
+    motion minus the body_b side's, and an isolator's force is the force it
+    applies to body_a, ``-Z_e(w) d``; ``transmitted`` is the opposite force,
+    on the foundation, in global axes.
 
     Attributes
     ----------
@@ -316,7 +337,8 @@ class LoadResponse:
     displacements : (nfreq, ndof, ninputs) complex ndarray
         Absolute DOF displacements (m, rad).
     deflections, forces : (nfreq, nisolators, 6, ninputs) complex ndarray
-        Each isolator's deflection and force along and about its local p, q, r.
+        Each isolator's deflection, and its force and moment on body_a, along
+        and about its local p, q, r.
     transmitted : (nfreq, ngrounded, 6, ninputs) complex ndarray
         Force and moment on the foundation, global axes, at each grounded
         isolator's ``force_points[1]`` (``point_b``; a bushing's elastic centre).
@@ -325,94 +347,126 @@ class LoadResponse:
         Where ``transmitted`` acts.
     speeds_rpm : (nfreq,) ndarray or None
         The shaft speeds, for responses against speed.
+    method : str
+        The solver path (:mod:`vibiso.engine.solvers`).
     """
 
-    frequencies_hz: NDArray[np.float64]
-    displacements: NDArray[np.complex128]
-    deflections: NDArray[np.complex128]
-    forces: NDArray[np.complex128]
-    transmitted: NDArray[np.complex128]
-    dof_labels: tuple[str, ...]
-    isolators: tuple[str, ...]
-    grounded: tuple[str, ...]
-    points: NDArray[np.float64]
-    inputs: tuple[str, ...]
+    dof_labels: tuple[str, ...] = ()
+    isolators: tuple[str, ...] = ()
+    grounded: tuple[str, ...] = ()
+    points: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 3)))
     speeds_rpm: NDArray[np.float64] | None = None
+
+    def _block(self, start: int, count: int) -> NDArray[np.complex128]:
+        nf, nin = len(self.frequencies_hz), len(self.inputs)
+        return self.values[:, start:start + 6 * count].reshape(nf, count, 6, nin)
+
+    @property
+    def displacements(self) -> NDArray[np.complex128]:
+        return self.values[:, :len(self.dof_labels)]
+
+    @property
+    def deflections(self) -> NDArray[np.complex128]:
+        return self._block(len(self.dof_labels), len(self.isolators))
+
+    @property
+    def forces(self) -> NDArray[np.complex128]:
+        return self._block(len(self.dof_labels) + 6 * len(self.isolators), len(self.isolators))
+
+    @property
+    def transmitted(self) -> NDArray[np.complex128]:
+        return self._block(len(self.dof_labels) + 12 * len(self.isolators), len(self.grounded))
 
     def motion(self, output: str, input: str | None = None,
                kind: str = "displacement") -> NDArray[np.complex128]:
         """``(nfreq,)`` one DOF's displacement, velocity or acceleration."""
-        row = _pick(self.dof_labels, output, "output")
-        factor = (2j * np.pi * self.frequencies_hz) ** _motion_power(kind)
-        return factor * self.displacements[:, row, _pick(self.inputs, input, "input")]
+        row = pick(self.dof_labels, output, "output")
+        factor = (1j * angular(self.frequencies_hz)) ** _motion_power(kind)
+        return factor * self.displacements[:, row, pick(self.inputs, input, "input")]
 
     def deflection(self, isolator: str, input: str | None = None) -> NDArray[np.complex128]:
         """``(nfreq, 6)`` one isolator's local deflection."""
-        return self.deflections[:, _pick(self.isolators, isolator, "isolator"), :,
-                                _pick(self.inputs, input, "input")]
+        return self.deflections[:, pick(self.isolators, isolator, "isolator"), :,
+                                pick(self.inputs, input, "input")]
 
     def isolator_force(self, isolator: str, input: str | None = None) -> NDArray[np.complex128]:
-        """``(nfreq, 6)`` one isolator's local force and moment."""
-        return self.forces[:, _pick(self.isolators, isolator, "isolator"), :,
-                           _pick(self.inputs, input, "input")]
+        """``(nfreq, 6)`` one isolator's local force and moment on its body_a."""
+        return self.forces[:, pick(self.isolators, isolator, "isolator"), :,
+                           pick(self.inputs, input, "input")]
 
     def transmitted_forces(self, input: str | None = None) -> TransmittedForces:
         """One input's forces on the foundation, a :class:`~vibiso.analysis.response.TransmittedForces`."""
-        n = _pick(self.inputs, input, "input")
+        n = pick(self.inputs, input, "input")
         return TransmittedForces(frequencies_hz=self.frequencies_hz,
                                  values=self.transmitted[..., n], isolators=self.grounded,
-                                 points=self.points, excitation={self.inputs[n]: 1.0 + 0j})
+                                 points=self.points, excitation={self.inputs[n]: 1.0 + 0j},
+                                 method=self.method)
 
     def _scaled(self, factor: NDArray[np.complex128]) -> LoadResponse:
         """A copy with every input scaled per frequency by ``factor``, ``(nfreq,)``."""
-        f3, f4 = factor[:, None, None], factor[:, None, None, None]
-        return replace(self, displacements=self.displacements * f3,
-                       deflections=self.deflections * f4, forces=self.forces * f4,
-                       transmitted=self.transmitted * f4)
+        return replace(self, values=self.values * factor[:, None, None])
 
 
-def _element_results(system: System, freq: NDArray[np.float64], q: NDArray[np.complex128],
-                     inputs: tuple[str, ...], ground: NDArray[np.complex128] | None = None,
-                     ) -> LoadResponse:
-    """Isolator deflections and forces from the DOF response ``q``.
+def element_response(system: System, freq: NDArray[np.float64], loads: NDArray[np.complex128],
+                     inputs: tuple[str, ...], method: str = "auto",
+                     ground: NDArray[np.complex128] | None = None) -> LoadResponse:
+    """The :class:`LoadResponse` to ``loads``, by one call of the dispatch.
 
-    ``ground`` is ``(nfreq, ngrounded, 6, nloads)``: the part of each grounded
-    isolator's local deflection made by the ground's motion, or None for a
-    still foundation.  The element force is the one
-    :func:`vibiso.analysis.response.transmitted_forces` computes: ``(K*(w) + i w C) d``.
+    Parameters
+    ----------
+    system : System
+    freq : (nfreq,) ndarray
+    loads : (ndof, ninputs) or (nfreq, ndof, ninputs) complex ndarray
+    inputs : tuple of str
+    method : str
+        For :func:`vibiso.engine.solvers.solve`.
+    ground : (nfreq, ngrounded, 6, ninputs) complex ndarray, optional
+        The part of each grounded isolator's local deflection made by the
+        ground's motion (base motion), or None for a still foundation.
     """
-    omega = 2 * np.pi * freq
-    nfreq, nloads = len(freq), q.shape[2]
-    niso = len(system.isolators)
-    deflections = np.empty((nfreq, niso, 6, nloads), dtype=complex)
-    forces = np.empty_like(deflections)
-    transmitted, grounded, points = [], [], []
-    for n, iso in enumerate(system.isolators):
-        emap = element_map(system, iso)
-        d = np.einsum("ab,fbn->fan", emap.local, q[:, emap.dofs, :])
-        if iso.grounded and ground is not None:
-            d += ground[:, len(grounded)]
-        z = element_dynamic_stiffness(iso, omega)
-        deflections[:, n], forces[:, n] = d, np.einsum("fab,fbn->fan", z, d)
-        if iso.grounded:
-            transmitted.append(np.einsum("ab,fbn->fan", block_rotation(iso.axes), forces[:, n]))
-            grounded.append(iso.name)
-            points.append(iso.force_points[1])
+    isolators = system.isolators
+    grounded = [n for n, iso in enumerate(isolators) if iso.grounded]
+    ndof, niso, nf = system.ndof, len(isolators), len(freq)
+    observe = scipy.sparse.vstack([scipy.sparse.identity(ndof, format="csr"),
+                                   elements.deflection_map(system, isolators)]).tocsr()
+    observed, used = solvers.solve(system, freq, loads, observe, method)
+    nin = observed.shape[2]
+    deflections = observed[:, ndof:].reshape(nf, niso, 6, nin)
+    if ground is not None:
+        deflections[:, grounded] += ground
+    omega = angular(freq)
+    forces = elements.isolator_forces(isolators, omega, deflections, _types(system))
+    g_isolators = [isolators[n] for n in grounded]
+    transmitted = grounded_forces(g_isolators, omega, deflections[:, grounded]) if grounded \
+        else np.zeros((nf, 0, 6, nin), dtype=complex)
+    values = np.concatenate([observed, forces.reshape(nf, 6 * niso, nin),
+                             transmitted.reshape(nf, -1, nin)], axis=1)
+    outputs = (*system.dof_labels,
+               *(f"{iso.name}.deflection.{a}" for iso in isolators for a in LOCAL_AXES),
+               *(f"{iso.name}.force.{a}" for iso in isolators for a in LOCAL_AXES),
+               *(f"{iso.name}.{c}" for iso in g_isolators for c in LOAD_NAMES))
     return LoadResponse(
-        frequencies_hz=freq, displacements=q, deflections=deflections, forces=forces,
-        transmitted=np.stack(transmitted, axis=1) if transmitted else
-        np.zeros((nfreq, 0, 6, nloads), dtype=complex),
-        dof_labels=system.dof_labels, isolators=tuple(iso.name for iso in system.isolators),
-        grounded=tuple(grounded), points=np.array(points).reshape(-1, 3), inputs=inputs)
+        frequencies_hz=freq, values=values, outputs=outputs, inputs=inputs, method=used,
+        dof_labels=system.dof_labels, isolators=tuple(iso.name for iso in isolators),
+        grounded=tuple(iso.name for iso in g_isolators),
+        points=np.array([iso.force_points[1] for iso in g_isolators]).reshape(-1, 3))
 
 
-def _load_columns(system: System, loads: object) -> NDArray[np.complex128]:
+def _types(system: System) -> elements.MountTypes:
+    """The mount types of the system's isolators (found once per system)."""
+    cache = system.__dict__.setdefault("_solver_cache", {})
+    if "mount types" not in cache:
+        cache["mount types"] = elements.mount_types(system.isolators)
+    return cache["mount types"]
+
+
+def load_columns(system: System, loads: object) -> NDArray[np.complex128]:
     """``(ndof, ncols)`` from an array, a PointLoad or a load case of them."""
     if isinstance(loads, PointLoad) or (isinstance(loads, (list, tuple)) and loads
                                         and all(isinstance(x, PointLoad) for x in loads)):
         return point_load_vector(system, loads)[:, None]
     try:
-        arr = _complex_array(loads, "load")
+        arr = complex_array(loads, "load")
     except ModelError as err:
         raise AnalysisError(f"a load is a PointLoad, a sequence of them or an (ndof,) or "
                             f"(ndof, nloads) array: {err.message}") from None
@@ -426,7 +480,7 @@ def _load_columns(system: System, loads: object) -> NDArray[np.complex128]:
 
 def load_response(system: System, frequencies_hz: ArrayLike,
                   loads: PointLoad | Sequence[PointLoad] | ArrayLike | Mapping[str, object],
-                  ) -> LoadResponse:
+                  method: str = "auto") -> LoadResponse:
     """Response of the DOFs and isolators to arbitrary generalised loads.
 
     Parameters
@@ -437,6 +491,8 @@ def load_response(system: System, frequencies_hz: ArrayLike,
         A point load; a load case (the sum of point loads, one input); load
         columns at the CoGs; or a mapping of input names to any of these
         (each one column).
+    method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
+        The solver path (:mod:`vibiso.engine.solvers`).
 
     Returns
     -------
@@ -446,18 +502,16 @@ def load_response(system: System, frequencies_hz: ArrayLike,
     if isinstance(loads, Mapping):
         if not loads:
             raise AnalysisError("give at least one load")
-        parts = [_load_columns(system, value) for value in loads.values()]
+        parts = [load_columns(system, value) for value in loads.values()]
         if any(part.shape[1] != 1 for part in parts):
             raise AnalysisError("each named load must be one column")
         columns, inputs = np.hstack(parts), tuple(loads)
     else:
-        columns = _load_columns(system, loads)
+        columns = load_columns(system, loads)
         inputs = ("load",) if columns.shape[1] == 1 else \
             tuple(f"load {n + 1}" for n in range(columns.shape[1]))
     freq = frequency_grid(frequencies_hz, "frequencies_hz")
-    check_static(system, freq)
-    q = solve_displacements(system, freq, columns)
-    return _element_results(system, freq, q, inputs)
+    return element_response(system, freq, columns, inputs, method)
 
 
 def _speeds(speeds_rpm: ArrayLike) -> NDArray[np.float64]:
@@ -465,7 +519,7 @@ def _speeds(speeds_rpm: ArrayLike) -> NDArray[np.float64]:
 
 
 def unbalance_response(system: System, unbalance: Unbalance | Sequence[Unbalance],
-                       speeds_rpm: ArrayLike) -> LoadResponse:
+                       speeds_rpm: ArrayLike, method: str = "auto") -> LoadResponse:
     """Response and transmitted forces against shaft speed of rotating unbalance.
 
     Parameters
@@ -475,6 +529,7 @@ def unbalance_response(system: System, unbalance: Unbalance | Sequence[Unbalance
         Several turn together at the same speed (their loads add).
     speeds_rpm : (nspeed,) array_like
         > 0; the frequency is ``rpm / 60``.
+    method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
 
     Returns
     -------
@@ -488,9 +543,9 @@ def unbalance_response(system: System, unbalance: Unbalance | Sequence[Unbalance
     speeds = _speeds(speeds_rpm)
     load = np.sum([u.vector(system) for u in items], axis=0)
     freq = speeds / 60
-    unit = _element_results(system, freq, solve_displacements(system, freq, load[:, None]),
-                            ("unbalance",))
-    return replace(unit._scaled((2 * np.pi * freq) ** 2), speeds_rpm=speeds)
+    loads = angular(freq)[:, None, None] ** 2 * load[None, :, None]  # m e w^2
+    return replace(element_response(system, freq, loads, ("unbalance",), method),
+                   speeds_rpm=speeds)
 
 
 @dataclass(frozen=True, eq=False)
@@ -511,7 +566,7 @@ class OrderResponse:
 
     def response(self, name: str) -> LoadResponse:
         """The response to the order called ``name`` (e.g. ``"order 2"``)."""
-        return self.responses[_pick([o.name for o in self.orders], name, "order")]
+        return self.responses[pick([o.name for o in self.orders], name, "order")]
 
     def _rms(self, parts: list[NDArray[np.complex128]]) -> NDArray[np.float64]:
         """Combine peak phasors: coherent within an order number, in power across them."""
@@ -534,8 +589,11 @@ class OrderResponse:
 
 
 def order_response(system: System, orders: EngineOrder | Sequence[EngineOrder],
-                   speeds_rpm: ArrayLike) -> OrderResponse:
+                   speeds_rpm: ArrayLike, method: str = "auto") -> OrderResponse:
     """Response and transmitted forces against shaft speed for each engine order.
+
+    All orders are solved in one call of the dispatch: each at its own
+    frequencies ``order * rpm / 60``, with its load at each speed.
 
     Parameters
     ----------
@@ -543,6 +601,7 @@ def order_response(system: System, orders: EngineOrder | Sequence[EngineOrder],
     orders : EngineOrder or sequence of EngineOrder
     speeds_rpm : (nspeed,) array_like
         > 0.
+    method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
 
     Returns
     -------
@@ -552,22 +611,19 @@ def order_response(system: System, orders: EngineOrder | Sequence[EngineOrder],
     if not orders or not all(isinstance(o, EngineOrder) for o in orders):
         raise AnalysisError("expected an EngineOrder or a non-empty sequence of them")
     speeds = _speeds(speeds_rpm)
-    responses = []
+    freqs, loads = [], []
     for order in orders:
         body = system.bodies[_body_index(system, order.body)]
         point = body.cog if order.point is None else order.point
-        amplitudes = order.amplitudes(speeds)  # (nspeed, 6)
-        freq = order.order * speeds / 60
-        unit = _element_results(system, freq, solve_displacements(
-            system, freq, _point_loads(system, order.body, point).astype(complex)), POINT_INPUTS)
-        # the six unit loads at the point, weighted by each speed's amplitudes
-        w3, w4 = amplitudes[:, None, :], amplitudes[:, None, None, :]
-        responses.append(LoadResponse(
-            frequencies_hz=freq, displacements=(unit.displacements * w3).sum(-1, keepdims=True),
-            deflections=(unit.deflections * w4).sum(-1, keepdims=True),
-            forces=(unit.forces * w4).sum(-1, keepdims=True),
-            transmitted=(unit.transmitted * w4).sum(-1, keepdims=True),
-            dof_labels=unit.dof_labels, isolators=unit.isolators, grounded=unit.grounded,
-            points=unit.points, inputs=(order.name,), speeds_rpm=speeds))
+        amplitudes = order.amplitudes(speeds)  # (nspeed, 6) at the point
+        freqs.append(order.order * speeds / 60)
+        loads.append((_point_loads(system, order.body, point) @ amplitudes.T).T[:, :, None])
+    everything = element_response(system, np.concatenate(freqs), np.concatenate(loads),
+                                  ("order",), method)
+    responses, n = [], len(speeds)
+    for k, order in enumerate(orders):
+        part = slice(k * n, (k + 1) * n)
+        responses.append(replace(everything, frequencies_hz=freqs[k],
+                                 values=everything.values[part], inputs=(order.name,),
+                                 speeds_rpm=speeds))
     return OrderResponse(speeds_rpm=speeds, orders=orders, responses=tuple(responses))
-

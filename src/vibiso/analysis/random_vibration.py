@@ -17,7 +17,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from .base_motion import BaseMotion, base_motion_response
 from ..errors import AnalysisError
-from .excitation import PointLoad, _load_columns, _pick, load_response
+from ..model.units import angular
+from .excitation import PointLoad, load_columns, load_response, pick
 from .response import frequency_grid
 
 if TYPE_CHECKING:
@@ -43,6 +44,8 @@ class RandomResponse:
         Global axes, at each grounded isolator's force point (``point_b``, or a
         bushing's elastic centre).
     dof_labels, isolators, grounded : tuple of str
+    method : str
+        The solver path of the harmonic responses (:mod:`vibiso.engine.solvers`).
     """
 
     frequencies_hz: NDArray[np.float64]
@@ -55,6 +58,7 @@ class RandomResponse:
     dof_labels: tuple[str, ...]
     isolators: tuple[str, ...]
     grounded: tuple[str, ...]
+    method: str
 
     def _integrate(self, psd: NDArray[np.float64]) -> NDArray[np.float64]:
         return np.sqrt(np.trapezoid(psd, self.frequencies_hz, axis=0))
@@ -65,16 +69,16 @@ class RandomResponse:
                "acceleration": self.acceleration_psd}.get(kind)
         if psd is None:
             raise AnalysisError(f'unknown kind "{kind}"; use "displacement" or "acceleration"')
-        return float(self._integrate(psd[:, _pick(self.dof_labels, output, "output")]))
+        return float(self._integrate(psd[:, pick(self.dof_labels, output, "output")]))
 
     def deflection_rms(self, isolator: str) -> NDArray[np.float64]:
         """``(6,)`` RMS local deflection of one isolator."""
-        return self._integrate(self.deflection_psd[:, _pick(self.isolators, isolator,
+        return self._integrate(self.deflection_psd[:, pick(self.isolators, isolator,
                                                             "isolator")])
 
     def force_rms(self, isolator: str) -> NDArray[np.float64]:
         """``(6,)`` RMS local force and moment of one isolator."""
-        return self._integrate(self.force_psd[:, _pick(self.isolators, isolator, "isolator")])
+        return self._integrate(self.force_psd[:, pick(self.isolators, isolator, "isolator")])
 
     def transmitted_rms(self) -> NDArray[np.float64]:
         """``(ngrounded, 6)`` RMS force and moment on the foundation, global axes."""
@@ -83,7 +87,7 @@ class RandomResponse:
 
 def random_response(system: System, frequencies_hz: ArrayLike, psd: ArrayLike,
                     excitation: BaseMotion | PointLoad | Sequence[PointLoad] | ArrayLike,
-                    ) -> RandomResponse:
+                    method: str = "auto") -> RandomResponse:
     """Response PSDs and RMS values ``|H|^2 S`` for one random input.
 
     Parameters
@@ -98,6 +102,8 @@ def random_response(system: System, frequencies_hz: ArrayLike, psd: ArrayLike,
         squared amplitudes of ``excitation``.
     excitation : BaseMotion, PointLoad, sequence of PointLoad, or (ndof,) array_like
         Base acceleration ((m/s^2)^2/Hz) or a force load (N^2/Hz).
+    method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
+        The solver path (:mod:`vibiso.engine.solvers`); the result records it.
 
     Returns
     -------
@@ -119,20 +125,20 @@ def random_response(system: System, frequencies_hz: ArrayLike, psd: ArrayLike,
     if not np.all(np.isfinite(spectrum)) or np.any(spectrum < 0):
         raise AnalysisError("the PSD must be finite and >= 0")
     if isinstance(excitation, BaseMotion):
-        h = base_motion_response(system, freq, excitation)
+        h = base_motion_response(system, freq, excitation, method)
     else:
-        columns = _load_columns(system, excitation)
+        columns = load_columns(system, excitation)
         if columns.shape[1] != 1:
             raise AnalysisError("a random analysis takes one input: give one load column")
-        h = load_response(system, freq, columns)
-    omega = 2 * np.pi * freq
+        h = load_response(system, freq, columns, method)
+    omega = angular(freq)
     displacement = _power(h.displacements, spectrum)
     return RandomResponse(
         frequencies_hz=freq, input_psd=spectrum, displacement_psd=displacement,
         acceleration_psd=displacement * omega[:, None] ** 4,
         deflection_psd=_power(h.deflections, spectrum), force_psd=_power(h.forces, spectrum),
         transmitted_psd=_power(h.transmitted, spectrum), dof_labels=h.dof_labels,
-        isolators=h.isolators, grounded=h.grounded)
+        isolators=h.isolators, grounded=h.grounded, method=h.method)
 
 
 def _power(values: NDArray[np.complex128], spectrum: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -1,46 +1,44 @@
 """Forced response: FRFs and the forces transmitted to the foundation.
 
-Everything is computed from the dynamic stiffness
-``Z(w) = K (1 + i eta) + i w C - w^2 M`` at each frequency, batched over the
-frequency grid (``(nfreq, ndof, ndof)``) and solved only for the loads asked
-for (the paper's eq. 68 without forming the inverse).
+Every response is ``Z(w) q = F`` solved by the one dispatch,
+:func:`vibiso.engine.solvers.solve` (the paper's eq. 68 without forming the
+inverse), for the loads asked for and observed only where asked; isolator
+forces come from the element layer, :mod:`vibiso.engine.elements`.
 """
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.linalg
-import scipy.sparse
 from numpy.typing import ArrayLike, NDArray
 
-from ..engine import solvers
-from ..engine.assembly import element_map, element_stiffness
+from ..engine import elements, solvers
+from ..engine.solvers import check_static
+from ..errors import AnalysisError, FrequencyTableWarning, did_you_mean
 from ..model.geometry import block_rotation
-from ..errors import AnalysisError, did_you_mean
-from ..engine.modes import is_rigid
-from ..model.labels import DOF_NAMES, LOAD_NAMES
+from ..model.labels import LOAD_NAMES
+from ..model.units import angular
+from .harmonic import HarmonicResponse, label_index
 
 if TYPE_CHECKING:
     from ..model.system import System
 
 __all__ = ["FrequencyResponse", "TransmittedForces", "frf", "transmitted_forces",
            "load_vector", "load_resultant", "default_frequencies", "frequency_grid",
-           "check_static", "solve_displacements", "TransmittedSummary", "transmitted_summary",
-           "KINDS"]
+           "check_static", "TransmittedSummary", "transmitted_summary", "KINDS",
+           "grounded_forces"]
 
 #: Power of ``i w`` that turns a receptance into each kind of FRF.
 KINDS = {"receptance": 0, "mobility": 1, "accelerance": 2}
-#: Complex entries per frequency chunk of dynamic stiffness (bounds memory).
-_CHUNK_ENTRIES = solvers.CHUNK_ENTRIES
 
 
 @dataclass(frozen=True, eq=False)
-class FrequencyResponse:
-    """FRFs between unit loads and DOFs.
+class FrequencyResponse(HarmonicResponse):
+    """FRFs between unit loads and DOFs: a :class:`~vibiso.analysis.harmonic.HarmonicResponse`.
 
     Attributes
     ----------
@@ -55,17 +53,7 @@ class FrequencyResponse:
         The solver path that computed it (:mod:`vibiso.engine.solvers`).
     """
 
-    frequencies_hz: NDArray[np.float64]
-    values: NDArray[np.complex128]
-    outputs: tuple[str, ...]
-    inputs: tuple[str, ...]
-    kind: str
-    method: str = "direct"
-
-    def select(self, output: str, input: str) -> NDArray[np.complex128]:
-        """``(nfreq,)`` FRF from load ``input`` to DOF ``output``."""
-        return self.values[:, _index(self.outputs, output, "output"),
-                           _index(self.inputs, input, "input")]
+    kind: str = "receptance"
 
     def _repr_html_(self) -> str:
         """A summary as HTML, for Jupyter."""
@@ -76,6 +64,12 @@ class FrequencyResponse:
 @dataclass(frozen=True, eq=False)
 class TransmittedForces:
     """Forces and moments that grounded isolators apply to the foundation.
+
+    The isolator-by-component view of a
+    :class:`~vibiso.analysis.harmonic.HarmonicResponse` (:attr:`response`,
+    outputs ``"<isolator>.Fx"`` ... ``"<isolator>.Mz"``, one input: the
+    load case).  The force is the opposite of the isolator's force on its
+    body_a (the sign convention of :mod:`vibiso.engine.elements`).
 
     Attributes
     ----------
@@ -97,7 +91,17 @@ class TransmittedForces:
     isolators: tuple[str, ...]
     points: NDArray[np.float64]
     excitation: dict[str, complex]
-    method: str = "direct"
+    method: str
+
+    @property
+    def response(self) -> HarmonicResponse:
+        """The same numbers as a :class:`~vibiso.analysis.harmonic.HarmonicResponse`."""
+        inputs = tuple(self.excitation) if len(self.excitation) == 1 else ("load case",)
+        return HarmonicResponse(
+            frequencies_hz=self.frequencies_hz,
+            values=self.values.reshape(len(self.frequencies_hz), -1, 1),
+            outputs=tuple(f"{name}.{c}" for name in self.isolators for c in LOAD_NAMES),
+            inputs=inputs, method=self.method)
 
     components = LOAD_NAMES
 
@@ -122,12 +126,7 @@ class TransmittedForces:
         return transmitted_html(self)
 
 
-def _index(labels: Sequence[str], label: str, what: str) -> int:
-    try:
-        return list(labels).index(label)
-    except ValueError:
-        raise AnalysisError(f'unknown {what} "{label}"{did_you_mean(label, labels)}; '
-                            f"known: {', '.join(labels)}") from None
+_index = label_index
 
 
 def load_vector(system: System, label: str) -> NDArray[np.float64]:
@@ -190,39 +189,6 @@ def frequency_grid(values: ArrayLike, key: str = "frequencies_hz", *,
     return arr
 
 
-def check_static(system: System, freq: NDArray[np.float64]) -> None:
-    """Refuse 0 Hz for a model with rigid-body modes (its stiffness is singular)."""
-    if not np.any(freq == 0):
-        return
-    mats = system.matrices
-    eigenvalues = scipy.linalg.eigh(mats.stiffness, mats.mass, eigvals_only=True)
-    if is_rigid(eigenvalues).any():
-        raise AnalysisError(
-            "the response at 0 Hz is undefined: the model has rigid-body modes "
-            "(some motion meets no spring), so its stiffness matrix is singular")
-
-
-def solve_displacements(system: System, frequencies_hz: NDArray[np.float64],
-                        loads: NDArray[np.complex128]) -> NDArray[np.complex128]:
-    """``(nfreq, ndof, nloads)`` receptance response of all DOFs to the load columns.
-
-    Parameters
-    ----------
-    system : System
-    frequencies_hz : (nfreq,) ndarray
-    loads : (ndof, nloads) array_like
-    """
-    mats = system.matrices
-    omega = 2 * np.pi * frequencies_hz
-    out = np.empty((len(omega), system.ndof, loads.shape[1]), dtype=complex)
-    chunk = max(1, _CHUNK_ENTRIES // system.ndof**2)
-    for start in range(0, len(omega), chunk):
-        part = slice(start, start + chunk)
-        z = mats.dynamic_stiffness(omega[part])
-        out[part] = np.linalg.solve(z, np.broadcast_to(loads, (len(z), *loads.shape)))
-    return out
-
-
 def frf(system: System, frequencies_hz: ArrayLike, inputs: Sequence[str],
         outputs: Sequence[str], kind: str = "receptance",
         method: str = "auto") -> FrequencyResponse:
@@ -239,7 +205,7 @@ def frf(system: System, frequencies_hz: ArrayLike, inputs: Sequence[str],
     outputs : sequence of str
         DOF labels, e.g. ``"machine.z"``, ``"I1.mass.rx"``.
     kind : {"receptance", "mobility", "accelerance"}
-    method : {"auto", "direct", "modal", "complex-modal", "condensed"}
+    method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
         The solver path; ``"auto"`` picks the fastest exact one
         (:func:`vibiso.engine.solvers.choose_method`).
 
@@ -255,11 +221,10 @@ def frf(system: System, frequencies_hz: ArrayLike, inputs: Sequence[str],
     rows = [_index(system.dof_labels, label, "output") for label in outputs]
     loads = np.column_stack([load_vector(system, label) for label in inputs])
     freq = frequency_grid(frequencies_hz)
-    check_static(system, freq)
     observe = np.zeros((len(rows), system.ndof))
     observe[np.arange(len(rows)), rows] = 1.0
     response, used = solvers.solve(system, freq, loads, observe, method)
-    response *= ((2j * np.pi * freq) ** KINDS[kind])[:, None, None]
+    response *= ((1j * angular(freq)) ** KINDS[kind])[:, None, None]
     return FrequencyResponse(frequencies_hz=freq, values=response, outputs=outputs,
                              inputs=inputs, kind=kind, method=used)
 
@@ -293,7 +258,7 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
     isolators : sequence of str, optional
         Only these grounded isolators (memory and time grow with their
         number); default all of them.
-    method : {"auto", "direct", "modal", "complex-modal", "condensed"}
+    method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
         The solver path (:mod:`vibiso.engine.solvers`).
 
     Returns
@@ -301,13 +266,10 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
     TransmittedForces
         For each isolator whose ``body_b`` is the ground: ``Z_e(w) d``, its
         complex stiffness ``K (1 + i eta sign(w)) + i w C`` (or its frequency
-        table's) times its deflection.
+        table's) times its deflection, the force on the ground.
     """
     _check_method(method)
-    excitation = {input: 1.0 + 0j} if isinstance(input, str) else \
-        {label: complex(amp) for label, amp in input.items()}
-    if not excitation:
-        raise AnalysisError("give at least one input")
+    excitation = _excitation(input)
     load = sum(amp * load_vector(system, label) for label, amp in excitation.items())
     grounded = [iso for iso in system.isolators if iso.grounded]
     if not grounded:
@@ -317,43 +279,48 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
         grounded = [grounded[_index(names, name, "grounded isolator")]
                     for name in _labels(isolators, "isolators")]
     freq = frequency_grid(frequencies_hz)
-    check_static(system, freq)
-    # Output rows per isolator: without a table its global force is a fixed map of
-    # the motion, B K G q (and B C G q for viscous damping), times 1 + i eta sign(w);
-    # with a table, its local deflection G q, to which K*(w) is applied after.
-    rows, blocks = [], []
-    for iso in grounded:
-        emap = element_map(system, iso)
-        to_global = block_rotation(iso.axes)
-        maps = [emap.local] if iso.table is not None else [to_global @ iso.stiffness @ emap.local]
-        if np.any(iso.damping):
-            maps.append(to_global @ iso.damping @ emap.local)
-        blocks.append((len(rows), len(maps)))
-        rows += [(emap.dofs, m) for m in maps]
-    # a sparse map: each row block touches only the DOFs of the isolator's bodies
-    observe = scipy.sparse.csr_matrix((
-        np.concatenate([m.ravel() for _, m in rows]),
-        (np.concatenate([np.repeat(np.arange(6 * n, 6 * n + 6), len(d))
-                         for n, (d, _) in enumerate(rows)]),
-         np.concatenate([np.tile(d, 6) for d, _ in rows]))), shape=(6 * len(rows), system.ndof))
-    observed, used = solvers.solve(system, freq, np.asarray(load, dtype=complex)[:, None],
-                                   observe, method)
-    observed = observed[..., 0].reshape(len(freq), len(rows), 6)
-    omega = 2 * np.pi * freq
-    values = np.empty((len(freq), len(grounded), len(DOF_NAMES)), dtype=complex)
-    for n, (iso, (first, count)) in enumerate(zip(grounded, blocks)):
-        if iso.table is None:
-            force = observed[:, first] * (1 + 1j * iso.loss_factor * np.sign(omega))[:, None]
-        else:
-            local = np.einsum("fab,fb->fa", element_stiffness(iso, omega), observed[:, first])
-            force = local @ block_rotation(iso.axes).T
-        if count == 2:
-            force = force + 1j * omega[:, None] * observed[:, first + 1]
-        values[:, n] = force
+    observe = elements.deflection_map(system, grounded)
+    deflections, used = solvers.solve(system, freq, np.asarray(load, dtype=complex)[:, None],
+                                      observe, method)
+    deflections = deflections.reshape(len(freq), len(grounded), 6, 1)
+    values = grounded_forces(grounded, angular(freq), deflections)[..., 0]
     return TransmittedForces(frequencies_hz=freq, values=values,
                              isolators=tuple(iso.name for iso in grounded),
                              points=np.array([iso.force_points[1] for iso in grounded]),
                              excitation=excitation, method=used)
+
+
+def _excitation(input: str | Mapping[str, complex]) -> dict[str, complex]:
+    """A load case as label to complex amplitude, every amplitude finite."""
+    if isinstance(input, str):
+        return {input: 1.0 + 0j}
+    if not isinstance(input, Mapping) or not input:
+        raise AnalysisError("give at least one input: a load label or a mapping of labels "
+                            "to complex amplitudes")
+    out = {}
+    for label, amp in input.items():
+        try:
+            value = complex(amp)
+        except (TypeError, ValueError):
+            raise AnalysisError(f'input "{label}": expected a (complex) number, got '
+                                f"{amp!r}") from None
+        if not np.isfinite(value):
+            raise AnalysisError(f'input "{label}": the amplitude must be finite, got {amp!r}')
+        out[label] = value
+    return out
+
+
+def grounded_forces(grounded: Sequence, omega: NDArray[np.float64],
+                    deflections: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """``(nfreq, ngrounded, 6, nloads)`` global force on the ground of grounded isolators.
+
+    ``deflections`` are their local deflections, ``(nfreq, ngrounded, 6, nloads)``;
+    each force on the ground, ``Z_e(w) d``, the opposite of the force on body_a
+    (:func:`vibiso.engine.elements.isolator_forces`), is turned to global axes.
+    """
+    on_a = elements.isolator_forces(grounded, omega, deflections)
+    rotations = np.array([block_rotation(iso.axes) for iso in grounded]).reshape(-1, 6, 6)
+    return -(rotations[None] @ on_a)
 
 
 @dataclass(frozen=True, eq=False)
@@ -397,9 +364,12 @@ def transmitted_summary(system: System, frequencies_hz: ArrayLike,
         raise AnalysisError(f"chunk must be >= 1, got {chunk}")
     summed = np.empty((len(freq), 6))
     resultant = np.empty((len(freq), 6), dtype=complex)
+    elements.warn_outside_tables(system.isolators, freq)  # once for the whole grid
     for start in range(0, len(freq), chunk):
         part = slice(start, start + chunk)
-        forces = transmitted_forces(system, freq[part], input, isolators, method)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", FrequencyTableWarning)
+            forces = transmitted_forces(system, freq[part], input, isolators, method)
         summed[part] = np.abs(forces.values).sum(axis=1)
         resultant[part] = forces.resultant(about)
     return TransmittedSummary(frequencies_hz=freq, summed_magnitude=summed, resultant=resultant,

@@ -15,11 +15,12 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
-from ..model import coerce
-from ..engine.assembly import element_map
+from ..engine.elements import element_map
+from ..engine.solvers import check_static
 from ..errors import AnalysisError, ModelError
+from ..model import coerce
 from ..model.geometry import block_rotation
-from ..engine.modes import is_rigid
+from ..model.units import STANDARD_GRAVITY
 from .response import load_resultant, load_vector
 
 if TYPE_CHECKING:
@@ -28,7 +29,6 @@ if TYPE_CHECKING:
 __all__ = ["STANDARD_GRAVITY", "LOCAL_COMPONENTS", "LoadCase", "IsolatorLoads", "StaticResult",
            "solve_static"]
 
-STANDARD_GRAVITY = 9.80665
 LOCAL_COMPONENTS = ("Fp", "Fq", "Fr", "Mp", "Mq", "Mr")
 
 
@@ -77,7 +77,9 @@ class IsolatorLoads:
     name : str
     forces : (6,) ndarray
         Fp, Fq, Fr (N) and Mp, Mq, Mr (N m) that the isolator applies to
-        ``body_a`` (the supported side) at its attachment point.
+        ``body_a`` (the supported side) at its attachment point, ``-K d``:
+        the sign convention of :mod:`vibiso.engine.elements`, the same as the
+        dynamic :class:`~vibiso.analysis.excitation.LoadResponse`.
     deflection : (6,) ndarray
         Local deflection (m, rad): ``body_a``'s motion at its point minus
         ``body_b``'s, along and about p, q, r.
@@ -167,9 +169,11 @@ def solve_static(system: System, gravity: ArrayLike = (0.0, 0.0, -STANDARD_GRAVI
     """
     gravity = coerce.as_vector(gravity, "gravity")
     mats = system.matrices
-    if is_rigid(scipy.linalg.eigh(mats.stiffness, mats.mass, eigvals_only=True)).any():
+    try:
+        check_static(system, np.zeros(1))
+    except AnalysisError:
         raise AnalysisError("no static equilibrium: the model has rigid-body modes "
-                            "(some motion meets no spring)")
+                            "(some motion meets no spring)") from None
     cases = [("gravity", gravity, {})] + [
         (case.name, case.acceleration + (gravity if case.gravity else 0.0), case.loads)
         for case in load_cases]

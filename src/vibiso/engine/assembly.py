@@ -17,32 +17,20 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
+import scipy.sparse
 from numpy.typing import NDArray
 
-from ..model.frequency_table import complex_scaling
-from ..model.geometry import block_rotation, point_transfer
+from .elements import (ElementMap, complex_stiffness, element_dynamic_stiffness, element_map,
+                       element_stiffness, isolator_gather, mount_types, type_stiffness)
 
 if TYPE_CHECKING:
     from ..model.system import Isolator, System
 
-__all__ = ["Matrices", "ElementMap", "assemble", "assemble_sparse", "element_map",
-           "isolator_gather", "element_stiffness", "element_dynamic_stiffness"]
-
-
-@dataclass(frozen=True, eq=False)
-class ElementMap:
-    """How one isolator's local deflection is made from the system's DOFs.
-
-    Attributes
-    ----------
-    dofs : (m,) int ndarray
-        The DOFs of the bodies it joins (6 for a grounded isolator, else 12).
-    local : (6, m) ndarray
-        ``d_local = local @ q[dofs]``: deflection along and about p, q, r.
-    """
-
-    dofs: NDArray[np.intp]
-    local: NDArray[np.float64]
+# ElementMap, element_map, isolator_gather and the element stiffness live in
+# vibiso.engine.elements; they are re-exported here for existing callers.
+__all__ = ["Matrices", "SparseMatrices", "ElementMap", "assemble", "assemble_sparse",
+           "sparse_matrices", "element_map", "isolator_gather", "element_stiffness",
+           "element_dynamic_stiffness"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -78,12 +66,10 @@ class Matrices:
     def dynamic_stiffness(self, omega: NDArray[np.float64]) -> NDArray[np.complex128]:
         """``(nfreq, ndof, ndof)`` dynamic stiffness at the angular frequencies ``omega``."""
         w = np.asarray(omega, dtype=float)
-        z = self.stiffness + 1j * np.sign(w)[:, None, None] * self.structural \
-            + 1j * w[:, None, None] * self.damping - w[:, None, None] ** 2 * self.mass
-        for iso, emap in self.tabled:
-            change = element_stiffness(iso, w) - _static_complex(iso, w)
-            block = emap.local.T @ change @ emap.local
-            z[:, emap.dofs[:, None], emap.dofs[None, :]] += block
+        z = complex_stiffness(self.stiffness, self.structural, self.damping, w) \
+            - w[:, None, None] ** 2 * self.mass
+        for iso, emap, change in _table_changes(self.tabled, w):
+            z[:, emap.dofs[:, None], emap.dofs[None, :]] += emap.local.T @ change @ emap.local
         return z
 
     def stiffness_at(self, frequency_hz: float) -> NDArray[np.float64]:
@@ -97,65 +83,20 @@ class Matrices:
         return out
 
 
-def _static_complex(iso: Isolator, omega: NDArray[np.float64]) -> NDArray[np.complex128]:
-    """``(nfreq, 6, 6)`` the frequency-independent local complex stiffness."""
-    return iso.stiffness * (1 + 1j * iso.loss_factor * np.sign(omega))[:, None, None]
-
-
-def element_stiffness(iso: Isolator, omega: NDArray[np.float64]) -> NDArray[np.complex128]:
-    """``(nfreq, 6, 6)`` an isolator's local complex stiffness at angular frequencies ``omega``.
-
-    ``K (1 + i eta sign(w))``, or with a frequency table ``K`` scaled per
-    axis by its stiffness ratio and loss factor at each frequency (see
-    :func:`vibiso.model.frequency_table.complex_scaling`).  Viscous damping is not
-    included.
-    """
-    w = np.asarray(omega, dtype=float)
-    if iso.table is None:
-        return _static_complex(iso, w)
-    ratio, loss = iso.table.at(w / (2 * np.pi), iso.name)
-    return iso.stiffness * complex_scaling(ratio, loss, w)
-
-
-def element_dynamic_stiffness(iso: Isolator, omega: NDArray[np.float64]
-                              ) -> NDArray[np.complex128]:
-    """``(nfreq, 6, 6)`` the element's local dynamic stiffness, ``K*(w) + i w C``."""
-    w = np.asarray(omega, dtype=float)
-    return element_stiffness(iso, w) + 1j * w[:, None, None] * iso.damping
-
-
-def isolator_gather(system: System, isolator: Isolator) -> list[tuple[int, float,
-                                                                      NDArray[np.float64]]]:
-    """How an isolator's deflection is made from body motions.
-
-    Returns
-    -------
-    list of (body_index, sign, transfer)
-        The deflection is ``sum(sign * transfer @ q[body])`` over the entries,
-        ``transfer`` being the (6, 6) :func:`~vibiso.model.geometry.point_transfer`
-        of the point where that body's motion is evaluated: its attachment
-        point for the paper's formulation, the elastic centre for a bushing
-        (:attr:`~vibiso.model.system.Isolator.force_points`).  The ground
-        contributes no entry.  A bushing's two transfers then carry the same
-        point, so a rigid motion of both bodies gives no deflection.
-    """
+def _table_changes(tabled, omega):
+    """Per tabled isolator, its table's ``K*(w)`` minus the constant ``K (1 + i eta sign(w))``
+    that the assembled matrices hold: ``(isolator, map, (nfreq, 6, 6) change)``."""
+    if not tabled:
+        return []
+    isolators = [iso for iso, _ in tabled]
+    types = mount_types(isolators)
+    table_part = type_stiffness(types.representatives, omega)
     out = []
-    on_a, on_b = isolator.force_points
-    for body_name, point, sign in ((isolator.body_a, on_a, 1.0),
-                                   (isolator.body_b, on_b, -1.0)):
-        if body_name in system.body_index:
-            n = system.body_index[body_name]
-            out.append((n, sign, point_transfer(point - system.bodies[n].cog)))
+    for (iso, emap), t in zip(tabled, types.type_of):
+        constant = complex_stiffness(iso.stiffness, iso.loss_factor * iso.stiffness,
+                                     iso.damping, omega)
+        out.append((iso, emap, table_part[t] - constant))
     return out
-
-
-def element_map(system: System, isolator: Isolator) -> ElementMap:
-    """The isolator's :class:`ElementMap`: its DOFs and local deflection map."""
-    gather = isolator_gather(system, isolator)
-    dofs = np.concatenate([np.arange(6 * n, 6 * n + 6) for n, _, _ in gather])
-    to_local = block_rotation(isolator.axes).T
-    local = np.hstack([sign * to_local @ transfer for _, sign, transfer in gather])
-    return ElementMap(dofs=dofs, local=local)
 
 
 def assemble(system: System) -> Matrices:
@@ -188,32 +129,64 @@ def assemble(system: System) -> Matrices:
                     dof_labels=system.dof_labels, tabled=tuple(tabled))
 
 
-def assemble_sparse(system: System):
-    """Sparse ``(mass, stiffness)`` (scipy CSR) with every isolator's static stiffness.
+@dataclass(frozen=True, eq=False)
+class SparseMatrices:
+    """The assembled matrices as scipy CSR, for models too large for dense ones.
 
-    The same element rule as :func:`assemble`, for models too large for dense
-    matrices: a body couples only to the bodies its isolators join.
+    Attributes are those of :class:`Matrices`.
     """
-    import scipy.sparse
 
-    rows, cols, mass_values, stiffness_values = [], [], [], []
+    mass: scipy.sparse.csr_matrix
+    stiffness: scipy.sparse.csr_matrix
+    structural: scipy.sparse.csr_matrix
+    damping: scipy.sparse.csr_matrix
+    tabled: tuple[tuple[Isolator, ElementMap], ...] = ()
+
+    def dynamic_stiffness(self, omega: float) -> scipy.sparse.csc_matrix:
+        """The ``(ndof, ndof)`` sparse dynamic stiffness at one angular frequency."""
+        w = float(omega)
+        z = complex_stiffness(self.stiffness, self.structural, self.damping, w) - w**2 * self.mass
+        changes = _table_changes(self.tabled, np.array([w]))
+        if changes:
+            rows = np.concatenate([np.repeat(e.dofs, len(e.dofs)) for _, e, _ in changes])
+            cols = np.concatenate([np.tile(e.dofs, len(e.dofs)) for _, e, _ in changes])
+            values = np.concatenate([(e.local.T @ c[0] @ e.local).ravel()
+                                     for _, e, c in changes])
+            z = z + scipy.sparse.csr_matrix((values, (rows, cols)), shape=z.shape)
+        return z.tocsc()
+
+
+def sparse_matrices(system: System) -> SparseMatrices:
+    """Assemble ``system`` into :class:`SparseMatrices` (the same element rule as
+    :func:`assemble`): a body couples only to the bodies its isolators join."""
+    rows, cols, mass_values = [], [], []
     for n, body in enumerate(system.bodies):
         dofs = np.arange(6 * n, 6 * n + 6)
         rows.append(np.repeat(dofs, 6))
         cols.append(np.tile(dofs, 6))
         mass_values.append(body.mass_matrix.ravel())
-    n_mass = len(rows)
-    for iso in system.isolators:
-        emap = element_map(system, iso)
-        rows.append(np.repeat(emap.dofs, len(emap.dofs)))
-        cols.append(np.tile(emap.dofs, len(emap.dofs)))
-        stiffness_values.append((emap.local.T @ iso.stiffness @ emap.local).ravel())
     shape = (system.ndof, system.ndof)
     mass = scipy.sparse.csr_matrix((np.concatenate(mass_values), (
-        np.concatenate(rows[:n_mass]), np.concatenate(cols[:n_mass]))), shape=shape)
-    if stiffness_values:
-        stiffness = scipy.sparse.csr_matrix((np.concatenate(stiffness_values), (
-            np.concatenate(rows[n_mass:]), np.concatenate(cols[n_mass:]))), shape=shape)
-    else:
-        stiffness = scipy.sparse.csr_matrix(shape)
-    return mass, stiffness
+        np.concatenate(rows), np.concatenate(cols))), shape=shape)
+    maps = [element_map(system, iso) for iso in system.isolators]
+    if not maps:
+        empty = scipy.sparse.csr_matrix(shape)
+        return SparseMatrices(mass, empty, empty, empty)
+    e_rows = np.concatenate([np.repeat(m.dofs, len(m.dofs)) for m in maps])
+    e_cols = np.concatenate([np.tile(m.dofs, len(m.dofs)) for m in maps])
+
+    def total(local_matrix) -> scipy.sparse.csr_matrix:
+        values = np.concatenate([(m.local.T @ local_matrix(iso) @ m.local).ravel()
+                                 for iso, m in zip(system.isolators, maps)])
+        return scipy.sparse.csr_matrix((values, (e_rows, e_cols)), shape=shape)
+
+    tabled = tuple((iso, m) for iso, m in zip(system.isolators, maps) if iso.table is not None)
+    return SparseMatrices(mass=mass, stiffness=total(lambda iso: iso.stiffness),
+                          structural=total(lambda iso: iso.loss_factor * iso.stiffness),
+                          damping=total(lambda iso: iso.damping), tabled=tabled)
+
+
+def assemble_sparse(system: System):
+    """Sparse ``(mass, stiffness)`` (scipy CSR) with every isolator's static stiffness."""
+    mats = sparse_matrices(system)
+    return mats.mass, mats.stiffness

@@ -21,8 +21,31 @@ does not grow with the number of frequencies beyond the outputs themselves.
     intermediate masses are most of the DOFs; exact with frequency tables.
 ``"direct"``
     The dynamic stiffness of all DOFs, batched over frequency.
+``"sparse"``
+    A sparse LU (``scipy.sparse.linalg.splu``) of the assembled sparse
+    ``Z(w)`` at each frequency: chosen for models of more than
+    :data:`SPARSE_LIMIT` DOFs that the condensed path does not serve, where a
+    dense matrix (and a dense eigen-decomposition) would not fit in time.
 
-Every path agrees with ``"direct"`` to rounding (tests/test_solvers.py).
+Every path agrees with ``"direct"`` to rounding (tests/test_solvers.py,
+tests/test_dispatch.py), with one limit: the modal paths add up modes whose
+terms ``1 / (l_k - w^2)`` all tend to ``-1 / w^2``, so far above the highest
+natural frequency their relative error grows like ``eps (f / f_1)^2``
+(``f_1`` the lowest non-zero natural frequency): about 1e-5 at 1 MHz on the
+paper's two-stage example.  ``"auto"`` therefore solves a grid that reaches
+above :data:`MODAL_LIMIT` times the highest natural frequency directly.
+
+An undamped model (no loss factor, viscous damping or frequency table)
+driven exactly at a natural frequency (``w^2`` equal to the computed
+eigenvalue to the last bit, as when a printed natural frequency is passed
+back) has no finite response: every path raises
+:class:`~vibiso.errors.AnalysisError` naming the mode, instead of the modal
+path's NaN and the direct solve's rounding-sized number.  (Checked from the
+real modes for models of at most :data:`SPARSE_LIMIT` DOFs; the sparse LU
+refuses an exactly singular ``Z``.)  Within :data:`NEAR_RESONANCE` of one
+the response is finite and huge, and the modal paths know it only as well
+as the eigenvalue; there ``"auto"`` solves directly, from the matrices'
+own entries.
 """
 
 from __future__ import annotations
@@ -33,18 +56,33 @@ from typing import TYPE_CHECKING
 import numpy as np
 import scipy.linalg
 import scipy.sparse
+import scipy.sparse.linalg
 from numpy.typing import NDArray
 
-from .assembly import element_dynamic_stiffness, element_map
-from ..model.frequency_table import complex_scaling
 from ..errors import AnalysisError
+from ..model.units import angular, hertz
+from .assembly import sparse_matrices
+from .modes import is_rigid
+from .elements import (MountTypes, element_dynamic_stiffness, element_map, mount_types,
+                       type_stiffness, warn_outside_tables)
 
 if TYPE_CHECKING:
     from ..model.system import System
 
-__all__ = ["METHODS", "choose_method", "solve"]
+__all__ = ["METHODS", "choose_method", "solve", "check_static", "check_resonance"]
 
-METHODS = ("auto", "direct", "modal", "complex-modal", "condensed")
+METHODS = ("auto", "direct", "modal", "complex-modal", "condensed", "sparse")
+#: Above this many DOFs, ``"auto"`` uses the sparse LU unless the model condenses.
+SPARSE_LIMIT = 1500
+#: ``"auto"`` leaves the modal paths for grids above this multiple of the highest
+#: natural frequency (their error grows as ``(f / f_1)^2``; see the module docstring).
+MODAL_LIMIT = 100.0
+#: ``|l_k - w^2| <= RESONANCE_TOLERANCE l_k`` is a resonance of an undamped model.  Zero:
+#: only an exact hit is refused, since one bit away the response is finite (and tested).
+RESONANCE_TOLERANCE = 0.0
+#: An undamped model driven within this relative distance of ``l_k`` by ``w^2`` is
+#: not given to the modal paths by ``"auto"``.
+NEAR_RESONANCE = 1e-12
 #: Relative size of off-diagonal modal damping below which damping is proportional.
 PROPORTIONAL_TOLERANCE = 1e-10
 #: Largest deviation of the complex modes from M-orthonormality that is accepted; a
@@ -70,18 +108,87 @@ def _modal_basis(system: System):
     return eigenvalues, shapes, out["structural"], out["damping"]
 
 
-def choose_method(system: System) -> str:
-    """The path :func:`solve` takes for ``system`` with ``method="auto"``."""
+def choose_method(system: System, frequencies_hz: NDArray[np.float64] | None = None) -> str:
+    """The path :func:`solve` takes for ``system`` with ``method="auto"``.
+
+    With ``frequencies_hz``, a grid reaching above :data:`MODAL_LIMIT` times
+    the highest natural frequency is not given to the modal paths.
+    """
     tabled = any(iso.table is not None for iso in system.isolators)
     intermediate = sum(1 for b in system.bodies if b.intermediate_of is not None)
-    if not tabled:
+    condenses = 6 * intermediate >= system.ndof / 2 and _condensable(system)
+    if system.ndof > SPARSE_LIMIT:
+        return "condensed" if condenses else "sparse"
+    if not tabled and not _beyond_modal_limit(system, frequencies_hz) \
+            and not _resonant(system, frequencies_hz, NEAR_RESONANCE):
         if _cached(system, "modal") is not None:
             return "modal"
         if not np.any(system.matrices.damping) and _cached(system, "complex") is not None:
             return "complex-modal"
-    if 6 * intermediate >= system.ndof / 2 and _condensable(system):
+    if condenses:
         return "condensed"
     return "direct"
+
+
+def _beyond_modal_limit(system: System, frequencies_hz) -> bool:
+    if frequencies_hz is None or not len(frequencies_hz):
+        return False
+    top = _eigenvalues(system)[-1]
+    return angular(np.max(frequencies_hz)) ** 2 > MODAL_LIMIT**2 * max(top, 0.0)
+
+
+def _eigenvalues(system: System) -> NDArray[np.float64]:
+    """The generalised eigenvalues of (K, M), ascending (computed once per system)."""
+    cache = system.__dict__.setdefault("_solver_cache", {})
+    if "eigenvalues" not in cache:
+        basis = _cached(system, "modal")
+        cache["eigenvalues"] = basis[0] if basis is not None else scipy.linalg.eigh(
+            system.matrices.stiffness, system.matrices.mass, eigvals_only=True)
+    return cache["eigenvalues"]
+
+
+def check_static(system: System, freq: NDArray[np.float64]) -> None:
+    """Refuse 0 Hz for a model with rigid-body modes (its stiffness is singular)."""
+    if not np.any(np.asarray(freq) == 0):
+        return
+    if is_rigid(_eigenvalues(system)).any():
+        raise AnalysisError(
+            "the response at 0 Hz is undefined: the model has rigid-body modes "
+            "(some motion meets no spring), so its stiffness matrix is singular")
+
+
+def _undamped(system: System) -> bool:
+    return not any(iso.loss_factor or iso.table is not None or np.any(iso.damping)
+                   for iso in system.isolators)
+
+
+def _resonant(system: System, freq, tolerance: float):
+    """``(frequency index, mode index)`` of an undamped model driven within ``tolerance``
+    of a natural frequency, or None (also for models too large for dense modes)."""
+    if freq is None or system.ndof > SPARSE_LIMIT or not _undamped(system):
+        return None
+    freq = np.asarray(freq, dtype=float)
+    eigenvalues = _eigenvalues(system)
+    elastic = np.flatnonzero(~is_rigid(eigenvalues))
+    w2 = angular(freq) ** 2
+    lam = eigenvalues[elastic]
+    hit = (np.abs(lam[None, :] - w2[:, None]) <= tolerance * lam[None, :]) & (w2[:, None] > 0)
+    if not hit.any():
+        return None
+    f, k = np.argwhere(hit)[0]
+    return int(f), int(elastic[k])
+
+
+def check_resonance(system: System, freq: NDArray[np.float64]) -> None:
+    """Refuse to drive an undamped model exactly at a natural frequency (infinite response)."""
+    hit = _resonant(system, freq, RESONANCE_TOLERANCE)
+    if hit is not None:
+        f, mode = hit
+        natural = hertz(np.sqrt(_eigenvalues(system)[mode]))
+        raise AnalysisError(
+            f"the model is undamped and {freq[f]:.17g} Hz is the natural frequency of mode "
+            f"{mode + 1} ({natural:.17g} Hz): the response there is infinite; add damping "
+            "(a loss factor) or leave out that frequency")
 
 
 def _cached(system: System, kind: str):
@@ -118,7 +225,7 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
         load matrix per frequency (base motion, unbalance ``w^2``, ...).
     observe : (nout, ndof) array_like or sparse matrix
         The output map.
-    method : {"auto", "direct", "modal", "complex-modal", "condensed"}
+    method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
 
     Returns
     -------
@@ -127,16 +234,24 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
         The path taken.
     """
     freq = np.asarray(frequencies_hz, dtype=float)
+    if freq.ndim != 1 or not np.all(np.isfinite(freq)) or np.any(freq < 0):
+        raise AnalysisError("frequencies_hz must be a 1-D array of finite frequencies >= 0")
     loads = np.asarray(loads, dtype=complex)
     if loads.ndim not in (2, 3) or loads.shape[-2] != system.ndof \
             or (loads.ndim == 3 and loads.shape[0] != len(freq)):
         raise AnalysisError(f"loads must be (ndof, nloads) = ({system.ndof}, n) or (nfreq, "
                             f"ndof, nloads) = ({len(freq)}, {system.ndof}, n), got shape "
                             f"{loads.shape}")
+    if not np.all(np.isfinite(loads)):
+        raise AnalysisError("the loads must be finite (a load amplitude is NaN or infinite)")
     if not scipy.sparse.issparse(observe):
         observe = np.asarray(observe, dtype=float)
-    chosen = choose_method(system) if method == "auto" else method
-    freq = np.asarray(frequencies_hz, dtype=float)
+    if method not in METHODS:
+        raise AnalysisError(f"unknown method {method!r}; use one of {', '.join(METHODS)}")
+    check_static(system, freq)
+    check_resonance(system, freq)
+    warn_outside_tables(system.isolators, freq)
+    chosen = choose_method(system, freq) if method == "auto" else method
     tabled = any(iso.table is not None for iso in system.isolators)
     if chosen == "modal":
         basis = None if tabled else _cached(system, "modal")
@@ -161,14 +276,14 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
                             "ordinary bodies or the ground; use method='auto'")
     if chosen == "condensed":
         return _condensed(system, freq, loads, observe), chosen
-    if chosen == "direct":
-        return _direct(system, freq, loads, observe), chosen
-    raise AnalysisError(f"unknown method {method!r}; use one of {', '.join(METHODS)}")
+    if chosen == "sparse":
+        return _sparse(system, freq, loads, observe), chosen
+    return _direct(system, freq, loads, observe), chosen
 
 
 def _modal(basis, freq, loads, observe):
     eigenvalues, shapes, structural, damping = basis
-    w = 2 * np.pi * freq[:, None]
+    w = angular(freq)[:, None]
     denominator = (eigenvalues + 1j * structural) - w**2  # for w > 0 without viscous damping
     if np.any(damping):
         denominator = denominator + 1j * w * damping
@@ -198,7 +313,7 @@ def _superpose(observed, modal_receptance, modal_loads):
 
 def _complex_modal(basis, freq, loads, observe):
     eigenvalues, shapes = basis
-    w2 = (2 * np.pi * freq[:, None]) ** 2
+    w2 = (angular(freq)[:, None]) ** 2
     return _superpose(np.asarray(observe @ shapes), 1.0 / (eigenvalues - w2),
                       shapes.T @ loads)
 
@@ -219,7 +334,7 @@ def _loads_at(loads, part, nf):
 
 def _direct(system, freq, loads, observe):
     mats = system.matrices
-    omega = 2 * np.pi * freq
+    omega = angular(freq)
     out = np.empty((len(freq), observe.shape[0], loads.shape[-1]), dtype=complex)
     chunk = max(1, CHUNK_ENTRIES // system.ndof**2)
     for start in range(0, len(freq), chunk):
@@ -227,6 +342,25 @@ def _direct(system, freq, loads, observe):
         z = mats.dynamic_stiffness(omega[part])
         q = np.linalg.solve(z, _loads_at(loads, part, len(z)))
         out[part] = _observe(observe, q)
+    return out
+
+
+def _sparse(system, freq, loads, observe):
+    """One sparse LU of ``Z(w)`` per frequency."""
+    cache = system.__dict__.setdefault("_solver_cache", {})
+    if "sparse" not in cache:
+        cache["sparse"] = sparse_matrices(system)
+    mats = cache["sparse"]
+    omega = angular(freq)
+    out = np.empty((len(freq), observe.shape[0], loads.shape[-1]), dtype=complex)
+    for f, w in enumerate(omega):
+        try:
+            lu = scipy.sparse.linalg.splu(mats.dynamic_stiffness(w))
+        except RuntimeError:
+            raise AnalysisError(f"the dynamic stiffness is singular at {freq[f]:g} Hz: an "
+                                "undamped resonance, or motion that meets no spring") from None
+        q = lu.solve(np.ascontiguousarray(loads[f] if loads.ndim == 3 else loads))
+        out[f] = np.asarray(observe @ q)
     return out
 
 
@@ -303,6 +437,8 @@ def _two_stage_plan(system: System):
         b_of.append(-1 if grounded else where[index[isos[lower[i]].body_b]])
     plan = {"inner": np.array(inner), "outer": outer, "where": where,
             "upper": [isos[upper[i]] for i in inner], "lower": [isos[lower[i]] for i in inner],
+            "upper_types": mount_types([isos[upper[i]] for i in inner]),
+            "lower_types": mount_types([isos[lower[i]] for i in inner]),
             "others": [(isos[e], maps[e]) for e in others],
             "a": np.array(a_of), "b": np.array(b_of),
             **{k: np.array(v) for k, v in g.items()},
@@ -311,23 +447,9 @@ def _two_stage_plan(system: System):
     return plan
 
 
-def _stiffness_stack(isolators, omega):
-    """``(n, nfreq, 6, 6)`` complex dynamic stiffness of each isolator, tables shared."""
-    out = np.empty((len(isolators), len(omega), 6, 6), dtype=complex)
-    scalings: dict[int, NDArray[np.complex128]] = {}
-    sign = np.sign(omega)[:, None, None]
-    for n, iso in enumerate(isolators):
-        if iso.table is None:
-            out[n] = iso.stiffness * (1 + 1j * iso.loss_factor * sign)
-        else:
-            key = id(iso.table)
-            if key not in scalings:  # interpolate (and warn) once per table
-                ratio, loss = iso.table.at(omega / (2 * np.pi), iso.name)
-                scalings[key] = complex_scaling(ratio, loss, omega)
-            out[n] = iso.stiffness * scalings[key]
-        if np.any(iso.damping):
-            out[n] += 1j * omega[:, None, None] * iso.damping
-    return out
+def _stiffness_stack(types: MountTypes, omega):
+    """``(n, nfreq, 6, 6)`` ``K*(w) + i w C`` of each isolator, evaluated once per mount type."""
+    return type_stiffness(types.representatives, omega)[types.type_of]
 
 
 def _mount_groups(system: System, plan) -> dict | None:
@@ -382,7 +504,7 @@ def _add_outer(system, plan, omega, schur) -> None:
     for k, n in enumerate(plan["outer"]):
         schur[k, k] -= omega[:, None, None] ** 2 * system.bodies[n].mass_matrix
     for iso, emap in plan["others"]:
-        block = emap.local.T @ _stiffness_stack([iso], omega)[0] @ emap.local
+        block = emap.local.T @ element_dynamic_stiffness(iso, omega) @ emap.local
         ks = [plan["where"][d // 6] for d in emap.dofs[::6]]
         for r, kr in enumerate(ks):
             for c, kc in enumerate(ks):
@@ -395,7 +517,7 @@ def _condensed_by_type(system, plan, groups, freq, loads, observe):
     n_outer, nl = len(outer), loads.shape[-1]
     t = lambda m: np.swapaxes(m, -1, -2)  # noqa: E731  (complex symmetric: transpose)
     out = np.empty((len(freq), observe.shape[0], nl), dtype=complex)
-    omega_all = 2 * np.pi * freq
+    omega_all = angular(freq)
     chunk = max(1, CHUNK_ENTRIES // (len(inner) * 6 * nl + (6 * n_outer) ** 2
                                      + 36 * 8 * groups["count"]))
     for start in range(0, len(freq), chunk):
@@ -405,8 +527,7 @@ def _condensed_by_type(system, plan, groups, freq, loads, observe):
         per_type = []
         for ty in range(groups["count"]):
             n = groups["first"][ty]
-            k_up = _stiffness_stack([plan["upper"][n]], omega)[0]
-            k_low = _stiffness_stack([plan["lower"][n]], omega)[0]
+            k_up, k_low = type_stiffness((plan["upper"][n], plan["lower"][n]), omega)
             g_iu, g_il = plan["iu"][n], plan["il"][n]
             u, low = k_up @ g_iu, k_low @ g_il
             z_ii = g_iu.T @ u + g_il.T @ low - omega[:, None, None] ** 2 * plan["mass"][n]
@@ -463,15 +584,15 @@ def _condensed(system, freq, loads, observe):
     has_b = b >= 0
     t = lambda m: np.swapaxes(m, -1, -2)  # noqa: E731  (complex symmetric: transpose)
     out = np.empty((len(freq), observe.shape[0], nl), dtype=complex)
-    omega_all = 2 * np.pi * freq
+    omega_all = angular(freq)
     chunk = max(1, CHUNK_ENTRIES // (n_inner * 6 * (24 + nl) + (6 * n_outer) ** 2))
     g_au, g_iu, g_il, g_bl = (plan[k][:, None] for k in ("au", "iu", "il", "bl"))
     for start in range(0, len(freq), chunk):
         part = slice(start, start + chunk)
         omega = omega_all[part]
         nf = len(omega)
-        k_up = _stiffness_stack(plan["upper"], omega)
-        k_low = _stiffness_stack(plan["lower"], omega)
+        k_up = _stiffness_stack(plan["upper_types"], omega)
+        k_low = _stiffness_stack(plan["lower_types"], omega)
         z_ii = t(g_iu) @ k_up @ g_iu + t(g_il) @ k_low @ g_il \
             - omega[None, :, None, None] ** 2 * plan["mass"][:, None]
         z_ia = t(g_iu) @ k_up @ g_au
@@ -513,7 +634,7 @@ def _condensed_generic(system, freq, loads, observe):
     ndof = system.ndof
     nl = loads.shape[-1]
     out = np.empty((len(freq), observe.shape[0], nl), dtype=complex)
-    omega_all = 2 * np.pi * freq
+    omega_all = angular(freq)
     # Memory per chunk: one 6x6 block per body pair and frequency, and the outer matrix.
     chunk = max(1, CHUNK_ENTRIES // max(36 * (len(bodies) + 2 * len(inner)), n_out**2))
     for start in range(0, len(freq), chunk):

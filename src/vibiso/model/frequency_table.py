@@ -83,16 +83,19 @@ class FrequencyTable:
         """A table that changes nothing: ratio 1 and a constant loss factor."""
         return cls(frequency_hz=[1.0], ratio=[1.0], loss_factor=[loss_factor])
 
-    def at(self, frequencies_hz: ArrayLike, name: str = "") -> tuple[NDArray, NDArray]:
+    def at(self, frequencies_hz: ArrayLike, name: str = "",
+           warn: bool = True) -> tuple[NDArray, NDArray]:
         """``(ratio, loss_factor)``, each ``(nfreq, 6)``, at the given frequencies.
 
         0 Hz gives ratio 1 (the static stiffness).  Frequencies outside the
-        table hold its end values, with one warning naming ``name``.
+        table hold its end values, with one warning naming ``name`` unless
+        ``warn`` is False (the analyses warn once per call for all their
+        isolators: :func:`vibiso.engine.elements.warn_outside_tables`).
         """
         f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
         table = self.frequency_hz
         outside = (f > 0) & ((f < table[0]) | (f > table[-1]))
-        if outside.any():
+        if warn and outside.any():
             warnings.warn(
                 f"{name or 'an isolator'}: {int(outside.sum())} of {len(f)} frequencies are "
                 f"outside its frequency table ({table[0]:g} to {table[-1]:g} Hz"

@@ -1,0 +1,64 @@
+"""The one harmonic result: labelled, frequency first, with the solver path that made it.
+
+:class:`HarmonicResponse` holds ``values (nfreq, noutputs, ninputs)`` with
+the frequency grid and the output and input labels; FRFs
+(:class:`~vibiso.analysis.response.FrequencyResponse`), forces on the
+foundation (:class:`~vibiso.analysis.response.TransmittedForces`) and the
+response of every DOF and isolator to loads or base motion
+(:class:`~vibiso.analysis.excitation.LoadResponse`) are this type or thin
+views of it.  Amplitudes are complex peak values with time dependence
+``exp(i w t)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import AnalysisError, did_you_mean
+
+__all__ = ["HarmonicResponse", "label_index"]
+
+
+def label_index(labels: Sequence[str], label: str, what: str) -> int:
+    """The position of ``label`` in ``labels``; an AnalysisError naming ``what`` if absent."""
+    try:
+        return list(labels).index(label)
+    except ValueError:
+        raise AnalysisError(f'unknown {what} "{label}"{did_you_mean(label, labels)}; '
+                            f"known: {', '.join(labels)}") from None
+
+
+@dataclass(frozen=True, eq=False)
+class HarmonicResponse:
+    """Harmonic responses between labelled inputs and outputs on a frequency grid.
+
+    Attributes
+    ----------
+    frequencies_hz : (nfreq,) ndarray
+    values : (nfreq, noutputs, ninputs) complex ndarray
+    outputs, inputs : tuple of str
+        Labels of ``values``' second and third axes.
+    method : str
+        The solver path that computed it (:mod:`vibiso.engine.solvers`).
+    """
+
+    frequencies_hz: NDArray[np.float64]
+    values: NDArray[np.complex128]
+    outputs: tuple[str, ...]
+    inputs: tuple[str, ...]
+    method: str
+
+    def __post_init__(self) -> None:
+        shape = (len(self.frequencies_hz), len(self.outputs), len(self.inputs))
+        if self.values.shape != shape:
+            raise AnalysisError(f"values must be (nfreq, noutputs, ninputs) = {shape}, got "
+                                f"{self.values.shape}")
+
+    def select(self, output: str, input: str) -> NDArray[np.complex128]:
+        """``(nfreq,)`` the response of ``output`` to ``input``."""
+        return self.values[:, label_index(self.outputs, output, "output"),
+                           label_index(self.inputs, input, "input")]

@@ -1,0 +1,277 @@
+"""The element layer: how an isolator is deflected, how stiff it is, what force it gives.
+
+Every analysis reaches an isolator through this module:
+
+- :func:`element_map`: the map ``G`` from the DOFs of the bodies it joins to
+  its local deflection, built from one gather rule (:func:`isolator_gather`);
+  :func:`ground_map`: the same rule for the ground's motion at ``point_b``.
+- :func:`complex_stiffness`: the one formula ``K (1 + i eta sign(w)) + i w C``
+  (written for any stiffness, loss and damping matrices, local or assembled);
+  :func:`mount_types` and :func:`type_stiffness`: the element's dynamic
+  stiffness ``K*(w) + i w C`` evaluated once per *mount type* (isolators
+  with equal stiffness, damping, loss factor and table share it); a
+  frequency table is interpolated once per table and analysis.
+- :func:`deflection_map`: ``(6 nisolators, ndof)`` sparse map of every
+  isolator's local deflection, and :func:`isolator_forces`: ``Z_e(w) d``
+  batched over isolators and frequencies (one matrix product per mount type).
+
+Sign convention, static and dynamic (static
+:class:`~vibiso.analysis.static.IsolatorLoads`, dynamic
+:class:`~vibiso.analysis.excitation.LoadResponse`): an isolator's
+*deflection* is ``d = u_a - u_b``, its body_a side's motion minus its body_b
+side's (the ground's for a grounded isolator), in local axes; its *force*
+is the force it applies **to body_a**, the supported side, ``-Z_e d`` (a
+spring resists its deflection).  The force on body_b is the opposite, and
+for a grounded isolator that is the force on the foundation
+(``transmitted``, in global axes).
+
+At 0 Hz hysteretic damping gives no force (``sign(0) = 0``): the static
+stiffness alone, and a frequency table gives its ratio 1.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+import scipy.sparse
+from numpy.typing import NDArray
+
+from ..errors import FrequencyTableWarning
+from ..model.frequency_table import complex_scaling
+from ..model.geometry import block_rotation, point_transfer
+from ..model.units import hertz
+
+if TYPE_CHECKING:
+    from ..model.system import Isolator, System
+
+__all__ = ["ElementMap", "MountTypes", "isolator_gather", "element_map", "ground_map",
+           "complex_stiffness", "element_stiffness", "element_dynamic_stiffness",
+           "mount_types", "type_stiffness", "deflection_map", "isolator_forces",
+           "warn_outside_tables"]
+
+
+@dataclass(frozen=True, eq=False)
+class ElementMap:
+    """How one isolator's local deflection is made from the system's DOFs.
+
+    Attributes
+    ----------
+    dofs : (m,) int ndarray
+        The DOFs of the bodies it joins (6 for a grounded isolator, else 12).
+    local : (6, m) ndarray
+        ``d_local = local @ q[dofs]``: deflection along and about p, q, r.
+    """
+
+    dofs: NDArray[np.intp]
+    local: NDArray[np.float64]
+
+
+def isolator_gather(system: System, isolator: Isolator) -> list[tuple[int, float,
+                                                                      NDArray[np.float64]]]:
+    """How an isolator's deflection is made from body motions.
+
+    Returns
+    -------
+    list of (body_index, sign, transfer)
+        The deflection is ``sum(sign * transfer @ q[body])`` over the entries,
+        ``transfer`` being the (6, 6) :func:`~vibiso.model.geometry.point_transfer`
+        of the point where that body's motion is evaluated: its attachment
+        point for the paper's formulation, the elastic centre for a bushing
+        (:attr:`~vibiso.model.system.Isolator.force_points`).  The ground
+        contributes no entry (see :func:`ground_map`).  A bushing's two
+        transfers then carry the same point, so a rigid motion of both
+        bodies gives no deflection.
+    """
+    out = []
+    on_a, on_b = isolator.force_points
+    for body_name, point, sign in ((isolator.body_a, on_a, 1.0),
+                                   (isolator.body_b, on_b, -1.0)):
+        if body_name in system.body_index:
+            n = system.body_index[body_name]
+            out.append((n, sign, point_transfer(point - system.bodies[n].cog)))
+    return out
+
+
+def element_map(system: System, isolator: Isolator) -> ElementMap:
+    """The isolator's :class:`ElementMap`: its DOFs and local deflection map."""
+    gather = isolator_gather(system, isolator)
+    dofs = np.concatenate([np.arange(6 * n, 6 * n + 6) for n, _, _ in gather])
+    to_local = block_rotation(isolator.axes).T
+    local = np.hstack([sign * to_local @ transfer for _, sign, transfer in gather])
+    return ElementMap(dofs=dofs, local=local)
+
+
+def ground_map(isolator: Isolator) -> NDArray[np.float64]:
+    """``(6, 6)``: local deflection per motion of the ground at ``point_b``.
+
+    The gather rule with the ground as body_b and ``point_b`` as its
+    reference point: ``-(rotation to local) @ point_transfer(on_b - point_b)``,
+    which is minus the rotation for the paper's element (``on_b = point_b``)
+    and carries the ground's motion to the elastic centre for a bushing.
+    """
+    on_b = isolator.force_points[1]
+    return -block_rotation(isolator.axes).T @ point_transfer(on_b - isolator.point_b)
+
+
+# --- the element's complex stiffness -------------------------------------------
+
+def complex_stiffness(stiffness: NDArray, loss: NDArray, damping: NDArray,
+                      omega: NDArray[np.float64]) -> NDArray[np.complex128]:
+    """``(nfreq, n, n)`` ``stiffness + i sign(w) loss + i w damping``: the one formula.
+
+    For one element ``loss`` is ``eta K`` (``K (1 + i eta sign(w)) + i w C``); for
+    the assembled matrices it is the structural damping matrix ``sum(eta_i K_i)``.
+    Hysteretic damping is a loss per cycle, so at 0 Hz there is none.  With a
+    scalar ``omega`` the result is ``(n, n)``, and the operands may be sparse.
+    """
+    w = np.asarray(omega, dtype=float)
+    w = float(w) if w.ndim == 0 else w[:, None, None]
+    return stiffness + 1j * np.sign(w) * loss + 1j * w * damping
+
+
+def _table_scaling(isolator: Isolator, omega: NDArray[np.float64]) -> NDArray[np.complex128]:
+    ratio, loss = isolator.table.at(hertz(omega), isolator.name, warn=False)
+    return complex_scaling(ratio, loss, omega)
+
+
+def element_stiffness(iso: Isolator, omega: NDArray[np.float64]) -> NDArray[np.complex128]:
+    """``(nfreq, 6, 6)`` one isolator's local complex stiffness ``K*(w)``, no viscous part.
+
+    ``K (1 + i eta sign(w))``, or with a frequency table ``K`` scaled per
+    axis by its stiffness ratio and loss factor (see
+    :func:`vibiso.model.frequency_table.complex_scaling`).
+    """
+    w = np.asarray(omega, dtype=float)
+    if iso.table is None:
+        return complex_stiffness(iso.stiffness, iso.loss_factor * iso.stiffness, 0.0, w)
+    return iso.stiffness * _table_scaling(iso, w)
+
+
+def element_dynamic_stiffness(iso: Isolator, omega: NDArray[np.float64]
+                              ) -> NDArray[np.complex128]:
+    """``(nfreq, 6, 6)`` one isolator's local dynamic stiffness ``K*(w) + i w C``."""
+    return type_stiffness((iso,), np.asarray(omega, dtype=float))[0]
+
+
+@dataclass(frozen=True, eq=False)
+class MountTypes:
+    """Isolators grouped by mount type: equal stiffness, damping, loss factor and table.
+
+    Attributes
+    ----------
+    representatives : tuple of Isolator
+        One isolator of each type.
+    type_of : (nisolators,) int ndarray
+        The type of each isolator, in the order given.
+    members : tuple of int ndarray
+        The isolators of each type.
+    """
+
+    representatives: tuple[Isolator, ...]
+    type_of: NDArray[np.intp]
+    members: tuple[NDArray[np.intp], ...]
+
+
+def mount_types(isolators: tuple[Isolator, ...] | list[Isolator]) -> MountTypes:
+    """Group ``isolators`` by mount type, so each type's stiffness is evaluated once."""
+    keys: dict[bytes, int] = {}
+    type_of = np.empty(len(isolators), dtype=np.intp)
+    representatives = []
+    for n, iso in enumerate(isolators):
+        key = b"".join([iso.stiffness.tobytes(), iso.damping.tobytes(),
+                        np.array([iso.loss_factor, id(iso.table) if iso.table is not None
+                                  else -1.0]).tobytes()])
+        if key not in keys:
+            keys[key] = len(representatives)
+            representatives.append(iso)
+        type_of[n] = keys[key]
+    order = np.argsort(type_of, kind="stable")
+    bounds = np.searchsorted(type_of[order], np.arange(len(representatives) + 1))
+    members = tuple(order[bounds[t]:bounds[t + 1]] for t in range(len(representatives)))
+    return MountTypes(representatives=tuple(representatives), type_of=type_of, members=members)
+
+
+def type_stiffness(representatives: tuple[Isolator, ...],
+                   omega: NDArray[np.float64]) -> NDArray[np.complex128]:
+    """``(ntypes, nfreq, 6, 6)`` ``K*(w) + i w C`` of each mount type.
+
+    Each table is interpolated once, silently: the analyses warn once per
+    call with :func:`warn_outside_tables`.
+    """
+    w = np.asarray(omega, dtype=float)
+    out = np.empty((len(representatives), len(w), 6, 6), dtype=complex)
+    scalings: dict[int, NDArray[np.complex128]] = {}
+    for t, iso in enumerate(representatives):
+        if iso.table is None:
+            out[t] = complex_stiffness(iso.stiffness, iso.loss_factor * iso.stiffness,
+                                       iso.damping, w)
+        else:
+            if id(iso.table) not in scalings:
+                scalings[id(iso.table)] = _table_scaling(iso, w)
+            out[t] = iso.stiffness * scalings[id(iso.table)] + 1j * w[:, None, None] * iso.damping
+    return out
+
+
+def warn_outside_tables(isolators: tuple[Isolator, ...] | list[Isolator],
+                        frequencies_hz: NDArray[np.float64]) -> None:
+    """One :class:`~vibiso.errors.FrequencyTableWarning` for all isolators whose
+    table does not cover some of ``frequencies_hz`` (their end values are held)."""
+    f = np.asarray(frequencies_hz, dtype=float)
+    names, counts, tables = [], {}, {}
+    for iso in isolators:
+        if iso.table is None:
+            continue
+        if id(iso.table) not in counts:
+            table = iso.table.frequency_hz
+            counts[id(iso.table)] = int(((f > 0) & ((f < table[0]) | (f > table[-1]))).sum())
+        if counts[id(iso.table)]:
+            names.append(iso.name)
+            tables[id(iso.table)] = iso.table
+    if names:
+        shown = ", ".join(names[:5]) + (f" and {len(names) - 5} more" if len(names) > 5 else "")
+        outside = sorted({counts[key] for key in tables})
+        ranges = "; ".join(f"{t.frequency_hz[0]:g} to {t.frequency_hz[-1]:g} Hz"
+                           f"{', ' + t.source if t.source else ''}" for t in tables.values())
+        warnings.warn(f"{shown}: {'/'.join(map(str, outside))} of {len(f)} frequencies are "
+                      f"outside {'its' if len(names) == 1 else 'their'} frequency table "
+                      f"({ranges}); the end values are held", FrequencyTableWarning,
+                      stacklevel=3)
+
+
+# --- deflections and forces of many isolators ------------------------------------
+
+def deflection_map(system: System, isolators: tuple[Isolator, ...] | list[Isolator]
+                   ) -> scipy.sparse.csr_matrix:
+    """``(6 nisolators, ndof)`` sparse: the local deflections ``G q`` of ``isolators``."""
+    maps = [element_map(system, iso) for iso in isolators]
+    if not maps:
+        return scipy.sparse.csr_matrix((0, system.ndof))
+    values = np.concatenate([m.local.ravel() for m in maps])
+    rows = np.concatenate([np.repeat(np.arange(6 * n, 6 * n + 6), len(m.dofs))
+                           for n, m in enumerate(maps)])
+    cols = np.concatenate([np.tile(m.dofs, 6) for m in maps])
+    return scipy.sparse.csr_matrix((values, (rows, cols)), shape=(6 * len(maps), system.ndof))
+
+
+def isolator_forces(isolators: tuple[Isolator, ...] | list[Isolator],
+                    omega: NDArray[np.float64], deflections: NDArray[np.complex128],
+                    types: MountTypes | None = None) -> NDArray[np.complex128]:
+    """``(nfreq, nisolators, 6, nloads)`` local forces ``-Z_e(w) d`` on body_a.
+
+    Parameters
+    ----------
+    isolators : sequence of Isolator
+    omega : (nfreq,) ndarray
+    deflections : (nfreq, nisolators, 6, nloads) complex ndarray
+    types : MountTypes, optional
+        :func:`mount_types` of ``isolators``, if already known.
+    """
+    types = mount_types(isolators) if types is None else types
+    stiffness = type_stiffness(types.representatives, omega)
+    out = np.empty(np.broadcast_shapes(deflections.shape), dtype=complex)
+    for t, members in enumerate(types.members):
+        out[:, members] = -(stiffness[t][:, None] @ deflections[:, members])
+    return out
