@@ -58,6 +58,9 @@ class Modes:
     dof_labels, body_names : tuple of str
     intermediate_bodies : tuple of str
         The bodies that are intermediate masses of two-stage isolators.
+    method : str
+        The eigensolver: ``"dense"`` (every mode) or ``"sparse shift-invert"``
+        (the lowest ones).
     """
 
     frequencies_hz: NDArray[np.float64]
@@ -68,6 +71,7 @@ class Modes:
     dof_labels: tuple[str, ...]
     body_names: tuple[str, ...]
     intermediate_bodies: tuple[str, ...] = ()
+    method: str = "dense"
 
     def __len__(self) -> int:
         return len(self.frequencies_hz)
@@ -129,12 +133,14 @@ def solve_modes(system: System, reference_hz: float | None = None, n: int | None
         if reference_hz is not None:
             raise AnalysisError("reference_hz goes with the dense solver: leave out n and fmax")
         eigenvalues, shapes, mass = _sparse_modes(system, n, fmax)
+        method = "sparse shift-invert"
     else:
         mats = system.matrices
         stiffness = mats.stiffness if reference_hz is None else mats.stiffness_at(reference_hz)
         eigenvalues, shapes = scipy.linalg.eigh(stiffness, mats.mass)
         mass = mats.mass
-    return _modes(system, eigenvalues, shapes, mass)
+        method = "dense"
+    return _modes(system, eigenvalues, shapes, mass, method)
 
 
 def _sparse_modes(system: System, n: int | None, fmax: float | None):
@@ -166,7 +172,7 @@ def _sparse_modes(system: System, n: int | None, fmax: float | None):
     return eigenvalues, shapes, mass
 
 
-def _modes(system: System, eigenvalues, shapes, mass) -> Modes:
+def _modes(system: System, eigenvalues, shapes, mass, method: str = "dense") -> Modes:
     """Modes from eigenpairs: rigid modes, signs, energies and descriptions."""
     rigid = is_rigid(eigenvalues)
     if rigid.any():
@@ -190,7 +196,8 @@ def _modes(system: System, eigenvalues, shapes, mass) -> Modes:
                  body_energy=body_energy, descriptions=descriptions,
                  dof_labels=system.dof_labels,
                  body_names=tuple(b.name for b in system.bodies),
-                 intermediate_bodies=tuple(b.name for b in system.bodies if b.intermediate_of))
+                 intermediate_bodies=tuple(b.name for b in system.bodies if b.intermediate_of),
+                 method=method)
 
 
 @dataclass(frozen=True, eq=False)

@@ -32,8 +32,9 @@ tests/test_dispatch.py), with one limit: the modal paths add up modes whose
 terms ``1 / (l_k - w^2)`` all tend to ``-1 / w^2``, so far above the highest
 natural frequency their relative error grows like ``eps (f / f_1)^2``
 (``f_1`` the lowest non-zero natural frequency): about 1e-5 at 1 MHz on the
-paper's two-stage example.  ``"auto"`` therefore solves a grid that reaches
-above :data:`MODAL_LIMIT` times the highest natural frequency directly.
+paper's two-stage example (``f_1`` = 3.46 Hz; 1.5e-9 at 10 kHz).  ``"auto"``
+therefore leaves the modal paths for a grid whose predicted error
+``eps (f_max / f_1)^2`` exceeds :data:`MODAL_ACCURACY` (above 2.3 kHz there).
 
 An undamped model (no loss factor, viscous damping or frequency table)
 driven exactly at a natural frequency (``w^2`` equal to the computed
@@ -74,9 +75,9 @@ __all__ = ["METHODS", "choose_method", "solve", "check_static", "check_resonance
 METHODS = ("auto", "direct", "modal", "complex-modal", "condensed", "sparse")
 #: Above this many DOFs, ``"auto"`` uses the sparse LU unless the model condenses.
 SPARSE_LIMIT = 1500
-#: ``"auto"`` leaves the modal paths for grids above this multiple of the highest
-#: natural frequency (their error grows as ``(f / f_1)^2``; see the module docstring).
-MODAL_LIMIT = 100.0
+#: ``"auto"`` leaves the modal paths for grids whose predicted relative error
+#: ``eps (f_max / f_1)^2`` is above this (see the module docstring).
+MODAL_ACCURACY = 1e-10
 #: ``|l_k - w^2| <= RESONANCE_TOLERANCE l_k`` is a resonance of an undamped model.  Zero:
 #: only an exact hit is refused, since one bit away the response is finite (and tested).
 RESONANCE_TOLERANCE = 0.0
@@ -111,8 +112,9 @@ def _modal_basis(system: System):
 def choose_method(system: System, frequencies_hz: NDArray[np.float64] | None = None) -> str:
     """The path :func:`solve` takes for ``system`` with ``method="auto"``.
 
-    With ``frequencies_hz``, a grid reaching above :data:`MODAL_LIMIT` times
-    the highest natural frequency is not given to the modal paths.
+    With ``frequencies_hz``, a grid on which the modal paths would lose
+    digits (:data:`MODAL_ACCURACY`) or an undamped model near resonance
+    (:data:`NEAR_RESONANCE`) is not given to the modal paths.
     """
     tabled = any(iso.table is not None for iso in system.isolators)
     intermediate = sum(1 for b in system.bodies if b.intermediate_of is not None)
@@ -133,8 +135,12 @@ def choose_method(system: System, frequencies_hz: NDArray[np.float64] | None = N
 def _beyond_modal_limit(system: System, frequencies_hz) -> bool:
     if frequencies_hz is None or not len(frequencies_hz):
         return False
-    top = _eigenvalues(system)[-1]
-    return angular(np.max(frequencies_hz)) ** 2 > MODAL_LIMIT**2 * max(top, 0.0)
+    eigenvalues = _eigenvalues(system)
+    elastic = eigenvalues[~is_rigid(eigenvalues)]
+    if not elastic.size:
+        return False
+    predicted = np.finfo(float).eps * angular(np.max(frequencies_hz)) ** 2 / elastic[0]
+    return bool(predicted > MODAL_ACCURACY)
 
 
 def _eigenvalues(system: System) -> NDArray[np.float64]:
