@@ -18,6 +18,7 @@ from vibiso.analysis.excitation import (EngineOrder, PointLoad, Unbalance, load_
                                order_response, point_load_vector, unbalance_response)
 from vibiso.analysis.random_vibration import random_response
 from vibiso.analysis.response import load_resultant
+from vibiso.model.units import angular, hertz
 
 from strategies import off_resonance_frequencies, systems
 
@@ -89,11 +90,11 @@ def test_unbalance_transmitted_force_against_single_dof_closed_form():
     """Spin axis x: the force turns in y-z, u = y then v = z a quarter turn later."""
     system, me = _oscillator(), 0.02
     kz, ky = K_LOCAL[0], K_LOCAL[2]
-    fn = np.sqrt(kz / MASS) / (2 * np.pi)
+    fn = hertz(np.sqrt(kz / MASS))
     rpm = 60 * fn * np.geomspace(0.01, 100, 41)
     result = unbalance_response(system, Unbalance("m", system.body("m").cog, [1, 0, 0], me),
                                 rpm)
-    w = 2 * np.pi * rpm / 60
+    w = angular(rpm / 60)
     forces = result.transmitted_forces()
     fz_expected = -1j * me * w**2 * kz / (kz - MASS * w**2)
     fy_expected = me * w**2 * ky / (ky - MASS * w**2)
@@ -127,7 +128,7 @@ def test_engine_order_against_single_dof_closed_form():
     rpm = np.linspace(200, 3000, 15)
     order = EngineOrder(2, "m", force=[0, 0, 150.0], phase_deg=30)
     result = order_response(system, order, rpm).response("order 2")
-    w = 2 * np.pi * 2 * rpm / 60
+    w = angular(2 * rpm / 60)
     expected = 150 * np.exp(1j * np.pi / 6) / (kz - MASS * w**2)
     np.testing.assert_allclose(result.motion("m.z"), expected, rtol=1e-10)
     np.testing.assert_allclose(result.frequencies_hz, 2 * rpm / 60)
@@ -167,7 +168,7 @@ def test_vertical_acceleration_transmissibility_with_viscous_damping():
     system = _oscillator(damping=[c, 0, 0, 0, 0, 0])
     k = K_LOCAL[0]
     freq = np.geomspace(0.5, 200, 60)
-    w = 2 * np.pi * freq
+    w = angular(freq)
     expected = (k + 1j * w * c) / (k - w**2 * MASS + 1j * w * c)
     t = acceleration_transmissibility(system, freq)
     np.testing.assert_allclose(t.motion("m.z", "ground.z", kind="acceleration"), expected,
@@ -217,7 +218,7 @@ def test_slow_ground_rotation_leaves_offset_bushings_unstrained():
     system = vibiso.System((body,), isolators)
     about = np.array([0.3, -0.2, 0.1])
     t = acceleration_transmissibility(system, [1e-3], about=about)
-    got = t.displacements[0] * -(2 * np.pi * 1e-3) ** 2
+    got = t.displacements[0] * -angular(1e-3) ** 2
     np.testing.assert_allclose(got, vibiso.model.geometry.point_transfer(body.cog - about), atol=1e-6)
     assert np.abs(t.deflections[0]).max() < 1e-6 * np.abs(t.displacements[0]).max()
 
@@ -229,7 +230,7 @@ def test_ground_translation_equals_the_relative_motion_formulation(system, data)
     no isolator, so the motion relative to it, ``z = q - r``, obeys ``Z z = w^2 M r``
     and the absolute acceleration is ``r_a + w^2 H M r_a`` per unit base acceleration."""
     freq = data.draw(off_resonance_frequencies(system, count=2))
-    w = 2 * np.pi * freq
+    w = angular(freq)
     h = system.frf(freq, [f"{b.name}.{load}" for b in system.bodies for load in LOADS],
                    list(system.dof_labels)).values
     t = acceleration_transmissibility(system, freq)
@@ -266,7 +267,7 @@ def test_white_noise_base_acceleration_matches_miles():
     k, zeta, s = K_LOCAL[0], 0.02, 0.01
     c = 2 * zeta * np.sqrt(k * MASS)
     system = _oscillator(damping=[c, 0, 0, 0, 0, 0])
-    fn, q = np.sqrt(k / MASS) / (2 * np.pi), 1 / (2 * zeta)
+    fn, q = hertz(np.sqrt(k / MASS)), 1 / (2 * zeta)
     freq = np.geomspace(fn / 200, fn * 200, 20001)
     result = random_response(system, freq, s, BaseMotion(acceleration=[0, 0, 1, 0, 0, 0]))
     miles = np.sqrt(np.pi / 2 * fn * q * s)
@@ -275,7 +276,7 @@ def test_white_noise_base_acceleration_matches_miles():
     # exactly, for viscous damping: a_rms^2 = pi/2 f_n (Q + 1/Q) S and
     # z_rms^2 = pi f_n Q S / (2 w_n^4)
     assert a_rms == pytest.approx(np.sqrt(np.pi / 2 * fn * (q + 1 / q) * s), rel=1e-3)
-    assert result.deflection_rms("k")[0] == pytest.approx(miles / (2 * np.pi * fn) ** 2,
+    assert result.deflection_rms("k")[0] == pytest.approx(miles / angular(fn) ** 2,
                                                           rel=1e-3)
     assert result.transmitted_rms()[0, 2] == pytest.approx(MASS * a_rms, rel=1e-3)
 
@@ -284,7 +285,7 @@ def test_white_noise_force_gives_the_closed_form_displacement():
     """Under a white force PSD S: x_rms^2 = S / (4 k c) for a viscous oscillator."""
     k, c, s = K_LOCAL[0], 2500.0, 4.0
     system = _oscillator(damping=[c, 0, 0, 0, 0, 0])
-    fn = np.sqrt(k / MASS) / (2 * np.pi)
+    fn = hertz(np.sqrt(k / MASS))
     freq = np.geomspace(fn / 300, fn * 100, 20001)
     load = PointLoad("m", system.body("m").cog, [0, 0, 1])
     result = random_response(system, freq, s, load)

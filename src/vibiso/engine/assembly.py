@@ -20,6 +20,7 @@ import numpy as np
 import scipy.sparse
 from numpy.typing import NDArray
 
+from ..model.frequency_table import complex_scaling
 from .elements import (ElementMap, complex_stiffness, element_dynamic_stiffness, element_map,
                        element_stiffness, isolator_gather, mount_types, type_stiffness)
 
@@ -75,9 +76,12 @@ class Matrices:
     def stiffness_at(self, frequency_hz: float) -> NDArray[np.float64]:
         """The stiffness matrix with every frequency table's real stiffness at one frequency."""
         out = self.stiffness.copy()
+        if not self.tabled:
+            return out
         for iso, emap in self.tabled:
             ratio, _ = iso.table.at([frequency_hz], iso.name)
-            scale = np.sqrt(ratio[0][:, None] * ratio[0][None, :])
+            # the table's congruence scaling without its loss: real, symmetric
+            scale = complex_scaling(ratio, np.zeros_like(ratio), np.ones(1))[0].real
             change = iso.stiffness * scale - iso.stiffness
             out[np.ix_(emap.dofs, emap.dofs)] += emap.local.T @ change @ emap.local
         return out
