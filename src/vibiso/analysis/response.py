@@ -279,11 +279,10 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
         grounded = [grounded[_index(names, name, "grounded isolator")]
                     for name in _labels(isolators, "isolators")]
     freq = frequency_grid(frequencies_hz)
-    observe = elements.deflection_map(system, grounded)
-    deflections, used = solvers.solve(system, freq, np.asarray(load, dtype=complex)[:, None],
-                                      observe, method)
-    deflections = deflections.reshape(len(freq), len(grounded), 6, 1)
-    values = grounded_forces(grounded, angular(freq), deflections)[..., 0]
+    force_map = elements.ground_force_map(system, grounded)
+    observed, used = solvers.solve(system, freq, np.asarray(load, dtype=complex)[:, None],
+                                   force_map.observe, method)
+    values = force_map.forces(angular(freq), observed)[..., 0]
     return TransmittedForces(frequencies_hz=freq, values=values,
                              isolators=tuple(iso.name for iso in grounded),
                              points=np.array([iso.force_points[1] for iso in grounded]),

@@ -12,8 +12,10 @@ Every analysis reaches an isolator through this module:
   with equal stiffness, damping, loss factor and table share it); a
   frequency table is interpolated once per table and analysis.
 - :func:`deflection_map`: ``(6 nisolators, ndof)`` sparse map of every
-  isolator's local deflection, and :func:`isolator_forces`: ``Z_e(w) d``
-  batched over isolators and frequencies (one matrix product per mount type).
+  isolator's local deflection, and :func:`isolator_forces`: ``-Z_e(w) d``
+  batched over isolators and frequencies (one matrix product per mount type);
+  :func:`ground_force_map`: the forces on the foundation observed directly
+  in the solve where the element is linear in fixed real maps.
 
 Sign convention, static and dynamic (static
 :class:`~vibiso.analysis.static.IsolatorLoads`, dynamic
@@ -50,7 +52,7 @@ if TYPE_CHECKING:
 __all__ = ["ElementMap", "MountTypes", "isolator_gather", "element_map", "ground_map",
            "complex_stiffness", "element_stiffness", "element_dynamic_stiffness",
            "mount_types", "type_stiffness", "deflection_map", "isolator_forces",
-           "warn_outside_tables"]
+           "warn_outside_tables", "GroundForceMap", "ground_force_map"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -275,3 +277,71 @@ def isolator_forces(isolators: tuple[Isolator, ...] | list[Isolator],
     for t, members in enumerate(types.members):
         out[:, members] = -(stiffness[t][:, None] @ deflections[:, members])
     return out
+
+
+@dataclass(frozen=True, eq=False)
+class GroundForceMap:
+    """What to observe for grounded isolators' forces on the foundation, and how to finish.
+
+    An isolator without a table has the force ``B K G q (1 + i eta sign(w)) + i w B C G q``
+    (``B`` its rotation to global axes): two fixed real maps of the motion,
+    observed in the solve, then one complex factor each.  A tabled one is
+    observed by its deflection ``G q``, to which ``K*(w)`` is applied after.
+
+    Attributes
+    ----------
+    observe : (nrows, ndof) sparse matrix
+        Rows of ``B K G`` (plain isolators), ``B C G`` (plain, damped), ``G`` (tabled).
+    """
+
+    observe: scipy.sparse.csr_matrix
+    isolators: tuple[Isolator, ...]
+    plain: NDArray[np.intp]
+    damped: NDArray[np.intp]
+    tabled: NDArray[np.intp]
+
+    def forces(self, omega: NDArray[np.float64],
+               observed: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        """``(nfreq, nisolators, 6, nloads)`` global forces on the ground from ``observed``
+        (the solve's ``(nfreq, nrows, nloads)`` outputs of :attr:`observe`)."""
+        nf, _, nl = observed.shape
+        blocks = observed.reshape(nf, -1, 6, nl)
+        n_plain, n_damped = len(self.plain), len(self.damped)
+        eta = np.array([self.isolators[n].loss_factor for n in self.plain])
+        if n_plain and np.all(eta == eta[0]):  # one loss factor: one factor per frequency
+            eta = eta[:1]
+        factor = complex_stiffness(np.ones(len(eta)), eta, np.zeros(len(eta)), omega)[:, 0]
+        if n_plain == len(self.isolators) and not n_damped:
+            return blocks * factor[:, :, None, None]
+        out = np.empty((nf, len(self.isolators), 6, nl), dtype=complex)
+        out[:, self.plain] = blocks[:, :n_plain] * factor[:, :, None, None]
+        if n_damped:
+            viscous = complex_stiffness(0.0, 0.0, 1.0, omega)[:, :, :, None]  # i w
+            out[:, self.damped] += blocks[:, n_plain:n_plain + n_damped] * viscous
+        if len(self.tabled):
+            tabled = [self.isolators[n] for n in self.tabled]
+            on_a = isolator_forces(tabled, omega, blocks[:, n_plain + n_damped:])
+            rotations = np.array([block_rotation(iso.axes) for iso in tabled])
+            out[:, self.tabled] = -(rotations[None] @ on_a)
+        return out
+
+
+def ground_force_map(system: System, grounded: tuple[Isolator, ...] | list[Isolator]
+                     ) -> GroundForceMap:
+    """The :class:`GroundForceMap` of the grounded isolators ``grounded``."""
+    grounded = tuple(grounded)
+    plain = np.array([n for n, iso in enumerate(grounded) if iso.table is None], dtype=np.intp)
+    damped = np.array([n for n in plain if np.any(grounded[n].damping)], dtype=np.intp)
+    tabled = np.array([n for n, iso in enumerate(grounded) if iso.table is not None],
+                      dtype=np.intp)
+    maps = [element_map(system, iso) for iso in grounded]
+    rows = [(maps[n], block_rotation(grounded[n].axes) @ grounded[n].stiffness) for n in plain]
+    rows += [(maps[n], block_rotation(grounded[n].axes) @ grounded[n].damping) for n in damped]
+    rows += [(maps[n], np.eye(6)) for n in tabled]
+    values = np.concatenate([(left @ m.local).ravel() for m, left in rows])
+    r = np.concatenate([np.repeat(np.arange(6 * k, 6 * k + 6), len(m.dofs))
+                        for k, (m, _) in enumerate(rows)])
+    c = np.concatenate([np.tile(m.dofs, 6) for m, _ in rows])
+    observe = scipy.sparse.csr_matrix((values, (r, c)), shape=(6 * len(rows), system.ndof))
+    return GroundForceMap(observe=observe, isolators=grounded, plain=plain, damped=damped,
+                          tabled=tabled)

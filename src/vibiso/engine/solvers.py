@@ -289,14 +289,30 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
 
 def _modal(basis, freq, loads, observe):
     eigenvalues, shapes, structural, damping = basis
-    w = angular(freq)[:, None]
-    denominator = (eigenvalues + 1j * structural) - w**2  # for w > 0 without viscous damping
+    w = angular(freq)
+    observed = np.asarray(observe @ shapes)
+    modal_loads = shapes.T @ loads
+    # frequencies x modes: l_k - w^2 + i sign(w) d_k + i w c_k (no hysteresis at 0 Hz)
+    h = np.empty((len(freq), len(eigenvalues)), dtype=complex)
+    h.real = eigenvalues - w[:, None] ** 2
+    h.imag = np.sign(w)[:, None] * structural
     if np.any(damping):
-        denominator = denominator + 1j * w * damping
-    static = freq == 0
-    if static.any():  # no hysteresis at 0 Hz
-        denominator[static] = eigenvalues
-    return _superpose(np.asarray(observe @ shapes), 1.0 / denominator, shapes.T @ loads)
+        h.imag += w[:, None] * damping
+    if modal_loads.ndim == 2 and modal_loads.shape[1] == 1 and np.isrealobj(observed):
+        # One load: the weights in place, then one real product on their float view with
+        # the output map interleaved for real and imaginary parts, frequency first (so a
+        # frequency's numbers do not depend on how many others share the product).
+        np.divide(modal_loads[:, 0], h, out=h)
+        return (h.view(float) @ _interleaved(observed)).view(complex)[:, :, None]
+    return _superpose(observed, 1.0 / h, modal_loads)
+
+
+def _interleaved(observed: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``(2 nmodes, 2 nout)``: ``observed.T`` on the even and on the odd rows and columns."""
+    out = np.zeros((2 * observed.shape[1], 2 * observed.shape[0]))
+    out[0::2, 0::2] = observed.T
+    out[1::2, 1::2] = observed.T
+    return out
 
 
 def _superpose(observed, modal_receptance, modal_loads):
