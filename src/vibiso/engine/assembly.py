@@ -69,7 +69,7 @@ class Matrices:
         w = np.asarray(omega, dtype=float)
         z = complex_stiffness(self.stiffness, self.structural, self.damping, w) \
             - w[:, None, None] ** 2 * self.mass
-        for iso, emap, change in _table_changes(self.tabled, w):
+        for _iso, emap, change in _table_changes(self.tabled, w):
             z[:, emap.dofs[:, None], emap.dofs[None, :]] += emap.local.T @ change @ emap.local
         return z
 
