@@ -16,9 +16,11 @@ from strategies import log_uniform, off_resonance_frequencies, systems
 import vibiso
 from vibiso.engine.assembly import element_map, element_stiffness
 from vibiso.errors import AnalysisError, ModelError
-from vibiso.analysis.foundation.coupling import Foundation, foundation_response
-from vibiso.analysis.foundation.sources import (plate_point_mobility, read_foundation_csv,
-                                       read_foundation_uff)
+from vibiso.analysis.foundation.base import Foundation
+from vibiso.analysis.foundation.coupling import foundation_response
+from vibiso.analysis.foundation.plate import plate_point_mobility
+from vibiso.io.foundation_csv import read_foundation_csv
+from vibiso.io.foundation_uff import read_foundation_uff
 from vibiso.model.geometry import block_rotation, point_transfer
 from vibiso.analysis.foundation.insertion import bolted_response, insertion_loss, rigid_insertion_loss
 

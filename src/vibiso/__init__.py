@@ -19,7 +19,8 @@ from .errors import (AnalysisError, ModelError, RigidBodyModeWarning, VibisoErro
                      VibisoWarning)
 from .analysis.excitation import (EngineOrder, LoadResponse, PointLoad, Unbalance, load_response,
                          order_response, unbalance_response)
-from .analysis.foundation.coupling import Foundation, FoundationResponse, foundation_response
+from .analysis.foundation.base import Foundation
+from .analysis.foundation.coupling import FoundationResponse, foundation_response
 from .analysis.foundation.insertion import InsertionLoss, insertion_loss, rigid_insertion_loss
 from .io import load
 from .engine.modes import Modes, solve_modes

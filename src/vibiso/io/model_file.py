@@ -21,11 +21,13 @@ from ..model.builders import two_stage_isolator
 from ..errors import AnalysisError, ModelError, did_you_mean
 from ..analysis.excitation import PointLoad
 from ..analysis.forcing import Forcing
-from ..model.frequency_table import FrequencyTable, read_table_csv
+from ..model.frequency_table import FrequencyTable
 from ..model.system import (LOAD_NAMES, Isolator, RigidBody, System, check_references,
                      isolator_axes)
 from ..analysis.response import load_vector
 from ..analysis.static import LoadCase
+from .foundation_build import build_foundation
+from .frequency_table_csv import read_table_csv
 from .schema import ForcingEntry, FrequencyTableEntry, IsolatorEntry, ModelFile, PointLoadEntry
 
 __all__ = ["load", "load_dict"]
@@ -84,9 +86,12 @@ def load_dict(data: Mapping[str, Any], file: str | None = None) -> System:
         raise _schema_error(err, data, file) from None
     base = Path(file).parent if file is not None else Path.cwd()
     try:
-        return _build(parsed, base)
+        system = _build(parsed, base)
     except ModelError as err:
         raise err.located(file=file) from None
+    if parsed.foundation is not None:  # checked like every table, though not part of System
+        build_foundation(parsed.foundation, system, base, file)
+    return system
 
 
 def _build(model: ModelFile, base: Path) -> System:

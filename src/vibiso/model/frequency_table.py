@@ -6,23 +6,22 @@ ratio of its dynamic to its static stiffness and its loss factor at a list of
 frequencies.  Between the points the stiffness ratio is interpolated log-log
 and the loss factor linearly in frequency; outside the table the end values
 are held, with one :class:`~vibiso.errors.FrequencyTableWarning` per call.
-At exactly 0 Hz the isolator has its static stiffness.
+At exactly 0 Hz the isolator has its static stiffness.  Tables in CSV files
+are read by :func:`vibiso.io.frequency_table_csv.read_table_csv`.
 """
 
 from __future__ import annotations
 
-import csv
 import warnings
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import coerce
-from ..errors import FrequencyTableWarning, ModelError, did_you_mean
+from ..errors import FrequencyTableWarning, ModelError
 
-__all__ = ["FrequencyTable", "read_table_csv", "AXIS_NAMES", "complex_scaling"]
+__all__ = ["FrequencyTable", "AXIS_NAMES", "complex_scaling"]
 
 #: The local axes of a table's columns: along p, q, r, then about p, q, r.
 AXIS_NAMES = ("p", "q", "r", "rp", "rq", "rr")
@@ -123,74 +122,3 @@ def complex_scaling(ratio: NDArray[np.float64], loss: NDArray[np.float64],
     idx = np.arange(6)
     out[:, idx, idx] = c
     return out
-
-
-_COLUMNS = {"frequency_hz"} | {f"{kind}_{axis}" for kind in ("ratio", "stiffness", "loss_factor")
-                               for axis in AXIS_NAMES} | {"ratio", "loss_factor"}
-
-
-def read_table_csv(path: str | Path, static_stiffness: NDArray[np.float64],
-                   static_loss_factor: float) -> FrequencyTable:
-    """Read a frequency table from a CSV file with a header row.
-
-    Columns: ``frequency_hz``; then either ``ratio`` (all axes) or
-    ``ratio_p`` ... ``ratio_rr``, or absolute ``stiffness_p`` ...
-    ``stiffness_rr`` (N/m, N m/rad; divided by the static stiffness); and
-    ``loss_factor`` or ``loss_factor_p`` ... ``loss_factor_rr``.  An axis
-    left out keeps ratio 1 and the isolator's own loss factor.
-
-    Parameters
-    ----------
-    path : path
-    static_stiffness : (6, 6) ndarray
-        The isolator's local stiffness, for absolute stiffness columns.
-    static_loss_factor : float
-        For loss-factor columns left out.
-    """
-    path = Path(path)
-    try:
-        with path.open(newline="", encoding="utf-8") as handle:
-            rows = [row for row in csv.reader(handle) if row and any(cell.strip() for cell in row)]
-    except OSError as err:
-        raise ModelError(f"cannot read the frequency table {path}: {err.strerror}",
-                         key="file") from None
-    if len(rows) < 2:
-        raise ModelError(f"{path}: expected a header row and at least one row of numbers",
-                         key="file")
-    header = [cell.strip() for cell in rows[0]]
-    for name in header:
-        if name not in _COLUMNS:
-            raise ModelError(f"{path}: unknown column \"{name}\"{did_you_mean(name, _COLUMNS)}; "
-                             "columns are frequency_hz, ratio[_p ... _rr], stiffness_p ... "
-                             "stiffness_rr, loss_factor[_p ... _rr]", key="file")
-    try:
-        values = np.array([[float(cell) for cell in row] for row in rows[1:]])
-    except ValueError as err:
-        raise ModelError(f"{path}: {err}", key="file") from None
-    if values.shape[1] != len(header):
-        raise ModelError(f"{path}: every row needs {len(header)} values", key="file")
-    column = dict(zip(header, values.T))
-    if "frequency_hz" not in column:
-        raise ModelError(f"{path}: no frequency_hz column", key="file")
-    n = len(values)
-    ratio, loss = np.ones((n, 6)), np.full((n, 6), static_loss_factor)
-    if "ratio" in column:
-        ratio[:] = column["ratio"][:, None]
-    if "loss_factor" in column:
-        loss[:] = column["loss_factor"][:, None]
-    diagonal = np.diag(static_stiffness)
-    for a, axis in enumerate(AXIS_NAMES):
-        if f"ratio_{axis}" in column:
-            ratio[:, a] = column[f"ratio_{axis}"]
-        if f"stiffness_{axis}" in column:
-            if diagonal[a] <= 0:
-                raise ModelError(f"{path}: stiffness_{axis} needs a static stiffness > 0 along "
-                                 "that axis to divide by", key="file")
-            ratio[:, a] = column[f"stiffness_{axis}"] / diagonal[a]
-        if f"loss_factor_{axis}" in column:
-            loss[:, a] = column[f"loss_factor_{axis}"]
-    try:
-        return FrequencyTable(frequency_hz=column["frequency_hz"], ratio=ratio, loss_factor=loss,
-                              source=str(path))
-    except ModelError as err:
-        raise ModelError(f"{path}: {err.message}", key="file") from None

@@ -1,226 +1,37 @@
-"""A flexible foundation under the grounded isolators.
+"""The system on a flexible foundation: forces, motion and power at the points.
 
-The paper's foundation is rigid.  A ship's hull or a building floor is not:
-the force that reaches it depends on its receptance at the points where the
-isolators stand.  A :class:`Foundation` is that receptance matrix against
-frequency, for three translations or all six DOFs per point, in global axes;
-it comes from a table (arrays, or the files read by
-:mod:`vibiso.analysis.foundation.sources`) or from an analytic model
-(:meth:`Foundation.springs`, :meth:`Foundation.infinite_plate`).
-
-:func:`foundation_response` couples it to a system by frequency-based
-substructuring at the attachment DOFs and gives the forces into the
-foundation, its motion there and the power transmitted into it.  The
-comparison with a machine bolted down without the mounting, the insertion
-loss, is in :mod:`vibiso.analysis.foundation.insertion`.
+:func:`foundation_response` couples a :class:`~.base.Foundation` to a system
+by frequency-based substructuring in its dual (interface-force) form.  The
+machine is solved on a rigid ground through the one solver dispatch
+(:func:`vibiso.engine.solvers.solve`), for the real loads and for unit local
+forces at the body ends of the grounded isolators; then, per frequency, only
+the small interface problem with the foundation's receptance is solved.  The
+comparison with the machine bolted down without the mounting, the insertion
+loss, is in :mod:`.insertion`.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ...model import coerce
 from ...engine.assembly import element_dynamic_stiffness, element_map
-from ...errors import AnalysisError, ModelError, did_you_mean
-from ...model.geometry import block_rotation, point_transfer
-from ...model.labels import DOF_NAMES, LOAD_NAMES
-from ..response import check_static, frequency_grid, load_vector
-from ...engine.solvers import CHUNK_ENTRIES
+from ...engine.solvers import CHUNK_ENTRIES, solve
+from ...errors import AnalysisError, did_you_mean
+from ...model.labels import LOAD_NAMES
+from ...model.units import angular
+from ..response import check_static, frequency_grid
+from .base import POINT_DOFS, Foundation
+from .interface import attachments, combined_load, excitation_of, ground_side, input_power
 
 if TYPE_CHECKING:
-    from ...model.system import Isolator, System
+    from ...model.system import System
 
-__all__ = ["Foundation", "FoundationResponse", "foundation_response", "POINT_DOFS"]
-
-#: The DOF names of one attachment point, for 3 or 6 DOFs per point.
-POINT_DOFS = {3: DOF_NAMES[:3], 6: DOF_NAMES}
-#: Relative slack allowed when a frequency is compared with a table's ends.
-_RANGE_SLACK = 1e-9
-#: Points closer than this fraction of the model's size are the same point.
-_POSITION_TOLERANCE = 1e-6
-
-
-class AnalyticReceptance(Protocol):
-    """A foundation model that gives its receptance at any angular frequency."""
-
-    def receptance(self, omega: NDArray[np.float64]) -> NDArray[np.complex128]:
-        """``(nfreq, n, n)`` receptance at the angular frequencies ``omega``."""
-
-
-@dataclass(frozen=True, eq=False)
-class Foundation:
-    """The receptance of a foundation at the isolators' ground attachment points.
-
-    Row and column ``dofs * k + j`` of the matrix is DOF ``j`` (x, y, z and,
-    with six DOFs, rx, ry, rz; global axes) of point ``k``: m/N, rad/N,
-    m/(N m), rad/(N m).  A zero row and column is a rigid direction.  With
-    three DOFs per point the foundation does not turn at the points: the
-    isolators' moments go into it but do no work.
-
-    Parameters
-    ----------
-    points : sequence of str
-        One label per point.  Without ``positions`` the labels are the names
-        of the grounded isolators, each isolator its own point.
-    dofs : {3, 6}
-        DOFs per point.
-    frequencies_hz : (nfreq,) array_like, optional
-        Strictly increasing, >= 0: the grid of ``receptance``.
-    receptance : (nfreq, n, n) array_like of complex, optional
-        ``n = dofs * len(points)``.  Between the grid's frequencies the real
-        and imaginary parts are interpolated linearly in frequency; outside
-        it there is no value (an :class:`~vibiso.errors.AnalysisError`).
-    positions : (npoints, 3) array_like, optional
-        Where the points are: every grounded isolator is then attached to the
-        point at its ``point_b`` (several isolators may share one).
-    model : AnalyticReceptance, optional
-        Instead of ``frequencies_hz`` and ``receptance``: a model evaluated
-        at each frequency (see :mod:`vibiso.analysis.foundation.sources`).
-    source : str
-        Where the data came from, for messages.
-    """
-
-    points: tuple[str, ...]
-    dofs: int = 3
-    frequencies_hz: NDArray[np.float64] | None = None
-    receptance: NDArray[np.complex128] | None = None
-    positions: NDArray[np.float64] | None = None
-    model: AnalyticReceptance | None = None
-    source: str = ""
-
-    def __post_init__(self) -> None:
-        points = (self.points,) if isinstance(self.points, str) else tuple(self.points)
-        if not points or not all(isinstance(p, str) and p for p in points):
-            raise ModelError(f"expected a list of point labels, got {self.points!r}",
-                             key="points")
-        if len(set(points)) != len(points):
-            raise ModelError("point labels must be unique", key="points")
-        object.__setattr__(self, "points", points)
-        if self.dofs not in POINT_DOFS:
-            raise ModelError(f"expected 3 or 6 DOFs per point, got {self.dofs!r}", key="dofs")
-        if self.positions is not None:
-            pos = coerce.as_float_array(self.positions, "positions")
-            if pos.shape != (len(points), 3):
-                raise ModelError(f"expected {len(points)} rows of 3 coordinates, got shape "
-                                 f"{pos.shape}", key="positions")
-            object.__setattr__(self, "positions", pos)
-        if (self.model is None) == (self.receptance is None):
-            raise ModelError("give either a receptance table (frequencies_hz, receptance) or "
-                             "an analytic model", key="receptance")
-        if self.receptance is None:
-            return
-        freq = coerce.as_float_array(self.frequencies_hz, "frequencies_hz")
-        if freq.ndim != 1 or freq.size == 0 or freq[0] < 0 or np.any(np.diff(freq) <= 0):
-            raise ModelError("frequencies must be a list >= 0 Hz, strictly increasing",
-                             key="frequencies_hz")
-        values = np.asarray(self.receptance, dtype=complex)
-        n = self.size
-        if values.shape != (len(freq), n, n):
-            raise ModelError(
-                f"expected shape ({len(freq)}, {n}, {n}): {len(freq)} frequencies, "
-                f"{len(points)} points x {self.dofs} DOFs, got {values.shape}", key="receptance")
-        if not np.all(np.isfinite(values)):
-            raise ModelError("values must be finite", key="receptance")
-        object.__setattr__(self, "frequencies_hz", freq)
-        object.__setattr__(self, "receptance", values)
-
-    @property
-    def size(self) -> int:
-        """Number of attachment DOFs, ``dofs * len(points)``."""
-        return self.dofs * len(self.points)
-
-    @property
-    def dof_labels(self) -> tuple[str, ...]:
-        """``"<point>.<dof>"`` in the matrix's order."""
-        return tuple(f"{p}.{d}" for p in self.points for d in POINT_DOFS[self.dofs])
-
-    @classmethod
-    def from_mobility(cls, points: Sequence[str], frequencies_hz: ArrayLike,
-                      mobility: ArrayLike, *, dofs: int = 3,
-                      positions: ArrayLike | None = None, source: str = "") -> Foundation:
-        """A tabulated foundation from its mobility ``Y = i w R`` (m/(N s), ...).
-
-        0 Hz is not allowed: a mobility says nothing about the static receptance.
-        """
-        freq = coerce.as_float_array(frequencies_hz, "frequencies_hz")
-        if np.any(freq <= 0):
-            raise ModelError("a mobility needs frequencies > 0 Hz to become a receptance",
-                             key="frequencies_hz")
-        values = np.asarray(mobility, dtype=complex)
-        if values.ndim != 3 or len(values) != freq.size:
-            raise ModelError(f"expected ({freq.size}, n, n) values, got shape {values.shape}",
-                             key="mobility")
-        return cls(points=tuple(points), dofs=dofs, frequencies_hz=freq,
-                   receptance=values / (2j * np.pi * freq)[:, None, None],
-                   positions=positions, source=source)
-
-    @classmethod
-    def springs(cls, points: Sequence[str], stiffness: ArrayLike, loss_factor: float = 0.0,
-                *, positions: ArrayLike | None = None) -> Foundation:
-        """Uncoupled springs: see :class:`vibiso.analysis.foundation.sources.Springs`."""
-        from .sources import Springs
-        model = Springs(stiffness=stiffness, loss_factor=loss_factor, npoints=len(points))
-        return cls(points=tuple(points), dofs=model.dofs, positions=positions, model=model,
-                   source="uncoupled springs")
-
-    @classmethod
-    def infinite_plate(cls, points: Sequence[str], thickness: float, youngs_modulus: float,
-                       density: float, poisson_ratio: float = 0.3, *,
-                       positions: ArrayLike | None = None, normal: ArrayLike = (0, 0, 1),
-                       coupled: bool = False) -> Foundation:
-        """An infinite thin plate: see :class:`vibiso.analysis.foundation.sources.InfinitePlate`.
-
-        With ``coupled`` the points' transfer receptances are included, which
-        needs their ``positions``.
-        """
-        from .sources import InfinitePlate
-        if coupled and positions is None:
-            raise ModelError("the coupled plate needs the points' positions", key="positions")
-        model = InfinitePlate(thickness=thickness, youngs_modulus=youngs_modulus,
-                              density=density, poisson_ratio=poisson_ratio, normal=normal,
-                              positions=positions if coupled else None, npoints=len(points))
-        return cls(points=tuple(points), dofs=3, positions=positions, model=model,
-                   source=f"infinite plate {thickness * 1e3:g} mm")
-
-    def receptance_at(self, frequencies_hz: ArrayLike) -> NDArray[np.complex128]:
-        """``(nfreq, n, n)`` receptance at the given frequencies (Hz)."""
-        f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
-        if self.model is not None:
-            out = np.asarray(self.model.receptance(2 * np.pi * f), dtype=complex)
-            if out.shape != (len(f), self.size, self.size):
-                raise AnalysisError(f"the foundation's model gives receptances of shape "
-                                    f"{out.shape}, not ({len(f)}, {self.size}, {self.size})")
-            return out
-        table = self.frequencies_hz
-        slack = _RANGE_SLACK * max(table[-1], 1.0)
-        outside = (f < table[0] - slack) | (f > table[-1] + slack)
-        if outside.any():
-            raise AnalysisError(
-                f"the foundation{' (' + self.source + ')' if self.source else ''} has data from "
-                f"{table[0]:g} to {table[-1]:g} Hz; {int(outside.sum())} of {len(f)} "
-                f"frequencies are outside (e.g. {f[outside][0]:g} Hz)")
-        clipped = np.clip(f, table[0], table[-1])
-        if len(table) == 1:
-            return np.broadcast_to(self.receptance, (len(f), self.size, self.size)).copy()
-        # linear in frequency on the real and imaginary parts, entry by entry
-        hi = np.clip(np.searchsorted(table, clipped, side="right"), 1, len(table) - 1)
-        lo = hi - 1
-        t = ((clipped - table[lo]) / (table[hi] - table[lo]))[:, None, None]
-        return (1 - t) * self.receptance[lo] + t * self.receptance[hi]
-
-    def dynamic_stiffness_at(self, frequencies_hz: ArrayLike) -> NDArray[np.complex128]:
-        """``(nfreq, n, n)`` ``Z_f = R_f^-1``; an error where the receptance is singular."""
-        r = self.receptance_at(frequencies_hz)
-        try:
-            return np.linalg.inv(r)
-        except np.linalg.LinAlgError:
-            raise AnalysisError("the foundation's receptance is singular (a rigid direction): "
-                                "it has no dynamic stiffness") from None
+__all__ = ["FoundationResponse", "foundation_response", "interface_maps"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -246,6 +57,8 @@ class FoundationResponse:
     input_power : (nfreq,) ndarray
         ``1/2 Re(F . v*)`` of the excitation, W.
     excitation : dict of str to complex
+    method : str
+        The solver path that solved the machine (see :func:`vibiso.engine.solvers.solve`).
     """
 
     frequencies_hz: NDArray[np.float64]
@@ -258,12 +71,12 @@ class FoundationResponse:
     displacements: NDArray[np.complex128]
     input_power: NDArray[np.float64]
     excitation: dict[str, complex]
+    method: str
 
     @property
     def velocities(self) -> NDArray[np.complex128]:
         """``(nfreq, npoints, ndofs)`` the foundation's velocity at the points, ``i w u``."""
-        omega = 2 * np.pi * self.frequencies_hz
-        return 1j * omega[:, None, None] * self.displacements_at_points
+        return 1j * angular(self.frequencies_hz)[:, None, None] * self.displacements_at_points
 
     @property
     def power(self) -> NDArray[np.float64]:
@@ -285,116 +98,48 @@ class FoundationResponse:
         return self.forces[:, :, names.index(name)]
 
 
-def _excitation(input: str | Mapping[str, complex]) -> dict[str, complex]:
-    out = {input: 1.0 + 0j} if isinstance(input, str) else \
-        {label: complex(amp) for label, amp in input.items()}
-    if not out:
-        raise AnalysisError("give at least one input")
-    return out
+def interface_maps(system: System, foundation: Foundation
+                   ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The maps of the grounded isolators' local deflections ``d = L q + G u``.
 
-
-def _attachments(system: System, foundation: Foundation) -> tuple[list[Isolator], list[int],
-                                                                  NDArray[np.float64]]:
-    """The grounded isolators, the point each stands on, and the points' positions."""
-    grounded = [iso for iso in system.isolators if iso.grounded]
-    if not grounded:
-        raise AnalysisError('the model has no isolator to the ground (body_b = "ground")')
-    if foundation.positions is None:
-        names = [iso.name for iso in grounded]
-        unknown = [p for p in foundation.points if p not in names]
-        missing = [n for n in names if n not in foundation.points]
-        if unknown or missing or len(names) != len(foundation.points):
-            detail = "; ".join(part for part in (
-                unknown and "unknown: " + ", ".join(
-                    f'"{p}"{did_you_mean(p, names)}' for p in unknown),
-                missing and "missing: " + ", ".join(missing)) if part)
-            raise ModelError(
-                f"the foundation has {len(foundation.points)} points and the model "
-                f"{len(names)} grounded isolators; without positions each point is named "
-                f"after one grounded isolator ({detail})", key="foundation.points")
-        index = [foundation.points.index(iso.name) for iso in grounded]
-        positions = np.array([grounded[names.index(p)].point_b for p in foundation.points])
-        return grounded, index, positions
-    positions = foundation.positions
-    scale = max(1.0, np.abs(positions).max(),
-                max(np.abs(iso.point_b).max() for iso in grounded))
-    index = []
-    for iso in grounded:
-        dist = np.linalg.norm(positions - iso.point_b, axis=1)
-        if dist.min() > _POSITION_TOLERANCE * scale:
-            raise ModelError(f'isolator "{iso.name}" stands at {iso.point_b.tolist()}, which is '
-                             f"no point of the foundation (the nearest, "
-                             f'"{foundation.points[int(dist.argmin())]}", is {dist.min():.3g} m '
-                             "away)", key="foundation.positions")
-        index.append(int(dist.argmin()))
-    unused = [p for k, p in enumerate(foundation.points) if k not in index]
-    if unused:
-        raise ModelError(f"no grounded isolator stands on the points {', '.join(unused)}",
-                         key="foundation.positions")
-    return grounded, index, positions
-
-
-def _ground_side(iso: Isolator) -> NDArray[np.float64]:
-    """(6, 6): the isolator's local deflection from the motion of its ground point.
-
-    The ground's motion is evaluated where the isolator's formulation
-    measures it (:attr:`~vibiso.model.system.Isolator.force_points`): at
-    ``point_b`` itself in the paper's formulation, carried rigidly from
-    ``point_b`` to the elastic centre for a bushing.
+    Returns
+    -------
+    body_side : (6 nisolators, ndof) ndarray
+        ``L``: from the bodies' CoG motion ``q``.
+    ground_side : (6 nisolators, nc) ndarray
+        ``G``: from the foundation's motion ``u`` at its points (with three
+        DOFs per point, the foundation does not turn).
     """
-    on_b = iso.force_points[1]
-    return -block_rotation(iso.axes).T @ point_transfer(on_b - iso.point_b)
-
-
-def _check_load(system: System, excitation: dict[str, complex]) -> NDArray[np.complex128]:
-    return np.asarray(sum(amp * load_vector(system, label)
-                          for label, amp in excitation.items()), dtype=complex)
-
-
-def _power(load: NDArray[np.complex128], q: NDArray[np.complex128],
-           omega: NDArray[np.float64]) -> NDArray[np.float64]:
-    return 0.5 * np.real(load[None] * np.conj(1j * omega[:, None] * q)).sum(axis=1)
-
-
-def _solve_coupled(system: System, maps: list, omega: NDArray[np.float64],
-                   recept: NDArray[np.complex128],
-                   load: NDArray[np.complex128]) -> NDArray[np.complex128]:
-    """``(nfreq, ndof + nc)``: ``[q; f]`` at the angular frequencies ``omega``."""
-    nfreq, ndof, nc = len(omega), system.ndof, recept.shape[1]
-    z_qq = system.matrices.dynamic_stiffness(omega)
-    z_qu = np.zeros((nfreq, ndof, nc), dtype=complex)
-    z_uq = np.zeros((nfreq, nc, ndof), dtype=complex)
-    z_uu = np.zeros((nfreq, nc, nc), dtype=complex)
-    for iso, emap, cols, g_u in maps:
-        z_e = element_dynamic_stiffness(iso, omega)
-        z_qu[:, emap.dofs[:, None], cols[None, :]] += emap.local.T @ z_e @ g_u
-        z_uq[:, cols[:, None], emap.dofs[None, :]] += g_u.T @ z_e @ emap.local
-        z_uu[:, cols[:, None], cols[None, :]] += g_u.T @ z_e @ g_u
-    coupled = np.block([[z_qq, z_qu @ recept], [z_uq, np.eye(nc) + z_uu @ recept]])
-    rhs = np.concatenate([load, np.zeros(nc)])
-    try:
-        return np.linalg.solve(coupled, np.broadcast_to(rhs[:, None],
-                                                        (nfreq, ndof + nc, 1)))[..., 0]
-    except np.linalg.LinAlgError:
-        raise AnalysisError("the coupled system is singular at some frequency (a motion that "
-                            "meets no spring, or 0 Hz on a foundation with no static "
-                            "stiffness)") from None
+    att = attachments(system, foundation)
+    k = foundation.dofs
+    body = np.zeros((6 * len(att.isolators), system.ndof))
+    ground = np.zeros((6 * len(att.isolators), foundation.size))
+    for j, (iso, point) in enumerate(zip(att.isolators, att.point_index)):
+        emap = element_map(system, iso)
+        body[6 * j:6 * j + 6, emap.dofs] = emap.local
+        ground[6 * j:6 * j + 6, k * point:k * point + k] = ground_side(iso)[:, :k]
+    return body, ground
 
 
 def foundation_response(system: System, foundation: Foundation, frequencies_hz: ArrayLike,
-                        input: str | Mapping[str, complex]) -> FoundationResponse:
+                        input: str | Mapping[str, complex],
+                        method: str = "auto") -> FoundationResponse:
     """The system on the flexible foundation: forces, velocities and power into it.
 
     The grounded isolators' lower ends move with the foundation, ``u = R_f f``
-    with ``f`` the forces they apply to it.  With the attachment DOFs ``u``
-    added, the isolators give a dynamic stiffness ``[[Z_qq, Z_qu], [Z_uq,
-    Z_uu]]`` and the coupled equations (the interface-force form of
-    frequency-based substructuring) are::
+    with ``f`` the forces they apply to it.  Their local deflections are
+    ``d = L q + G u`` (:func:`interface_maps`) and their dynamic stiffness
+    ``Z_e`` (block-diagonal).  With ``H`` the machine's receptance on a rigid
+    ground, solved by :func:`vibiso.engine.solvers.solve` for the loads ``F``
+    and the unit local forces ``L^T``::
 
-        [[Z_qq, Z_qu R_f], [Z_uq, I + Z_uu R_f]] [q; f] = [F; 0]
+        f_0 = -G^T Z_e L H F                 (the forces on a rigid ground)
+        Y   = G^T (Z_e - Z_e L H L^T Z_e) G  (the machine's interface stiffness)
+        (I + Y R_f) f = f_0,   u = R_f f,   q = H F - H L^T Z_e G u
 
-    which needs no inverse of ``R_f``, so rigid directions (zero rows) are
-    allowed, and ``R_f = 0`` is the rigid foundation.
+    No inverse of ``R_f`` is formed, so rigid directions (zero rows) and
+    low-rank receptances are allowed, and ``R_f = 0`` is exactly the rigid
+    foundation.
 
     Parameters
     ----------
@@ -404,33 +149,70 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     input : str or mapping of str to complex
         A unit load label (``"machine.Fz"``) or a load case, as for
         :func:`vibiso.analysis.response.transmitted_forces`.
+    method : {"auto", "direct", "modal", "complex-modal", "condensed"}
+        The solver path for the machine on a rigid ground.
 
     Returns
     -------
     FoundationResponse
     """
-    excitation = _excitation(input)
-    load = _check_load(system, excitation)
-    grounded, index, positions = _attachments(system, foundation)
+    excitation = excitation_of(input)
+    load = combined_load(system, excitation)
+    att = attachments(system, foundation)
     freq = frequency_grid(frequencies_hz)
     if np.any(freq == 0):
         check_static(system, freq)
-    omega = 2 * np.pi * freq
+    omega = angular(freq)
     recept = foundation.receptance_at(freq)
-    ndof, nc, k = system.ndof, foundation.size, foundation.dofs
-    maps = [(iso, element_map(system, iso), np.arange(k * point, k * point + k),
-             _ground_side(iso)[:, :k])  # rotations held when k == 3
-            for iso, point in zip(grounded, index)]
-    x = np.empty((len(freq), ndof + nc), dtype=complex)
-    chunk = max(1, CHUNK_ENTRIES // (ndof + nc) ** 2)
+    body, ground = interface_maps(system, foundation)
+    ndof, nc, ng = system.ndof, foundation.size, len(att.isolators)
+    loads = np.column_stack([load, body.T])
+    observe = np.vstack([np.eye(ndof), body])
+    q = np.empty((len(freq), ndof), dtype=complex)
+    f = np.empty((len(freq), nc), dtype=complex)
+    chunk = max(1, CHUNK_ENTRIES // ((ndof + 6 * ng) * (1 + 6 * ng) + nc * nc))
+    chosen = method
     for start in range(0, len(freq), chunk):
         part = slice(start, start + chunk)
-        x[part] = _solve_coupled(system, maps, omega[part], recept[part], load)
-    q, f = x[:, :ndof], x[:, ndof:]
+        values, chosen = solve(system, freq[part], loads, observe, method)
+        if not np.all(np.isfinite(values)):
+            bad = freq[part][~np.isfinite(values).all(axis=(1, 2))]
+            raise AnalysisError(f"the machine on a rigid ground has no finite response at "
+                                f"{bad[0]:g} Hz (an undamped natural frequency): the coupling "
+                                "through the interface needs it; move the frequency or add "
+                                "damping")
+        q[part], f[part] = _interface_solve(att.isolators, omega[part], recept[part], values,
+                                            ground, ndof)
     u = np.einsum("fab,fb->fa", recept, f)
-    shape = (len(freq), len(foundation.points), k)
+    shape = (len(freq), len(foundation.points), foundation.dofs)
     return FoundationResponse(
-        frequencies_hz=freq, points=foundation.points, positions=positions,
-        point_dofs=POINT_DOFS[k], forces=f.reshape(shape),
+        frequencies_hz=freq, points=foundation.points, positions=att.positions,
+        point_dofs=POINT_DOFS[foundation.dofs], forces=f.reshape(shape),
         displacements_at_points=u.reshape(shape), dof_labels=system.dof_labels,
-        displacements=q, input_power=_power(load, q, omega), excitation=excitation)
+        displacements=q, input_power=input_power(load, q, omega), excitation=excitation,
+        method=chosen)
+
+
+def _interface_solve(isolators, omega, recept, values, ground, ndof):
+    """``(q, f)`` from the rigid-ground solution ``values`` and the receptance."""
+    nf, ng, nc = len(omega), len(isolators), recept.shape[1]
+    z_e = np.stack([element_dynamic_stiffness(iso, omega) for iso in isolators], axis=1)
+    q0, h_l = values[:, :ndof, 0], values[:, :ndof, 1:]          # H F, H L^T
+    d0 = values[:, ndof:, 0].reshape(nf, ng, 6)                   # L H F
+    p = values[:, ndof:, 1:].reshape(nf, ng, 6, ng, 6)            # L H L^T
+    zpz = np.einsum("fiab,fibjc,fjcd->fiajd", z_e, p, z_e).reshape(nf, 6 * ng, 6 * ng)
+    x = -zpz
+    idx = np.arange(6 * ng).reshape(ng, 6)
+    x[:, idx[:, :, None], idx[:, None, :]] += z_e
+    y = ground.T @ x @ ground                                     # (nf, nc, nc)
+    f0 = -np.einsum("ai,fa->fi", ground, np.einsum("fiab,fib->fia", z_e, d0).reshape(nf, -1))
+    try:
+        f = np.linalg.solve(np.eye(nc) + y @ recept, f0[..., None])[..., 0]
+    except np.linalg.LinAlgError:
+        raise AnalysisError("the coupled system is singular at some frequency (a motion that "
+                            "meets no spring, or an undamped natural frequency of the machine "
+                            "on the foundation)") from None
+    at_ground = np.einsum("ia,fab,fb->fi", ground, recept, f).reshape(nf, ng, 6)
+    q = q0 - np.einsum("fdi,fi->fd", h_l, np.einsum("fiab,fib->fia", z_e,
+                                                    at_ground).reshape(nf, -1))
+    return q, f

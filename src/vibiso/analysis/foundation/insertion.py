@@ -15,20 +15,27 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
+from ...engine.solvers import solve
 from ...errors import AnalysisError, did_you_mean
-from .coupling import (POINT_DOFS, Foundation, FoundationResponse, _attachments,
-                         _check_load, _excitation, _power, foundation_response)
 from ...model.geometry import point_transfer
 from ...model.labels import LOAD_NAMES
+from ...model.system import RigidBody, System
+from ...model.units import angular
 from ..response import frequency_grid, load_resultant, transmitted_forces
+from .base import POINT_DOFS, Foundation
+from .coupling import FoundationResponse, foundation_response
+from .interface import attachments, combined_load, excitation_of, input_power
 
-if TYPE_CHECKING:
-    from ...model.system import System
+__all__ = ["InsertionLoss", "bolted_response", "insertion_loss", "rigid_insertion_loss",
+           "min_norm_solve", "RANK_TOLERANCE"]
 
-__all__ = ["InsertionLoss", "bolted_response", "insertion_loss", "rigid_insertion_loss"]
+#: Singular values below this fraction of the largest are taken as zero by
+#: :func:`min_norm_solve`: the directions of statically indeterminate forces.
+RANK_TOLERANCE = 1e-9
+#: Largest relative residual of a consistent system in :func:`min_norm_solve`.
+RESIDUAL_TOLERANCE = 1e-6
 
 
 @dataclass(frozen=True, eq=False)
@@ -71,82 +78,112 @@ def _loaded_body(system: System, excitation: dict[str, complex], body: str | Non
     return body
 
 
+def min_norm_solve(matrix: NDArray[np.complex128], rhs: NDArray[np.complex128],
+                   what: str) -> NDArray[np.complex128]:
+    """``(nfreq, n)``: the smallest ``x`` with ``matrix @ x = rhs`` at each frequency.
+
+    Singular values below :data:`RANK_TOLERANCE` of the largest are dropped:
+    their directions are undetermined by the equations (statically
+    indeterminate forces), and the minimum-norm solution takes none of them.
+    If what is left does not solve the equations (relative residual above
+    :data:`RESIDUAL_TOLERANCE`) they are truly singular: an
+    :class:`~vibiso.errors.AnalysisError` saying ``what``.
+
+    Parameters
+    ----------
+    matrix : (nfreq, m, n) complex ndarray
+    rhs : (nfreq, m) complex ndarray
+    what : str
+        The message for singular equations.
+    """
+    u, s, vh = np.linalg.svd(matrix, full_matrices=False)
+    keep = s > RANK_TOLERANCE * s[:, :1]
+    inverse = np.divide(1.0, s, out=np.zeros_like(s), where=keep)
+    x = np.einsum("fji,fj,fkj,fk->fi", vh.conj(), inverse, u.conj(), rhs)
+    residual = np.linalg.norm(np.einsum("fij,fj->fi", matrix, x) - rhs, axis=1)
+    if np.any(residual > RESIDUAL_TOLERANCE * np.maximum(np.linalg.norm(rhs, axis=1), 1e-300)):
+        raise AnalysisError(what)
+    return x
+
+
+_SINGULAR = ("the bolted machine's equations are singular: its motion meets no stiffness of "
+             "the foundation in some direction")
+
+
 def bolted_response(system: System, foundation: Foundation, frequencies_hz: ArrayLike,
-                    input: str | Mapping[str, complex],
-                    body: str | None = None) -> FoundationResponse:
+                    input: str | Mapping[str, complex], body: str | None = None,
+                    method: str = "auto") -> FoundationResponse:
     """The machine bolted directly to the foundation, without the mounting.
 
     The body ``body`` (default: the one body the loads act on) is joined
     rigidly to the foundation at every attachment point; the other bodies
     (a raft, intermediate masses) and all isolators are removed.  Its CoG
-    motion ``q`` moves each point by ``u = T q`` (:func:`~vibiso.model.geometry.point_transfer`)
-    and ``u = R_f f``::
+    motion ``q`` moves each point by ``u = T q``
+    (:func:`~vibiso.model.geometry.point_transfer`) and ``u = R_f f``.  With
+    ``H = (-w^2 M)^-1`` the free body's receptance, solved by
+    :func:`vibiso.engine.solvers.solve` for the load ``F`` and the point
+    forces ``T^T``::
 
-        [[-w^2 M, T^T], [T, -R_f]] [q; f] = [F; 0]
+        (R_f + T H T^T) f = T H F,   q = H (F - T^T f)
 
-    A direction in which the foundation is rigid (a zero row and column of
-    ``R_f``, e.g. an infinite plate in its own plane) constrains the machine
-    instead, ``T_r q = 0``; the forces in those directions are statically
-    indeterminate when there are more than the machine has DOFs, and the
-    smallest set (minimum norm) that balances the machine is given.  They do
-    no work.  On a wholly rigid foundation see :func:`rigid_insertion_loss`.
+    and at 0 Hz the statics ``T^T f = F``, ``T q = R_f f``.  Neither inverts
+    ``R_f``.  Both are solved by :func:`min_norm_solve`: where the forces are
+    statically indeterminate (a rigid direction of the foundation, more
+    constraints than the machine has DOFs, or a receptance of low rank such
+    as a rigid block on springs measured at several points) the smallest set
+    is given.  Those self-balanced parts do no work and move nothing, so the
+    motion and the power are unique.  On a wholly rigid foundation see
+    :func:`rigid_insertion_loss`.
 
     Returns
     -------
     FoundationResponse
         Its ``dof_labels`` are the bolted body's only.
     """
-    excitation = _excitation(input)
-    load = _check_load(system, excitation)
+    excitation = excitation_of(input)
+    load = combined_load(system, excitation)
     name = _loaded_body(system, excitation, body)
-    _, _, positions = _attachments(system, foundation)
+    positions = attachments(system, foundation).positions
     n = system.body_index[name]
     machine = system.bodies[n]
     freq = frequency_grid(frequencies_hz)
-    omega = 2 * np.pi * freq
+    omega = angular(freq)
     recept = foundation.receptance_at(freq)
     k, nc = foundation.dofs, foundation.size
     transfer = np.vstack([point_transfer(p - machine.cog)[:k] for p in positions])
-    # Rigid directions (zero rows and columns of R_f) constrain the machine,
-    # u_r = T_r q = 0: solve in the null space N of T_r, q = N y.
-    scale = np.abs(recept).max()
-    rigid = np.abs(recept).max(axis=(0, 2)) + np.abs(recept).max(axis=(0, 1)) <= 1e-12 * scale
-    t_r, t_f = transfer[rigid], transfer[~rigid]
-    null = scipy.linalg.null_space(t_r) if rigid.any() else np.eye(6)
-    flex = np.flatnonzero(~rigid)
-    r_ff = recept[:, flex[:, None], flex[None, :]]
-    mass = -omega[:, None, None] ** 2 * machine.mass_matrix
-    m, nf = null.shape[1], len(flex)
-    system_matrix = np.zeros((len(freq), m + nf, m + nf), dtype=complex)
-    system_matrix[:, :m, :m] = null.T @ mass @ null
-    system_matrix[:, :m, m:] = null.T @ t_f.T
-    system_matrix[:, m:, :m] = t_f @ null
-    system_matrix[:, m:, m:] = -r_ff
     applied = load[6 * n:6 * n + 6]
-    rhs = np.concatenate([null.T @ applied, np.zeros(nf)])
-    try:
-        x = np.linalg.solve(system_matrix, np.broadcast_to(rhs[:, None],
-                                                           (len(freq), m + nf, 1)))[..., 0]
-    except np.linalg.LinAlgError:
-        raise AnalysisError("the bolted machine's equations are singular: its motion meets "
-                            "no stiffness of the foundation in some direction") from None
-    q = x[:, :m] @ null.T
+    q = np.zeros((len(freq), 6), dtype=complex)
     f = np.zeros((len(freq), nc), dtype=complex)
-    f[:, flex] = x[:, m:]
-    # the forces in rigid directions are statically indeterminate: take the
-    # smallest set that balances the machine (minimum norm)
-    residual = applied[None] - np.einsum("ab,fb->fa", machine.mass_matrix, q) \
-        * -omega[:, None] ** 2 - f[:, flex] @ t_f
-    if rigid.any():
-        f[:, rigid] = residual @ np.linalg.pinv(t_r.T).T
+    chosen = method
+    moving = freq > 0
+    if moving.any():
+        alone = System((RigidBody(machine.name, machine.mass, machine.inertia,
+                                  cog=machine.cog),), ())
+        values, chosen = solve(alone, freq[moving], np.column_stack([applied, transfer.T]),
+                               np.vstack([np.eye(6), transfer]), method)
+        f[moving] = min_norm_solve(recept[moving] + values[:, 6:, 1:], values[:, 6:, 0],
+                                   _SINGULAR)
+        q[moving] = values[:, :6, 0] - np.einsum("fab,fb->fa", values[:, :6, 1:], f[moving])
+    if not moving.all():
+        static = np.zeros((nc + 6, nc + 6), dtype=complex)
+        static[:6, 6:] = transfer.T
+        static[6:, :6] = transfer
+        matrices = np.repeat(static[None], (~moving).sum(), axis=0)
+        matrices[:, 6:, 6:] = -recept[~moving]
+        rhs = np.broadcast_to(np.concatenate([applied, np.zeros(nc)]), matrices.shape[:2])
+        x = min_norm_solve(matrices, rhs, _SINGULAR)
+        q[~moving], f[~moving] = x[:, :6], x[:, 6:]
     u = np.einsum("fab,fb->fa", recept, f)
+    if np.linalg.matrix_rank(transfer) == 6:
+        # the points fix the machine's motion, u = T q: exactly still where they are
+        q = u @ np.linalg.pinv(transfer).T
     shape = (len(freq), len(foundation.points), k)
     return FoundationResponse(
         frequencies_hz=freq, points=foundation.points, positions=positions,
         point_dofs=POINT_DOFS[k], forces=f.reshape(shape),
         displacements_at_points=u.reshape(shape),
         dof_labels=system.dof_labels[6 * n:6 * n + 6], displacements=q,
-        input_power=_power(load[6 * n:6 * n + 6], q, omega), excitation=excitation)
+        input_power=input_power(applied, q, omega), excitation=excitation, method=chosen)
 
 
 _MEASURES = ("power", "velocity", "force")
@@ -219,12 +256,12 @@ def rigid_insertion_loss(system: System, frequencies_hz: ArrayLike,
     if measure not in choices:
         raise AnalysisError(f'unknown measure "{measure}"{did_you_mean(measure, choices)}; '
                             f"use one of {', '.join(choices)}")
-    excitation = _excitation(input)
+    excitation = excitation_of(input)
     if measure in ("force", "moment"):
         rows = slice(0, 3) if measure == "force" else slice(3, 6)
     else:
         rows = slice(LOAD_NAMES.index(measure), LOAD_NAMES.index(measure) + 1)
-    rigid = load_resultant(system, _check_load(system, excitation), about)[rows]
+    rigid = load_resultant(system, combined_load(system, excitation), about)[rows]
     reference_value = float((np.abs(rigid) ** 2).sum())
     if reference_value == 0:
         raise AnalysisError(f'the load has no resultant {measure}: a machine bolted down passes '
