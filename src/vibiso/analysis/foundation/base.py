@@ -105,6 +105,9 @@ class Foundation:
         if (self.model is None) == (self.receptance is None):
             raise ModelError("give either a receptance table (frequencies_hz, receptance) or "
                              "a foundation model", key="receptance")
+        if self.model is not None and not isinstance(self.model, FoundationModel):
+            raise ModelError("expected a foundation model (dofs, npoints, receptance_at), "
+                             f"got {type(self.model).__name__}", key="model")
         dofs = self.dofs if self.dofs is not None else (
             3 if self.model is None else self.model.dofs)
         if dofs not in POINT_DOFS:
@@ -117,9 +120,6 @@ class Foundation:
                                  f"{pos.shape}", key="positions")
             object.__setattr__(self, "positions", pos)
         if self.model is not None:
-            if not isinstance(self.model, FoundationModel):
-                raise ModelError("expected a foundation model (dofs, npoints, receptance_at), "
-                                 f"got {type(self.model).__name__}", key="model")
             if (self.model.dofs, self.model.npoints) != (dofs, len(points)):
                 raise ModelError(f"the model has {self.model.npoints} points of "
                                  f"{self.model.dofs} DOFs, the foundation {len(points)} of "

@@ -200,10 +200,11 @@ def _interface_solve(isolators, omega, recept, values, ground, ndof):
     q0, h_l = values[:, :ndof, 0], values[:, :ndof, 1:]          # H F, H L^T
     d0 = values[:, ndof:, 0].reshape(nf, ng, 6)                   # L H F
     p = values[:, ndof:, 1:].reshape(nf, ng, 6, ng, 6)            # L H L^T
-    zpz = np.einsum("fiab,fibjc,fjcd->fiajd", z_e, p, z_e).reshape(nf, 6 * ng, 6 * ng)
-    x = -zpz
-    idx = np.arange(6 * ng).reshape(ng, 6)
-    x[:, idx[:, :, None], idx[:, None, :]] += z_e
+    zp = np.einsum("fiab,fibjc->fiajc", z_e, p)
+    x = -np.einsum("fiajc,fjcd->fiajd", zp, z_e)                 # -Z_e P Z_e
+    for i in range(ng):
+        x[:, i, :, i, :] += z_e[:, i]
+    x = x.reshape(nf, 6 * ng, 6 * ng)
     y = ground.T @ x @ ground                                     # (nf, nc, nc)
     f0 = -np.einsum("ai,fa->fi", ground, np.einsum("fiab,fib->fia", z_e, d0).reshape(nf, -1))
     try:
