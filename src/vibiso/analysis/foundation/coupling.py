@@ -12,21 +12,23 @@ loss, is in :mod:`.insertion`.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
+import scipy.sparse
 from numpy.typing import ArrayLike, NDArray
 
-from ...engine.assembly import element_dynamic_stiffness, element_map
+from ...engine.elements import deflection_map, ground_map, mount_types, type_stiffness
 from ...engine.solvers import CHUNK_ENTRIES, solve
-from ...errors import AnalysisError, did_you_mean
+from ...errors import AnalysisError, FrequencyTableWarning, did_you_mean
 from ...model.labels import LOAD_NAMES
 from ...model.units import angular
 from ..response import check_static, frequency_grid
 from .base import POINT_DOFS, Foundation
-from .interface import attachments, combined_load, excitation_of, ground_side, input_power
+from .interface import attachments, combined_load, excitation_of, input_power
 
 if TYPE_CHECKING:
     from ...model.system import System
@@ -98,27 +100,25 @@ class FoundationResponse:
         return self.forces[:, :, names.index(name)]
 
 
-def interface_maps(system: System, foundation: Foundation
-                   ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def interface_maps(system: System, foundation: Foundation):
     """The maps of the grounded isolators' local deflections ``d = L q + G u``.
 
     Returns
     -------
-    body_side : (6 nisolators, ndof) ndarray
-        ``L``: from the bodies' CoG motion ``q``.
+    body_side : (6 nisolators, ndof) sparse matrix
+        ``L``: from the bodies' CoG motion ``q``
+        (:func:`vibiso.engine.elements.deflection_map`).
     ground_side : (6 nisolators, nc) ndarray
-        ``G``: from the foundation's motion ``u`` at its points (with three
-        DOFs per point, the foundation does not turn).
+        ``G``: from the foundation's motion ``u`` at its points
+        (:func:`vibiso.engine.elements.ground_map`; with three DOFs per point
+        the foundation does not turn).
     """
     att = attachments(system, foundation)
     k = foundation.dofs
-    body = np.zeros((6 * len(att.isolators), system.ndof))
     ground = np.zeros((6 * len(att.isolators), foundation.size))
     for j, (iso, point) in enumerate(zip(att.isolators, att.point_index)):
-        emap = element_map(system, iso)
-        body[6 * j:6 * j + 6, emap.dofs] = emap.local
-        ground[6 * j:6 * j + 6, k * point:k * point + k] = ground_side(iso)[:, :k]
-    return body, ground
+        ground[6 * j:6 * j + 6, k * point:k * point + k] = ground_map(iso)[:, :k]
+    return deflection_map(system, att.isolators), ground
 
 
 def foundation_response(system: System, foundation: Foundation, frequencies_hz: ArrayLike,
@@ -131,15 +131,16 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     ``d = L q + G u`` (:func:`interface_maps`) and their dynamic stiffness
     ``Z_e`` (block-diagonal).  With ``H`` the machine's receptance on a rigid
     ground, solved by :func:`vibiso.engine.solvers.solve` for the loads ``F``
-    and the unit local forces ``L^T``::
+    and the unit local forces ``L^T``, observed at ``L``::
 
         f_0 = -G^T Z_e L H F                 (the forces on a rigid ground)
         Y   = G^T (Z_e - Z_e L H L^T Z_e) G  (the machine's interface stiffness)
-        (I + Y R_f) f = f_0,   u = R_f f,   q = H F - H L^T Z_e G u
+        (I + Y R_f) f = f_0,   u = R_f f
 
-    No inverse of ``R_f`` is formed, so rigid directions (zero rows) and
-    low-rank receptances are allowed, and ``R_f = 0`` is exactly the rigid
-    foundation.
+    and then the bodies' motion by a second solve, for the loads
+    ``F - L^T Z_e G u`` (one per frequency).  No inverse of ``R_f`` is
+    formed, so rigid directions (zero rows) and low-rank receptances are
+    allowed, and ``R_f = 0`` is exactly the rigid foundation.
 
     Parameters
     ----------
@@ -149,7 +150,7 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     input : str or mapping of str to complex
         A unit load label (``"machine.Fz"``) or a load case, as for
         :func:`vibiso.analysis.response.transmitted_forces`.
-    method : {"auto", "direct", "modal", "complex-modal", "condensed"}
+    method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
         The solver path for the machine on a rigid ground.
 
     Returns
@@ -165,24 +166,30 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     omega = angular(freq)
     recept = foundation.receptance_at(freq)
     body, ground = interface_maps(system, foundation)
-    ndof, nc, ng = system.ndof, foundation.size, len(att.isolators)
-    loads = np.column_stack([load, body.T])
-    observe = np.vstack([np.eye(ndof), body])
-    q = np.empty((len(freq), ndof), dtype=complex)
+    types = mount_types(att.isolators)
+    nc, ng = foundation.size, len(att.isolators)
+    loads = np.column_stack([load, body.T.toarray()])
     f = np.empty((len(freq), nc), dtype=complex)
-    chunk = max(1, CHUNK_ENTRIES // ((ndof + 6 * ng) * (1 + 6 * ng) + nc * nc))
-    chosen = method
+    on_bodies = np.empty((len(freq), system.ndof, 1), dtype=complex)
+    chunk = max(1, CHUNK_ENTRIES // (6 * ng * (1 + 6 * ng) + nc * nc + system.ndof))
     for start in range(0, len(freq), chunk):
         part = slice(start, start + chunk)
-        values, chosen = solve(system, freq[part], loads, observe, method)
-        if not np.all(np.isfinite(values)):
-            bad = freq[part][~np.isfinite(values).all(axis=(1, 2))]
-            raise AnalysisError(f"the machine on a rigid ground has no finite response at "
-                                f"{bad[0]:g} Hz (an undamped natural frequency): the coupling "
-                                "through the interface needs it; move the frequency or add "
-                                "damping")
-        q[part], f[part] = _interface_solve(att.isolators, omega[part], recept[part], values,
-                                            ground, ndof)
+        with warnings.catch_warnings():
+            if start:  # one warning per analysis about frequency tables, not per solve
+                warnings.simplefilter("ignore", FrequencyTableWarning)
+            values, _ = solve(system, freq[part], loads, body, method)
+        _check_finite(values, freq[part])
+        z_e = np.swapaxes(type_stiffness(types.representatives, omega[part])[types.type_of],
+                          0, 1)                                   # (nf, ng, 6, 6)
+        f[part], at_ground = _interface_solve(z_e, recept[part], values, ground)
+        # the loads on the bodies: F and the isolators' forces from the ground's motion
+        on_bodies[part, :, 0] = load - np.asarray(
+            body.T @ np.einsum("fiab,fib->fia", z_e, at_ground).reshape(len(values), -1).T).T
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FrequencyTableWarning)
+        motion, chosen = solve(system, freq, on_bodies,
+                               scipy.sparse.identity(system.ndof, format="csr"), method)
+    q = motion[..., 0]
     u = np.einsum("fab,fb->fa", recept, f)
     shape = (len(freq), len(foundation.points), foundation.dofs)
     return FoundationResponse(
@@ -193,19 +200,26 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
         method=chosen)
 
 
-def _interface_solve(isolators, omega, recept, values, ground, ndof):
-    """``(q, f)`` from the rigid-ground solution ``values`` and the receptance."""
-    nf, ng, nc = len(omega), len(isolators), recept.shape[1]
-    z_e = np.stack([element_dynamic_stiffness(iso, omega) for iso in isolators], axis=1)
-    q0, h_l = values[:, :ndof, 0], values[:, :ndof, 1:]          # H F, H L^T
-    d0 = values[:, ndof:, 0].reshape(nf, ng, 6)                   # L H F
-    p = values[:, ndof:, 1:].reshape(nf, ng, 6, ng, 6)            # L H L^T
+def _check_finite(values, freq):
+    if not np.all(np.isfinite(values)):
+        bad = freq[~np.isfinite(values).all(axis=(1, 2))]
+        raise AnalysisError(f"the machine on a rigid ground has no finite response at "
+                            f"{bad[0]:g} Hz (an undamped natural frequency): the coupling "
+                            "through the interface needs it; move the frequency or add "
+                            "damping")
+
+
+def _interface_solve(z_e, recept, values, ground):
+    """``(f, G u)`` from the rigid-ground solution ``values`` (observed at ``L``, for
+    the loads ``[F, L^T]``), the isolators' stiffness ``z_e`` and the receptance."""
+    nf, ng, nc = z_e.shape[0], z_e.shape[1], recept.shape[1]
+    d0 = values[:, :, 0].reshape(nf, ng, 6)                       # L H F
+    p = values[:, :, 1:].reshape(nf, ng, 6, ng, 6)                # L H L^T
     zp = np.einsum("fiab,fibjc->fiajc", z_e, p)
     x = -np.einsum("fiajc,fjcd->fiajd", zp, z_e)                 # -Z_e P Z_e
     for i in range(ng):
         x[:, i, :, i, :] += z_e[:, i]
-    x = x.reshape(nf, 6 * ng, 6 * ng)
-    y = ground.T @ x @ ground                                     # (nf, nc, nc)
+    y = ground.T @ x.reshape(nf, 6 * ng, 6 * ng) @ ground         # (nf, nc, nc)
     f0 = -np.einsum("ai,fa->fi", ground, np.einsum("fiab,fib->fia", z_e, d0).reshape(nf, -1))
     try:
         f = np.linalg.solve(np.eye(nc) + y @ recept, f0[..., None])[..., 0]
@@ -214,6 +228,4 @@ def _interface_solve(isolators, omega, recept, values, ground, ndof):
                             "meets no spring, or an undamped natural frequency of the machine "
                             "on the foundation)") from None
     at_ground = np.einsum("ia,fab,fb->fi", ground, recept, f).reshape(nf, ng, 6)
-    q = q0 - np.einsum("fdi,fi->fd", h_l, np.einsum("fiab,fib->fia", z_e,
-                                                    at_ground).reshape(nf, -1))
-    return q, f
+    return f, at_ground

@@ -1,5 +1,5 @@
 """Where the machine meets the foundation: which isolator stands on which point,
-how its lower end follows the foundation, and the loads and power at the CoGs.
+and the loads and power at the CoGs.
 
 Shared by :mod:`.coupling` (the mounted machine) and :mod:`.insertion` (the
 machine bolted down), so public here.
@@ -15,15 +15,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...errors import AnalysisError, ModelError, did_you_mean
-from ...model.geometry import block_rotation, point_transfer
 from ..response import load_vector
 from .base import Foundation
 
 if TYPE_CHECKING:
-    from ...model.system import Isolator, System
+    from ...model.system import Isolator, System  # noqa: F401
 
-__all__ = ["Attachments", "attachments", "ground_side", "excitation_of", "combined_load",
-           "input_power", "POSITION_TOLERANCE"]
+__all__ = ["Attachments", "attachments", "excitation_of", "combined_load", "input_power",
+           "POSITION_TOLERANCE"]
 
 #: Points closer than this fraction of the model's size are the same point.
 POSITION_TOLERANCE = 1e-6
@@ -93,18 +92,6 @@ def attachments(system: System, foundation: Foundation) -> Attachments:
         raise ModelError(f"no grounded isolator stands on the points {', '.join(unused)}",
                          key="foundation.positions")
     return Attachments(tuple(grounded), np.array(index, dtype=np.intp), positions)
-
-
-def ground_side(iso: Isolator) -> NDArray[np.float64]:
-    """``(6, 6)``: the isolator's local deflection from the motion of its ground point.
-
-    The ground's motion is evaluated where the isolator's formulation
-    measures it (:attr:`~vibiso.model.system.Isolator.force_points`): at
-    ``point_b`` itself in the paper's formulation, carried rigidly from
-    ``point_b`` to the elastic centre for a bushing.
-    """
-    on_b = iso.force_points[1]
-    return -block_rotation(iso.axes).T @ point_transfer(on_b - iso.point_b)
 
 
 def excitation_of(input: str | Mapping[str, complex]) -> dict[str, complex]:
