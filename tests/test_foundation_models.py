@@ -94,8 +94,8 @@ def test_dual_coupling_equals_the_direct_coupled_solve_on_random_models(data):
     recept = scale * (rng.normal(size=(len(freq), n, n)) + 1j * rng.normal(size=(len(freq), n, n)))
     foundation = Foundation(points=names, dofs=3, frequencies_hz=freq, receptance=recept)
     load_labels = {f"{system.bodies[0].name}.Fz": 1.0, f"{system.bodies[-1].name}.My": 0.5j}
-    load = sum(a * vibiso.analysis.response.load_vector(system, l)
-               for l, a in load_labels.items())
+    load = sum(amp * vibiso.analysis.response.load_vector(system, label)
+               for label, amp in load_labels.items())
     q_ref, f_ref = _direct_coupled(system, foundation, freq, load)
     methods = ["auto", "direct"]
     if any(b.intermediate_of is not None for b in system.bodies):
@@ -216,3 +216,17 @@ def test_a_machine_free_to_turn_on_one_point_is_singular():
     springs = Foundation.springs(["I1"], [1e7] * 3, 0.1)
     with pytest.raises(AnalysisError, match="the bolted machine's equations are singular"):
         bolted_response(system, springs, [0.0], {"machine.Mx": 1.0})
+
+
+def test_one_table_warning_per_analysis(single_stage):
+    """Tabled mounts outside their table: one FrequencyTableWarning per call, however
+    many solves the coupling makes."""
+    table = vibiso.model.frequency_table.FrequencyTable([5.0, 80.0], [1.0, 1.5], [0.05, 0.1])
+    system = dataclasses.replace(single_stage, isolators=tuple(
+        dataclasses.replace(iso, table=table) for iso in single_stage.isolators))
+    springs = Foundation.springs([i.name for i in _grounded(system)], [1e8] * 3, 0.1)
+    for run in (lambda: foundation_response(system, springs, [1.0, 10.0, 200.0], "machine.Fz"),
+                lambda: insertion_loss(system, springs, [1.0, 10.0, 200.0], "machine.Fz")):
+        with pytest.warns(vibiso.errors.FrequencyTableWarning) as caught:
+            run()
+        assert len(caught) == 1, [str(w.message) for w in caught]

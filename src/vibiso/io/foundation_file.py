@@ -1,4 +1,5 @@
-"""The model file's ``[foundation]`` table as a :class:`~vibiso.analysis.foundation.base.Foundation`.
+"""The model file's ``[foundation]`` table as a
+:class:`~vibiso.analysis.foundation.base.Foundation`.
 
 The table is described in ``docs/model-file.md``.  ``vibiso.load`` checks it
 (:func:`~vibiso.io.foundation_build.build_foundation`) and builds the system,

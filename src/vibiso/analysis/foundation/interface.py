@@ -19,7 +19,7 @@ from ..response import load_vector
 from .base import Foundation
 
 if TYPE_CHECKING:
-    from ...model.system import Isolator, System  # noqa: F401
+    from ...model.system import Isolator, System
 
 __all__ = ["Attachments", "attachments", "excitation_of", "combined_load", "input_power",
            "POSITION_TOLERANCE"]

@@ -92,7 +92,8 @@ class InfinitePlate:
                 raise ModelError(f"expected {self.npoints} rows of 3 coordinates, got shape "
                                  f"{pos.shape}", key="positions")
             object.__setattr__(self, "positions", pos)
-        self.mobility  # validates the material
+        plate_point_mobility(self.thickness, self.youngs_modulus, self.density,
+                             self.poisson_ratio)  # validates the material
 
     @property
     def dofs(self) -> int:
