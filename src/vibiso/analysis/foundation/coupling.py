@@ -131,7 +131,7 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     ``d = L q + G u`` (:func:`interface_maps`) and their dynamic stiffness
     ``Z_e`` (block-diagonal).  With ``H`` the machine's receptance on a rigid
     ground, solved by :func:`vibiso.engine.solvers.solve` for the loads ``F``
-    and the unit local forces ``L^T``, observed at ``L``::
+    and the forces ``L^T Z_e G`` of unit ground motions, observed at ``L``::
 
         f_0 = -G^T Z_e L H F                 (the forces on a rigid ground)
         Y   = G^T (Z_e - Z_e L H L^T Z_e) G  (the machine's interface stiffness)
@@ -167,28 +167,45 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     recept = foundation.receptance_at(freq)
     body, ground = interface_maps(system, foundation)
     types = mount_types(att.isolators)
-    nc, ng = foundation.size, len(att.isolators)
-    loads = np.column_stack([load, body.T.toarray()])
+    ndof, nc, ng = system.ndof, foundation.size, len(att.isolators)
     f = np.empty((len(freq), nc), dtype=complex)
-    on_bodies = np.empty((len(freq), system.ndof, 1), dtype=complex)
-    chunk = max(1, CHUNK_ENTRIES // (6 * ng * (1 + 6 * ng) + nc * nc + system.ndof))
+    on_bodies = np.empty((len(freq), ndof, 1), dtype=complex)
+    chunk = max(1, CHUNK_ENTRIES // ((ndof + 6 * ng) * (1 + nc) + nc * 6 * ng))
     for start in range(0, len(freq), chunk):
         part = slice(start, start + chunk)
+        nf = len(freq[part])
+        z_e = np.swapaxes(type_stiffness(types.representatives, omega[part])[types.type_of],
+                          0, 1)                                   # (nf, ng, 6, 6)
+        z_g = (z_e @ ground.reshape(ng, 6, nc)).reshape(nf, 6 * ng, nc)   # Z_e G
+        g_z = (np.swapaxes(ground.reshape(ng, 6, nc), 1, 2) @ z_e)       # G^T Z_e, by isolator
+        g_z = g_z.transpose(0, 2, 1, 3).reshape(nf, nc, 6 * ng)
+        # the loads F, and L^T Z_e G: the forces on the bodies of a unit ground motion
+        loads = np.empty((nf, ndof, 1 + nc), dtype=complex)
+        loads[:, :, 0] = load
+        loads[:, :, 1:] = np.asarray(body.T @ z_g.transpose(1, 0, 2).reshape(6 * ng, -1)
+                                     ).reshape(ndof, nf, nc).transpose(1, 0, 2)
         with warnings.catch_warnings():
             if start:  # one warning per analysis about frequency tables, not per solve
                 warnings.simplefilter("ignore", FrequencyTableWarning)
             values, _ = solve(system, freq[part], loads, body, method)
         _check_finite(values, freq[part])
-        z_e = np.swapaxes(type_stiffness(types.representatives, omega[part])[types.type_of],
-                          0, 1)                                   # (nf, ng, 6, 6)
-        f[part], at_ground = _interface_solve(z_e, recept[part], values, ground)
-        # the loads on the bodies: F and the isolators' forces from the ground's motion
-        on_bodies[part, :, 0] = load - np.asarray(
-            body.T @ np.einsum("fiab,fib->fia", z_e, at_ground).reshape(len(values), -1).T).T
+        # values: L H F and L H L^T Z_e G, so that
+        #   Y = G^T Z_e G - G^T Z_e L H L^T Z_e G,   f_0 = -G^T Z_e L H F
+        y = g_z @ ground - g_z @ values[:, :, 1:]
+        f0 = -(g_z @ values[:, :, :1])[..., 0]
+        try:
+            f[part] = np.linalg.solve(np.eye(nc) + y @ recept[part], f0[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            raise AnalysisError("the coupled system is singular at some frequency (a motion "
+                                "that meets no spring, or an undamped natural frequency of the "
+                                "machine on the foundation)") from None
+        u = (recept[part] @ f[part][..., None])[..., 0]
+        pushed = (z_g @ u[..., None])[..., 0]                     # Z_e G u
+        on_bodies[part, :, 0] = load - np.asarray(body.T @ pushed.T).T
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FrequencyTableWarning)
         motion, chosen = solve(system, freq, on_bodies,
-                               scipy.sparse.identity(system.ndof, format="csr"), method)
+                               scipy.sparse.identity(ndof, format="csr"), method)
     q = motion[..., 0]
     u = np.einsum("fab,fb->fa", recept, f)
     shape = (len(freq), len(foundation.points), foundation.dofs)
@@ -207,25 +224,3 @@ def _check_finite(values, freq):
                             f"{bad[0]:g} Hz (an undamped natural frequency): the coupling "
                             "through the interface needs it; move the frequency or add "
                             "damping")
-
-
-def _interface_solve(z_e, recept, values, ground):
-    """``(f, G u)`` from the rigid-ground solution ``values`` (observed at ``L``, for
-    the loads ``[F, L^T]``), the isolators' stiffness ``z_e`` and the receptance."""
-    nf, ng, nc = z_e.shape[0], z_e.shape[1], recept.shape[1]
-    d0 = values[:, :, 0].reshape(nf, ng, 6)                       # L H F
-    p = values[:, :, 1:].reshape(nf, ng, 6, ng, 6)                # L H L^T
-    zp = np.einsum("fiab,fibjc->fiajc", z_e, p)
-    x = -np.einsum("fiajc,fjcd->fiajd", zp, z_e)                 # -Z_e P Z_e
-    for i in range(ng):
-        x[:, i, :, i, :] += z_e[:, i]
-    y = ground.T @ x.reshape(nf, 6 * ng, 6 * ng) @ ground         # (nf, nc, nc)
-    f0 = -np.einsum("ai,fa->fi", ground, np.einsum("fiab,fib->fia", z_e, d0).reshape(nf, -1))
-    try:
-        f = np.linalg.solve(np.eye(nc) + y @ recept, f0[..., None])[..., 0]
-    except np.linalg.LinAlgError:
-        raise AnalysisError("the coupled system is singular at some frequency (a motion that "
-                            "meets no spring, or an undamped natural frequency of the machine "
-                            "on the foundation)") from None
-    at_ground = np.einsum("ia,fab,fb->fi", ground, recept, f).reshape(nf, ng, 6)
-    return f, at_ground
