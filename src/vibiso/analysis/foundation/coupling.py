@@ -166,6 +166,7 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     omega = angular(freq)
     recept = foundation.receptance_at(freq)
     body, ground = interface_maps(system, foundation)
+    ground = ground.astype(complex)  # matmul of mixed real and complex stacks skips BLAS
     types = mount_types(att.isolators)
     ndof, nc, ng = system.ndof, foundation.size, len(att.isolators)
     f = np.empty((len(freq), nc), dtype=complex)
@@ -191,7 +192,8 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
         _check_finite(values, freq[part])
         # values: L H F and L H L^T Z_e G, so that
         #   Y = G^T Z_e G - G^T Z_e L H L^T Z_e G,   f_0 = -G^T Z_e L H F
-        y = g_z @ ground - g_z @ values[:, :, 1:]
+        # (a stack times one matrix is one product on the flattened stack: BLAS, not a loop)
+        y = (g_z.reshape(-1, 6 * ng) @ ground).reshape(nf, nc, nc) - g_z @ values[:, :, 1:]
         f0 = -(g_z @ values[:, :, :1])[..., 0]
         try:
             f[part] = np.linalg.solve(np.eye(nc) + y @ recept[part], f0[..., None])[..., 0]
