@@ -187,3 +187,19 @@ def test_a_good_foundation_loads_and_is_the_same_as_load_foundation(tmp_path):
         system = vibiso.load(path)
         assert system.ndof == 6
         assert isinstance(load_foundation(path, system), vibiso.Foundation)
+
+
+def test_uff_without_pyuff_is_a_model_error_naming_the_extra(tmp_path, monkeypatch):
+    import sys
+    monkeypatch.setitem(sys.modules, "pyuff", None)  # import pyuff now fails
+    from vibiso.io.foundation_uff import read_foundation_uff
+    (tmp_path / "deck.uff").write_text("    -1\n")
+    with pytest.raises(ModelError, match=r"deck\.uff: reading UFF files needs pyuff: pip "
+                                         r"install vibiso\[uff\]"):
+        read_foundation_uff(tmp_path / "deck.uff", {101: "I1"})
+    # vibiso.load checks the table and that the file is there; load_foundation needs pyuff
+    path = _model(tmp_path, {"type": "uff", "file": "deck.uff", "nodes": {"101": "I1"}})
+    assert vibiso.load(path).ndof == 6
+    from vibiso.io import load_foundation
+    with pytest.raises(ModelError, match=r"foundation\.file: reading UFF files needs pyuff"):
+        load_foundation(path)

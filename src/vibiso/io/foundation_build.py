@@ -8,7 +8,6 @@ or unreadable file) fails the load like a mistake anywhere else;
 
 from __future__ import annotations
 
-import importlib.util
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -16,7 +15,7 @@ from ..analysis.foundation.base import Foundation
 from ..analysis.foundation.measured import FRF_KINDS
 from ..errors import ModelError, did_you_mean
 from .foundation_csv import read_foundation_csv
-from .foundation_uff import read_foundation_uff
+from .foundation_uff import read_foundation_uff, uff_available
 from .schema import FoundationEntry
 
 if TYPE_CHECKING:
@@ -132,7 +131,7 @@ def _from_file(entry: FoundationEntry, base: Path) -> Foundation | None:
     except ValueError:
         raise ModelError("node numbers must be whole numbers, e.g. \"101\" = \"I1\"",
                          key="nodes") from None
-    if importlib.util.find_spec("pyuff") is None:
+    if not uff_available():
         if not path.is_file():
             raise ModelError("cannot read the file: no such file", file=str(path))
         return None

@@ -16,11 +16,20 @@ from ..analysis.foundation.base import Foundation
 from ..errors import ModelError
 from .foundation_entries import foundation_from_entries
 
-__all__ = ["read_foundation_uff"]
+__all__ = ["read_foundation_uff", "uff_available"]
 
 #: UFF specific data types of a type-58 ordinate (numerator) and the FRF they make.
 UFF_NUMERATOR = {8: "receptance", 11: "mobility", 12: "accelerance"}
 UFF_FORCE, UFF_UNKNOWN, UFF_FREQUENCY = 13, 0, 18
+
+
+def uff_available() -> bool:
+    """Whether ``pyuff`` (the ``uff`` extra) can be imported."""
+    try:
+        import pyuff  # noqa: F401
+    except ImportError:
+        return False
+    return True
 
 
 def read_foundation_uff(path: str | Path, nodes: Mapping[int, str], kind: str | None = None,
