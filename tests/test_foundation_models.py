@@ -230,3 +230,16 @@ def test_one_table_warning_per_analysis(single_stage):
         with pytest.warns(vibiso.errors.FrequencyTableWarning) as caught:
             run()
         assert len(caught) == 1, [str(w.message) for w in caught]
+
+
+def test_no_private_name_crosses_a_foundation_module():
+    """What two modules share is public in the lower one (issue 8)."""
+    import ast
+    from pathlib import Path
+    src = Path(vibiso.__file__).parent
+    files = [*(src / "analysis" / "foundation").glob("*.py"), *(src / "io").glob("*.py")]
+    for path in files:
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom):
+                private = [a.name for a in node.names if a.name.startswith("_")]
+                assert not private, f"{path.name} imports {private} from {node.module}"

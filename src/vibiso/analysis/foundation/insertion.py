@@ -202,7 +202,7 @@ def _measure(response: FoundationResponse, measure: str) -> NDArray[np.float64]:
 
 def insertion_loss(system: System, foundation: Foundation, frequencies_hz: ArrayLike,
                    input: str | Mapping[str, complex], measure: str = "power",
-                   body: str | None = None) -> InsertionLoss:
+                   body: str | None = None, method: str = "auto") -> InsertionLoss:
     """Insertion loss of the mounting on a flexible foundation, dB.
 
     The reference is :func:`bolted_response`: the machine bolted directly to
@@ -218,11 +218,14 @@ def insertion_loss(system: System, foundation: Foundation, frequencies_hz: Array
         the ratio of the sums over points and DOFs of ``|v|^2`` or ``|F|^2``.
     body : str, optional
         The body bolted down (default: the one the loads act on).
+    method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
+        The solver path for the mounted machine (:func:`foundation_response`).
     """
     if measure not in _MEASURES:
         raise AnalysisError(f'unknown measure "{measure}"{did_you_mean(measure, _MEASURES)}; '
                             f"use one of {', '.join(_MEASURES)}")
-    isolated = _measure(foundation_response(system, foundation, frequencies_hz, input), measure)
+    isolated = _measure(foundation_response(system, foundation, frequencies_hz, input, method),
+                        measure)
     reference = _measure(bolted_response(system, foundation, frequencies_hz, input, body),
                          measure)
     return InsertionLoss(frequencies_hz=frequency_grid(frequencies_hz),
