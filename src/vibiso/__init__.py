@@ -24,9 +24,9 @@ from .analysis.excitation import (
     unbalance_response,
 )
 from .analysis.forcing import Forcing, ForcingCheck, check_forcing
-from .analysis.foundation.coupling import (
-    AnalyticReceptance,
+from .analysis.foundation import (
     Foundation,
+    FoundationModel,
     FoundationResponse,
     foundation_response,
 )
@@ -41,7 +41,8 @@ from .analysis.response import (
     transmitted_summary,
 )
 from .analysis.static import IsolatorLoads, LoadCase, StaticResult, solve_static
-from .engine.assembly import ElementMap, Matrices, assemble
+from .engine.assembly import Matrices, assemble
+from .engine.elements import ElementMap
 from .engine.modes import EffectiveMass, Modes, effective_mass, solve_modes
 from .errors import (
     AnalysisError,
@@ -108,7 +109,7 @@ __all__ = [
     "acceleration_transmissibility",
     "random_response",
     "Foundation",
-    "AnalyticReceptance",
+    "FoundationModel",
     "FoundationResponse",
     "foundation_response",
     "InsertionLoss",
