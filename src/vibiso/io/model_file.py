@@ -7,6 +7,8 @@ model that failed to validate.
 
 from __future__ import annotations
 
+import re
+import sys
 import tomllib
 from collections.abc import Mapping
 from os import PathLike
@@ -52,9 +54,10 @@ def load(source: str | PathLike[str] | Mapping[str, Any]) -> System:
         return load_dict(source)
     path = Path(source)
     try:
-        text = path.read_text(encoding="utf-8")
+        raw = path.read_bytes()
     except OSError as err:
         raise ModelError(f"cannot read the model file: {err.strerror}", file=str(path)) from None
+    text = _decode(raw, str(path))
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
@@ -64,7 +67,62 @@ def load(source: str | PathLike[str] | Mapping[str, Any]) -> System:
         message = message.replace("(at end of document)",
                                   f"(at end of document, after line {last})")
         raise ModelError(f"TOML syntax error: {message}", file=str(path)) from None
+    except RecursionError:
+        raise ModelError(f"TOML: arrays or tables nested too deeply to read (line "
+                         f"{_deepest_line(text)}); a model file's deepest value is a matrix, "
+                         "a list of lists", file=str(path)) from None
+    except ValueError as err:
+        # Python refuses to parse an integer of more than sys.get_int_max_str_digits() digits.
+        raise ModelError(f"TOML: {_long_integer(text, err)}", file=str(path)) from None
     return load_dict(data, file=str(path))
+
+
+#: Byte-order marks of encodings that are not UTF-8, for a message that names them.
+_OTHER_BOMS = ((b"\xff\xfe\x00\x00", "UTF-32"), (b"\x00\x00\xfe\xff", "UTF-32"),
+               (b"\xff\xfe", "UTF-16"), (b"\xfe\xff", "UTF-16"))
+
+
+def _decode(raw: bytes, file: str) -> str:
+    """The file's text: UTF-8, with or without the byte-order mark Notepad and Excel write."""
+    if raw.startswith(b"\xef\xbb\xbf"):
+        raw = raw[3:]
+    for bom, name in _OTHER_BOMS:
+        if raw.startswith(bom):
+            raise ModelError(f"the file is {name} text; a model file must be UTF-8 (save it "
+                             'with the encoding "UTF-8")', file=file)
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as err:
+        line = raw.count(b"\n", 0, err.start) + 1
+        column = err.start - (raw.rfind(b"\n", 0, err.start) + 1) + 1
+        raise ModelError(f"not UTF-8 text: byte 0x{raw[err.start]:02x} at line {line}, column "
+                         f"{column} is not valid UTF-8 (a Latin-1 or Windows-1252 character, "
+                         "or not a text file); save the model file as UTF-8",
+                         file=file) from None
+
+
+def _deepest_line(text: str) -> int:
+    """The line where brackets are nested deepest."""
+    depth = best = 0
+    where = 1
+    for number, line in enumerate(text.splitlines(), start=1):
+        for char in line:
+            depth += (char in "[{") - (char in "]}")
+            if depth > best:
+                best, where = depth, number
+    return where
+
+
+def _long_integer(text: str, err: ValueError) -> str:
+    """The message for an integer too long to read, with its line when it can be found."""
+    limit = sys.get_int_max_str_digits()
+    for number, line in enumerate(text.splitlines(), start=1):
+        if re.search(rf"\d{{{limit + 1},}}", line.replace("_", "")):
+            key = line.split("=", 1)[0].strip() if "=" in line else None
+            where = f'line {number}' + (f' (key "{key}")' if key else "")
+            return (f"{where}: an integer of more than {limit} digits; a number must be "
+                    "finite in double precision (below about 1.8e308)")
+    return f"cannot read a value: {err}"
 
 
 def load_dict(data: Mapping[str, Any], file: str | None = None) -> System:
@@ -78,8 +136,9 @@ def load_dict(data: Mapping[str, Any], file: str | None = None) -> System:
         The file it came from, for error messages; files it names (frequency
         tables) are found relative to it, else to the working directory.
     """
+    data = _plain(data, file)
     try:
-        parsed = ModelFile.model_validate(dict(data))
+        parsed = ModelFile.model_validate(data)
     except ValidationError as err:
         raise _schema_error(err, data, file) from None
     base = Path(file).parent if file is not None else Path.cwd()
@@ -87,6 +146,70 @@ def load_dict(data: Mapping[str, Any], file: str | None = None) -> System:
         return _build(parsed, base)
     except ModelError as err:
         raise err.located(file=file) from None
+
+
+#: Lists nest no deeper than this in a model (a table of rows is 2 deep).
+MAX_DEPTH = 8
+
+
+def _plain(data: Mapping[str, Any], file: str | None) -> dict[str, Any]:
+    """The model as plain dicts, lists, str, bool, int and float, checked for size.
+
+    A Python user passes numpy arrays, tuples and numpy scalars where the file
+    has arrays and numbers: they become lists and Python numbers here, so the
+    schema sees what a TOML file would give.  An integer beyond the range of a
+    float, and lists nested past :data:`MAX_DEPTH`, are refused with their key.
+    """
+    def walk(value: Any, loc: list[Any]) -> Any:
+        if isinstance(value, Mapping):
+            return {key: walk(item, [*loc, key]) for key, item in value.items()}
+        if isinstance(value, np.ndarray):
+            value = value.tolist()
+        if isinstance(value, (list, tuple)):
+            if sum(isinstance(part, int) for part in loc) >= MAX_DEPTH:
+                raise _located_error(f"lists nested more than {MAX_DEPTH} deep; the deepest "
+                                     "value in a model is a matrix, a list of lists",
+                                     loc, data, file)
+            return [walk(item, [*loc, n]) for n, item in enumerate(value)]
+        if isinstance(value, np.generic):
+            value = value.item()
+        if isinstance(value, int) and not isinstance(value, bool):
+            try:
+                float(value)
+            except OverflowError:
+                raise _located_error(f"an integer of {len(str(abs(value)))} digits is too "
+                                     "large; a number must be finite in double precision "
+                                     "(below about 1.8e308)", loc, data, file) from None
+        return value
+
+    if not isinstance(data, Mapping):
+        raise ModelError(f"expected a table (a dict of keys), got {type(data).__name__}",
+                         file=file)
+    try:
+        return walk(data, [])
+    except RecursionError:
+        raise ModelError("tables nested too deeply (or a list that contains itself); the "
+                         "deepest value in a model is a matrix, a list of lists",
+                         file=file) from None
+
+
+def _located_error(message: str, loc: list[Any], data: Any, file: str | None) -> ModelError:
+    element, key = _location(loc, data)
+    return ModelError(message, file=file, element=element, key=key)
+
+
+def _location(loc: list[Any], data: Any) -> tuple[str | None, str | None]:
+    """``(element, key)`` for a path into the model: ``isolators[3] "I4"``, ``stiffness[2]``."""
+    element = None
+    if len(loc) >= 2 and isinstance(loc[1], int) and isinstance(data, Mapping):
+        entries = data.get(loc[0])
+        entry = entries[loc[1]] if isinstance(entries, (list, tuple)) and loc[1] < len(
+            entries) else None
+        name = entry.get("name") if isinstance(entry, Mapping) else None
+        element = f"{loc[0]}[{loc[1]}]" + (f' "{name}"' if isinstance(name, str) else "")
+        loc = loc[2:]
+    key = "".join(f"[{part}]" if isinstance(part, int) else f".{part}" for part in loc)
+    return element, key.lstrip(".") or None
 
 
 def _build(model: ModelFile, base: Path) -> System:
@@ -295,15 +418,9 @@ def _schema_error(err: ValidationError, data: Mapping[str, Any], file: str | Non
     # message suggests the right one, so it goes first.
     first = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
     loc = list(first["loc"])
-    element = None
-    if len(loc) >= 2 and loc[0] in ("bodies", "isolators") and isinstance(loc[1], int):
-        entries = data.get(loc[0])
-        name = entries[loc[1]].get("name") if isinstance(entries, list) and isinstance(
-            entries[loc[1]], Mapping) else None
-        element = f"{loc[0]}[{loc[1]}]" + (f' "{name}"' if isinstance(name, str) else "")
+    element, key = _location(loc, data)
+    if element is not None:
         loc = loc[2:]
-    key = "".join(f"[{part}]" if isinstance(part, int) else f".{part}" for part in loc)
-    key = key.lstrip(".") or None
     kind = first["type"]
     if kind == "extra_forbidden":
         allowed = _allowed_keys(first["loc"])

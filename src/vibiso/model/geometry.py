@@ -12,6 +12,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import ModelError
+
 __all__ = [
     "skew",
     "rotation_matrix",
@@ -36,7 +38,10 @@ def skew(r: ArrayLike) -> NDArray[np.float64]:
     (3, 3) ndarray
         The paper's ``R_0i`` (eq. 9).
     """
-    x, y, z = np.asarray(r, dtype=float)
+    arr = np.asarray(r, dtype=float)
+    if arr.shape != (3,):
+        raise ModelError(f"expected a 3-vector, got shape {arr.shape}", key="lever_arm")
+    x, y, z = arr
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
@@ -52,9 +57,14 @@ def rotation_matrix(axis: str, angle_deg: float) -> NDArray[np.float64]:
     -------
     (3, 3) ndarray
         Columns are the rotated images of the global unit vectors.
+
+    Raises
+    ------
+    ModelError
+        For an axis other than "x", "y", "z" (a ``ValueError`` too).
     """
     if axis not in AXES:
-        raise ValueError(f"axis must be one of 'x', 'y', 'z', got {axis!r}")
+        raise ModelError(f'unknown axis {axis!r}; the axis is "x", "y" or "z"', key="axis")
     c, s = np.cos(np.radians(angle_deg)), np.sin(np.radians(angle_deg))
     i = AXES[axis]
     j, k = (i + 1) % 3, (i + 2) % 3

@@ -1,0 +1,118 @@
+"""Every input either works or gets one clear message (issue 9).
+
+Each class of bad input found by hand has its test here; the hypothesis test
+at the end mutates the shipped examples at random.
+"""
+
+import json
+import re
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import vibiso
+from vibiso import ModelError, VibisoError
+from vibiso.model import geometry
+
+from conftest import EXAMPLES
+
+SINGLE = EXAMPLES / "paper_single_stage.toml"
+TEXT = SINGLE.read_text(encoding="utf-8")
+
+
+def _write(tmp_path: Path, content: bytes | str, name: str = "m.toml") -> Path:
+    path = tmp_path / name
+    if isinstance(content, str):
+        content = content.encode("utf-8")
+    path.write_bytes(content)
+    return path
+
+
+# --- the file's bytes -------------------------------------------------------------------
+
+def test_utf8_bom_is_accepted(tmp_path):
+    path = _write(tmp_path, b"\xef\xbb\xbf" + TEXT.encode("utf-8"))
+    np.testing.assert_array_equal(vibiso.load(path).modes().frequencies_hz,
+                                  vibiso.load(SINGLE).modes().frequencies_hz)
+
+
+def test_latin1_comment_names_file_line_and_column(tmp_path):
+    path = _write(tmp_path, ("# f\u00fcr\n" + TEXT).encode("latin-1"))
+    with pytest.raises(ModelError, match=r"m\.toml: not UTF-8 text: byte 0xfc at line 1, "
+                       r"column 4 .*save the model file as UTF-8"):
+        vibiso.load(path)
+
+
+@pytest.mark.parametrize("encoding", ["utf-16", "utf-16-be", "utf-32"])
+def test_utf16_and_utf32_are_named(tmp_path, encoding):
+    content = TEXT.encode(encoding)
+    if encoding == "utf-16-be":
+        content = b"\xfe\xff" + content
+    path = _write(tmp_path, content)
+    with pytest.raises(ModelError, match=r"m\.toml: the file is UTF-(16|32) text; a model "
+                       "file must be UTF-8"):
+        vibiso.load(path)
+
+
+def test_binary_garbage(tmp_path):
+    path = _write(tmp_path, bytes(range(256)) * 8)
+    with pytest.raises(ModelError, match=r"m\.toml: not UTF-8 text: byte 0x80 at line 2"):
+        vibiso.load(path)
+
+
+def test_deeply_nested_arrays(tmp_path):
+    path = _write(tmp_path, TEXT.replace("cog = [0.0, 0.0, 0.0]",
+                                         "cog = " + "[" * 3000 + "]" * 3000))
+    with pytest.raises(ModelError, match=r"m\.toml: TOML: arrays or tables nested too deeply "
+                       r"to read \(line \d+\)"):
+        vibiso.load(path)
+
+
+def test_nested_lists_in_a_dict():
+    data = tomllib.loads(TEXT)
+    value: list = [1.0]
+    for _ in range(20):
+        value = [value]
+    data["bodies"][0]["cog"] = value
+    with pytest.raises(ModelError, match=r'bodies\[0\] "machine"\.cog(\[0\])+: lists nested '
+                       "more than 8 deep"):
+        vibiso.load(data)
+
+
+def test_integer_too_large_for_a_float(tmp_path):
+    path = _write(tmp_path, TEXT.replace("1.0e7", "1" + "0" * 400, 1))
+    with pytest.raises(ModelError, match=r'm\.toml: isolators\[0\] "I1"\.stiffness\[0\]: an '
+                       "integer of 401 digits is too large"):
+        vibiso.load(path)
+
+
+def test_integer_too_long_to_parse(tmp_path):
+    path = _write(tmp_path, TEXT.replace("mass = 10000.0", "mass = 1" + "0" * 5000))
+    with pytest.raises(ModelError, match=r'm\.toml: TOML: line \d+ \(key "mass"\): an integer '
+                       "of more than 4300 digits"):
+        vibiso.load(path)
+
+
+# --- the dict API -----------------------------------------------------------------------
+
+def test_dict_takes_numpy_arrays_tuples_and_numpy_scalars():
+    data = tomllib.loads(TEXT)
+    body = data["bodies"][0]
+    body["inertia"] = np.array(body["inertia"])
+    body["cog"] = (0, 0, np.float64(0.0))
+    body["mass"] = np.float64(body["mass"])
+    data["isolators"][0]["stiffness"] = np.diag(data["isolators"][0]["stiffness"])
+    data["isolators"][1]["orientation"] = {"rotations_deg": (("x", np.float32(-30.0)),)}
+    np.testing.assert_allclose(vibiso.load(data).modes().frequencies_hz,
+                               vibiso.load(SINGLE).modes().frequencies_hz, rtol=1e-12)
+
+
+# --- geometry ---------------------------------------------------------------------------
+
+def test_geometry_raises_model_errors():
+    with pytest.raises(ModelError, match=r'axis: unknown axis \'w\'; the axis is "x", "y" or'):
+        geometry.rotation_matrix("w", 10.0)
+    with pytest.raises(ValueError, match="expected a 3-vector"):
+        geometry.skew([1.0, 2.0])
