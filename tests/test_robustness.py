@@ -116,3 +116,49 @@ def test_geometry_raises_model_errors():
         geometry.rotation_matrix("w", 10.0)
     with pytest.raises(ValueError, match="expected a 3-vector"):
         geometry.skew([1.0, 2.0])
+
+
+# --- finite values whose products overflow ----------------------------------------------
+
+LIMIT = r"too large: numbers, and the quantities vibiso derives from them, must stay below 1e\+100"
+
+
+@pytest.mark.parametrize("old, new, match", [
+    ("cog = [0.0, 0.0, 0.0]", "cog = [0, 0, 1e200]", r'bodies\[0\] "machine"\.cog: 1e\+200 is '),
+    ("1.0e7, 2.0e6, 2.5e6, 3.0e6, 4.0e6, 5.0e6", "1e308, 1e308, 1e308, 1e308, 1e308, 1e308",
+     r'isolators\[0\] "I1"\.stiffness: 1e\+308 is '),
+    ('name = "paper single-stage example"', "gravity = [0, 0, -1e308]", r"gravity: -1e\+308 is "),
+    ("cog = [0.0, 0.0, 0.0]", "cog = [0, 0, 1e60]",
+     r'body "machine"\.cog: the inertia about the origin, mass x \|cog\|\^2, reaches 1e\+124, '),
+    ("point_a = [1.0, 0.50, -0.95]", "point_a = [1.0, 0.50, -1e50]",
+     r'isolator "I1"\.stiffness: the stiffness carried to the CoG of "machine" \(lever arm '
+     r"1e\+50 m\) reaches 4\.375e\+106, "),
+    ('name = "paper single-stage example"', "gravity = [0, 0, -1e99]",
+     r'body "machine"\.mass: the weight, mass x \|gravity\| \(1e\+99 m/s\^2\), reaches 1e\+103, '),
+    ('name = "paper single-stage example"',
+     '[[forcing]]\nname = "f"\nfrequency_hz = 1e60\ninput = "machine.Fz"\n',
+     r'forcing\[0\] "f"\.frequency_hz: the inertia force \(2 pi frequency_hz\)\^2 x the largest '
+     r"mass or inertia reaches 3\.94784e\+125, "),
+])
+def test_products_that_would_overflow_are_refused_at_load(tmp_path, old, new, match):
+    assert old in TEXT
+    path = _write(tmp_path, TEXT.replace(old, new, 1))
+    with pytest.raises(ModelError, match=r"m\.toml: " + match + LIMIT):
+        vibiso.load(path)
+
+
+def test_the_sum_of_stiffnesses_on_a_body_is_checked():
+    system = vibiso.load(SINGLE)
+    big = [vibiso.Isolator(name=f"J{n}", body_a="machine", point_a=[0, 0, 0],
+                           stiffness=[6e99] * 6) for n in range(2)]
+    with pytest.raises(ModelError, match=r'isolator "J1"\.stiffness: the stiffness of the '
+                       r'isolators on "machine", summed up to this one, reaches '):
+        vibiso.System(bodies=system.bodies, isolators=big)
+
+
+def test_large_but_safe_values_give_finite_results(tmp_path):
+    path = _write(tmp_path, TEXT.replace("1.0e7, 2.0e6, 2.5e6, 3.0e6, 4.0e6, 5.0e6",
+                                         "1.0e87, 2.0e86, 2.5e86, 3.0e86, 4.0e86, 5.0e86"))
+    modes = vibiso.load(path).modes()
+    np.testing.assert_allclose(modes.frequencies_hz,
+                               1e40 * vibiso.load(SINGLE).modes().frequencies_hz, rtol=1e-9)

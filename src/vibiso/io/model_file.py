@@ -201,7 +201,8 @@ def _located_error(message: str, loc: list[Any], data: Any, file: str | None) ->
 def _location(loc: list[Any], data: Any) -> tuple[str | None, str | None]:
     """``(element, key)`` for a path into the model: ``isolators[3] "I4"``, ``stiffness[2]``."""
     element = None
-    if len(loc) >= 2 and isinstance(loc[1], int) and isinstance(data, Mapping):
+    if (len(loc) >= 2 and loc[0] in ("bodies", "isolators") and isinstance(loc[1], int)
+            and isinstance(data, Mapping)):
         entries = data.get(loc[0])
         entry = entries[loc[1]] if isinstance(entries, (list, tuple)) and loc[1] < len(
             entries) else None

@@ -13,6 +13,12 @@ from numpy.typing import NDArray
 
 from ..errors import ModelError
 
+#: The largest magnitude vibiso takes for any number in a model, and for any quantity
+#: it derives from them (the mass matrix, an isolator's stiffness carried to a CoG, a
+#: weight).  It is far beyond physics, and small enough that the products the
+#: analyses form of two such quantities stay finite in double precision.
+LARGEST = 1e100
+
 
 def _describe(value: object) -> str:
     arr = np.asarray(value, dtype=object)
@@ -52,7 +58,21 @@ def as_float_array(value: object, key: str) -> NDArray[np.float64]:
         raise ModelError(f"expected rows of equal length, got {value!r}", key=key) from None
     if not np.all(np.isfinite(arr)):
         raise ModelError(f"values must be finite, got {value!r}", key=key)
+    if arr.size and np.abs(arr).max() > LARGEST:
+        raise ModelError(f"{arr.flat[np.abs(arr).argmax()]:g} is too large: " + LIMIT_NOTE,
+                         key=key)
     return arr
+
+
+#: What the message says about :data:`LARGEST`.
+LIMIT_NOTE = (f"numbers, and the quantities vibiso derives from them, must stay below "
+              f"{LARGEST:g} in magnitude, so that every product it forms is finite")
+
+
+def check_magnitude(value: float, what: str, key: str) -> None:
+    """Refuse a derived quantity ``what`` (a phrase for the message) beyond :data:`LARGEST`."""
+    if not abs(value) <= LARGEST:  # also catches an overflow to inf or a nan
+        raise ModelError(f"{what} reaches {value:g}, too large: {LIMIT_NOTE}", key=key)
 
 
 def as_scalar(value: object, key: str, *, minimum: float | None = None,

@@ -15,7 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import coerce
 from ..errors import ModelError, did_you_mean
-from .geometry import compose_rotations
+from .geometry import block_rotation, compose_rotations, point_transfer
 from .labels import DOF_NAMES, GROUND, LOAD_NAMES
 
 if TYPE_CHECKING:
@@ -334,6 +334,8 @@ class System:
         _unique([b.name for b in self.bodies], "bodies", "body")
         _unique([i.name for i in self.isolators], "isolators", "isolator")
         check_references([b.name for b in self.bodies], self.isolators)
+        with np.errstate(over="ignore", invalid="ignore"):
+            _check_scale(self)
 
     @cached_property
     def dof_labels(self) -> tuple[str, ...]:
@@ -422,6 +424,70 @@ def check_references(bodies: Sequence[str], isolators: Sequence[object]) -> None
                     f'unknown body "{target}"{did_you_mean(target, [*bodies, GROUND])}; '
                     f"bodies are: {', '.join(bodies)}, or {GROUND}",
                     element=f'isolators[{n}] "{iso.name}"', key=key)
+
+
+def _check_scale(system: System) -> None:
+    """Refuse finite inputs whose products would overflow, before anything is computed.
+
+    Each number is below :data:`~vibiso.model.coerce.LARGEST` already; here the
+    quantities the analyses build from them must be too: each body's inertia
+    about the origin and weight, each isolator's stiffness, structural and
+    viscous damping carried to the bodies' CoGs (and summed on each body), and
+    each forcing's inertia force, so that no inf or nan reaches a solver.
+    """
+    check = coerce.check_magnitude
+    index = {body.name: n for n, body in enumerate(system.bodies)}
+    g = float(np.linalg.norm(system.gravity))
+    for body in system.bodies:
+        try:
+            check(body.mass * float(body.cog @ body.cog),
+                  "the inertia about the origin, mass x |cog|^2,", "cog")
+            check(body.mass * g, f"the weight, mass x |gravity| ({g:g} m/s^2),", "mass")
+        except ModelError as err:
+            raise err.located(element=f'body "{body.name}"') from None
+    for n, case in enumerate(system.load_cases):
+        accel = float(np.linalg.norm(case.acceleration))
+        heaviest = max(body.mass for body in system.bodies)
+        try:
+            check(heaviest * accel, "the largest body's mass x |acceleration|", "acceleration")
+        except ModelError as err:
+            raise err.located(element=f'load_cases[{n}] "{case.name}"') from None
+    summed = np.zeros(len(system.bodies))
+    for iso in system.isolators:
+        ratio = 1.0 if iso.table is None else float(np.max(iso.table.ratio))
+        on_a, on_b = iso.force_points
+        to_local = block_rotation(iso.axes).T
+        try:
+            for body_name, point in ((iso.body_a, on_a), (iso.body_b, on_b)):
+                if body_name not in index:
+                    continue
+                body = system.bodies[index[body_name]]
+                local = to_local @ point_transfer(point - body.cog)
+                arm = float(np.linalg.norm(point - body.cog))
+                where = f'carried to the CoG of "{body.name}" (lever arm {arm:g} m)'
+                stiffness = np.abs(local.T @ iso.stiffness @ local).max()
+                check(stiffness, f"the stiffness {where}", "stiffness")
+                check(stiffness * iso.loss_factor, f"loss_factor x the stiffness {where}",
+                      "loss_factor")
+                check(stiffness * ratio, f"the table's largest stiffness ratio x the "
+                      f"stiffness {where}", "frequency_table")
+                check(np.abs(local.T @ iso.damping @ local).max(), f"the damping {where}",
+                      "damping")
+                summed[index[body_name]] += stiffness * max(ratio, 1.0)
+                check(summed[index[body_name]], f'the stiffness of the isolators on '
+                      f'"{body.name}", summed up to this one,', "stiffness")
+        except ModelError as err:
+            raise err.located(element=f'isolator "{iso.name}"') from None
+    heaviest = max(max(body.mass, float(np.abs(body.inertia).max())) for body in system.bodies)
+    for n, forcing in enumerate(system.forcing):
+        omega = 2 * np.pi * forcing.frequency_hz
+        try:
+            check(omega ** 2 * heaviest, "the inertia force (2 pi frequency_hz)^2 x the "
+                  "largest mass or inertia", "frequency_hz")
+            for label, value in forcing.excitation.items():
+                check(abs(value), f"the load {label} x amplitude", "amplitude")
+        except ModelError as err:
+            raise err.located(element=f'forcing[{n}] "{forcing.name}"') from None
 
 
 def _unique(names: list[str], key: str, what: str) -> None:
