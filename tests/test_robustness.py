@@ -162,3 +162,72 @@ def test_large_but_safe_values_give_finite_results(tmp_path):
     modes = vibiso.load(path).modes()
     np.testing.assert_allclose(modes.frequencies_hz,
                                1e40 * vibiso.load(SINGLE).modes().frequencies_hz, rtol=1e-9)
+
+
+# --- the command line: strict JSON and clear option errors ------------------------------
+
+def _reject(constant):
+    raise AssertionError(f"not JSON: {constant}")
+
+
+@pytest.mark.parametrize("example", sorted(EXAMPLES.glob("*.toml")), ids=lambda p: p.stem)
+@pytest.mark.parametrize("command", ["frf", "transmitted", "forcing", "static", "modes"])
+def test_every_json_output_is_strict_json(capsys, example, command):
+    from vibiso.cli import main
+
+    first = vibiso.load(example).bodies[0].name
+    args = [command, str(example), "--json"]
+    if command in ("frf", "transmitted"):
+        args += ["--input", f"{first}.Fz", "--freq", "0:200:41"]
+    if command == "frf":
+        args += ["--output", f"{first}.z"]
+    assert main(args) == 0
+    data = json.loads(capsys.readouterr().out, parse_constant=_reject)
+    assert data
+
+
+@pytest.mark.parametrize("freq", ["nan:10:5", "1:inf:5", "1:nan:5", "-inf:1:5", "1:1e300:5",
+                                  "1:10:0", "1:10:2000000", "5:1:3", "1:10", "a:b:c"])
+def test_bad_freq_names_the_option_and_what_is_allowed(capsys, freq):
+    from vibiso.cli import main
+
+    # pytest turns warnings into errors: no numpy RuntimeWarning may leak
+    status = main(["frf", str(SINGLE), "--input", "machine.Fz", "--output", "machine.z",
+                   f"--freq={freq}"])
+    assert status == 1
+    err = capsys.readouterr().err
+    assert re.search(r'vibiso: error: --freq: (expected START:STOP:N \(e\.g\. 1:200:400\), )?'
+                     rf'got "{re.escape(freq)}"; START and STOP in Hz, finite, with 0 <= START '
+                     r"<= STOP <= 1e\+100, and N a whole number from 1 to 1,000,000", err), err
+
+
+# --- forcing ----------------------------------------------------------------------------
+
+GENSET = EXAMPLES / "genset_on_raft.toml"
+
+
+def test_forcing_amplitude_zero_is_refused(tmp_path):
+    text = GENSET.read_text(encoding="utf-8").replace("amplitude = 1200.0", "amplitude = 0", 1)
+    path = _write(tmp_path, text)
+    with pytest.raises(ModelError, match=r'm\.toml: forcing\[0\] "2nd order vertical force"\.'
+                       r"amplitude: the load is zero \(amplitude 0\), so nothing is transmitted "
+                       r"and its isolation is undefined; give a non-zero amplitude"):
+        vibiso.load(path)
+    data = tomllib.loads(text.replace("amplitude = 0", "amplitude = 1", 1))
+    data["forcing"][2]["input"] = {"genset.Fy": 0.0, "genset.Fz": 0.0}
+    with pytest.raises(ModelError, match=r'forcing\[2\] "1st order residual unbalance"\.input: '
+                       r"the load is zero \(every amplitude 0\)"):
+        vibiso.load(data)
+
+
+@pytest.mark.parametrize("value, key, match", [
+    ({"genset.Fz": "1.0"}, r"input\.genset\.Fz", r"expected a number \(an amplitude\), got '1\.0'"),
+    ({"genset.Fz": [1.0]}, r"input\.genset\.Fz", r"expected a number \(an amplitude\), got \[1\.0\]"),
+    (5, "input", r'expected a load label such as "machine\.Fz", or a table of labels and '
+     r'numbers such as \{ "machine\.Fz" = 1\.0 \}, got 5'),
+])
+def test_forcing_input_of_the_wrong_type_says_what_is_expected(value, key, match):
+    data = tomllib.loads(GENSET.read_text(encoding="utf-8"))
+    data["forcing"][0]["input"] = value
+    with pytest.raises(ModelError, match=rf"^forcing\[0\]\.{key}: {match}$"):
+        vibiso.load(data)

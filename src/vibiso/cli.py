@@ -31,6 +31,7 @@ import numpy as np
 from . import __version__
 from .errors import VibisoError, VibisoWarning
 from .io import load
+from .model.coerce import LARGEST
 from .model.labels import LOAD_NAMES
 from .analysis.response import KINDS, default_frequencies
 from .analysis.static import LOCAL_COMPONENTS
@@ -38,17 +39,24 @@ from .analysis.static import LOCAL_COMPONENTS
 __all__ = ["main"]
 
 
+#: The most frequencies a --freq grid may have.
+MAX_POINTS = 1_000_000
+
+
 def _frequencies(text: str, log: bool) -> np.ndarray:
     """``START:STOP:N`` as a frequency grid (log-spaced with ``--log``)."""
+    allowed = (f"START and STOP in Hz, finite, with 0 <= START <= STOP <= {LARGEST:g}, "
+               f"and N a whole number from 1 to {MAX_POINTS:,}")
     parts = text.split(":")
     try:
-        start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
         if len(parts) != 3:
             raise ValueError
-    except (ValueError, IndexError):
-        raise VibisoError(f'--freq: expected START:STOP:N (e.g. 1:200:400), got "{text}"') from None
-    if count < 1 or stop < start or start < 0:
-        raise VibisoError(f"--freq: need 0 <= START <= STOP and N >= 1, got {text}")
+        start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
+    except ValueError:
+        raise VibisoError(f'--freq: expected START:STOP:N (e.g. 1:200:400), got "{text}"; '
+                          f"{allowed}") from None
+    if not (0 <= start <= stop <= LARGEST and 1 <= count <= MAX_POINTS):
+        raise VibisoError(f'--freq: got "{text}"; {allowed}')
     if log:
         if start <= 0:
             raise VibisoError("--freq with --log: START must be > 0 Hz")
@@ -56,10 +64,27 @@ def _frequencies(text: str, log: bool) -> np.ndarray:
     return np.linspace(start, stop, count)
 
 
+def _finite(value):
+    """``value`` with every nan or inf float as None (JSON null), lists and dicts walked."""
+    if isinstance(value, dict):
+        return {key: _finite(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(item) for item in value]
+    if isinstance(value, (float, np.floating)):
+        return float(value) if np.isfinite(value) else None
+    return value
+
+
+def _print_json(value, indent: int | None = None) -> None:
+    """Strict JSON on standard output: an undefined number is null, never NaN or Infinity."""
+    json.dump(_finite(value), sys.stdout, indent=indent, allow_nan=False)
+    print()
+
+
 def _cmd_modes(args: argparse.Namespace) -> None:
     modes = load(args.file).modes()
     if args.json:
-        json.dump({
+        _print_json({
             "frequencies_hz": modes.frequencies_hz.tolist(),
             "dof_labels": list(modes.dof_labels),
             "descriptions": list(modes.descriptions),
@@ -67,8 +92,7 @@ def _cmd_modes(args: argparse.Namespace) -> None:
                               for k in range(len(modes))],
             "kinetic_energy": modes.kinetic_energy.tolist(),
             "shapes": modes.shapes.tolist(),
-        }, sys.stdout, indent=1)
-        print()
+        }, indent=1)
         return
     print(f"{'mode':>4}  {'f (Hz)':>9}  {'dominant DOFs (kinetic energy)':<44}  description")
     for k in range(len(modes)):
@@ -86,11 +110,9 @@ def _cmd_frf(args: argparse.Namespace) -> None:
     pairs = [(o, i) for o in range(len(result.outputs)) for i in range(len(result.inputs))]
     names = [f"{result.outputs[o]}/{result.inputs[i]}" for o, i in pairs]
     if args.json:
-        json.dump({"kind": result.kind, "frequencies_hz": freq.tolist(),
+        _print_json({"kind": result.kind, "frequencies_hz": freq.tolist(),
                    "outputs": list(result.outputs), "inputs": list(result.inputs),
-                   "real": result.values.real.tolist(), "imag": result.values.imag.tolist()},
-                  sys.stdout)
-        print()
+                   "real": result.values.real.tolist(), "imag": result.values.imag.tolist()})
     elif args.csv:
         writer = csv.writer(sys.stdout, lineterminator="\n")
         writer.writerow(["frequency_hz", *[f"{n}.{part}" for n in names for part in ("re", "im")]])
@@ -113,11 +135,10 @@ def _cmd_transmitted(args: argparse.Namespace) -> None:
     result = _sweep(lambda f: system.transmitted_forces(f, excitation), freq, "transmitted")
     summed = {name: result.summed_magnitude(name) for name in result.components}
     if args.json:
-        json.dump({"frequencies_hz": freq.tolist(), "input": args.input,
+        _print_json({"frequencies_hz": freq.tolist(), "input": args.input,
                    "isolators": list(result.isolators), "components": list(result.components),
                    "real": result.values.real.tolist(), "imag": result.values.imag.tolist(),
-                   "summed_magnitude": {k: v.tolist() for k, v in summed.items()}}, sys.stdout)
-        print()
+                   "summed_magnitude": {k: v.tolist() for k, v in summed.items()}})
     elif args.csv:
         writer = csv.writer(sys.stdout, lineterminator="\n")
         columns = [f"{iso}.{c}.{part}" for iso in result.isolators for c in result.components
@@ -139,7 +160,7 @@ def _cmd_transmitted(args: argparse.Namespace) -> None:
 def _cmd_static(args: argparse.Namespace) -> None:
     results = load(args.file).static()
     if args.json:
-        json.dump({"cases": [{
+        _print_json({"cases": [{
             "name": r.case,
             "displacements": dict(zip(r.dof_labels, r.displacements.tolist())),
             "applied": r.applied.tolist(),
@@ -147,8 +168,7 @@ def _cmd_static(args: argparse.Namespace) -> None:
             "isolators": [{"name": iso.name, "axial_load": iso.axial_load,
                            "forces": dict(zip(LOCAL_COMPONENTS, iso.forces.tolist())),
                            "deflection": iso.deflection.tolist(), "flags": list(iso.flags)}
-                          for iso in r.isolators]} for r in results]}, sys.stdout, indent=1)
-        print()
+                          for iso in r.isolators]} for r in results]}, indent=1)
         return
     for r in results:
         print(f"load case: {r.case}; total applied force "
@@ -164,21 +184,20 @@ def _cmd_static(args: argparse.Namespace) -> None:
 def _cmd_forcing(args: argparse.Namespace) -> None:
     checks = load(args.file).check_forcing()
     if args.json:
-        json.dump({"forcing": [{
+        _print_json({"forcing": [{
             "name": c.forcing.name, "frequency_hz": c.forcing.frequency_hz,
             "nearest": [{"mode": k + 1, "frequency_hz": f, "ratio": r} for k, f, r in c.nearest],
             "warnings": c.warnings, "transmissibility": c.transmissibility,
             "isolation_db": c.isolation_db, "transmitted": c.transmitted,
-            "summed_vertical_force": c.summed_vertical_force} for c in checks]},
-            sys.stdout, indent=1)
-        print()
+            "summed_vertical_force": c.summed_vertical_force} for c in checks]}, indent=1)
         return
     if not checks:
         print("the model file has no [[forcing]] entries")
     for c in checks:
         near = ", ".join(f"mode {k + 1} at {f:.4g} Hz (ratio {r:.3f})" for k, f, r in c.nearest)
-        print(f"{c.forcing.name}: {c.forcing.frequency_hz:.4g} Hz; nearest {near}; "
-              f"isolation {c.isolation_db:.1f} dB")
+        isolation = (f"isolation {c.isolation_db:.1f} dB" if np.isfinite(c.isolation_db)
+                     else "isolation undefined (the load's resultant is zero)")
+        print(f"{c.forcing.name}: {c.forcing.frequency_hz:.4g} Hz; nearest {near}; {isolation}")
         for warning in c.warnings:
             print(f"  warning: {warning}")
 

@@ -418,6 +418,17 @@ def _schema_error(err: ValidationError, data: Mapping[str, Any], file: str | Non
     # A misspelt key is both unknown and (the right one) missing: the unknown key's
     # message suggests the right one, so it goes first.
     first = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
+    union = [e for e in errors if any(part in _UNION for part in e["loc"])]
+    if first in union:
+        # A forcing's input is a label or a table: pydantic reports both branches, tagged
+        # "str" and "dict[str,float]".  A table's own mistake is the one to report.
+        first = max(union, key=lambda e: len(e["loc"]))
+        first = {**first, "loc": tuple(part for part in first["loc"] if part not in _UNION)}
+        if len(first["loc"]) == len(union[0]["loc"]) - 1:
+            element, key = _location(list(first["loc"]), data)
+            return ModelError('expected a load label such as "machine.Fz", or a table of '
+                              'labels and numbers such as { "machine.Fz" = 1.0 }, got '
+                              f"{first['input']!r}", file=file, element=element, key=key)
     loc = list(first["loc"])
     element, key = _location(loc, data)
     if element is not None:
@@ -429,6 +440,8 @@ def _schema_error(err: ValidationError, data: Mapping[str, Any], file: str | Non
                    f"{', '.join(allowed)}")
     elif kind == "missing":
         message = "missing required key"
+    elif kind == "float_type" and any(part in _UNION for part in errors[0]["loc"]):
+        message = f"expected a number (an amplitude), got {first['input']!r}"
     elif kind in ("model_type", "dict_type"):
         message = f"expected a table (key = value pairs), got {first['input']!r}"
     elif kind == "too_short":
@@ -437,6 +450,10 @@ def _schema_error(err: ValidationError, data: Mapping[str, Any], file: str | Non
     else:
         message = f"{first['msg'][0].lower()}{first['msg'][1:]}, got {first['input']!r}"
     return ModelError(message, file=file, element=element, key=key)
+
+
+#: The tags pydantic puts in an error's location for the branches of a union.
+_UNION = ("str", "dict[str,float]")
 
 
 def _allowed_keys(loc: tuple[Any, ...]) -> list[str]:

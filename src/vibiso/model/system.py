@@ -482,6 +482,12 @@ def _check_scale(system: System) -> None:
     for n, forcing in enumerate(system.forcing):
         omega = 2 * np.pi * forcing.frequency_hz
         try:
+            if not any(forcing.excitation.values()):
+                zero = "amplitude 0" if forcing.amplitude == 0 else "every amplitude 0"
+                raise ModelError(f"the load is zero ({zero}), so nothing is transmitted and "
+                                 "its isolation is undefined; give a non-zero amplitude (N or "
+                                 "N m), or remove the entry",
+                                 key="amplitude" if forcing.amplitude == 0 else "input")
             check(omega ** 2 * heaviest, "the inertia force (2 pi frequency_hz)^2 x the "
                   "largest mass or inertia", "frequency_hz")
             for label, value in forcing.excitation.items():
