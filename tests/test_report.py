@@ -124,3 +124,21 @@ def test_static_flags_and_forcing_warnings_reach_the_page(two_stage):
     assert "shaft at 8 Hz is near mode 3 at 7.548 Hz" in html
     assert "rated &lt;two-stage&gt; &amp; co" in html     # names are escaped
     assert "(in memory)" in html
+
+
+def test_hostile_names_are_escaped_in_the_page_and_every_json_block():
+    from hostile import NAMES, hostile_model
+
+    html = render_report(collect(vibiso.load(hostile_model())))
+    for name in NAMES:
+        assert name not in html, name
+    blocks = re.findall(r'<script id="([\w-]+)" type="application/json">(.*?)</script>', html,
+                        flags=re.S)
+    assert [element for element, _ in blocks] == ["view3d-data", "figures-data"]
+    for _, block in blocks:
+        assert "<" not in block and ">" not in block
+    geometry = _embedded(html, "view3d-data")
+    assert [b["name"] for b in geometry["bodies"]] == [NAMES[0], NAMES[1]]  # JSON keeps them
+    figures = _embedded(html, "figures-data")
+    rows = figures["fig-strain"]["data"][0]["y"]
+    assert rows[0] == "&lt;a href=\"https://example.com/\"&gt;U1&lt;/a&gt;"  # plotly: text

@@ -27,9 +27,19 @@ if TYPE_CHECKING:
 __all__ = ["write_report", "render_report", "collect", "ReportData", "STEPS"]
 
 
+#: Characters escaped in inline JSON: ``<`` so that no ``</script>``, ``<!--`` or
+#: ``<script`` in a name can end the block or switch the parser's state, and the two
+#: line separators that older JavaScript treats as line ends.
+_SCRIPT_ESCAPES = {"<": "\\u003c", ">": "\\u003e", "&": "\\u0026", "\u2028": "\\u2028",
+                   "\u2029": "\\u2029"}
+
+
 def _script_json(value: Any) -> str:
-    """JSON safe inside a <script> element (no "</" can close it early)."""
-    return json.dumps(value, allow_nan=False, separators=(",", ":")).replace("</", "<\\/")
+    """JSON safe inside a <script> element: no ``<`` at all, so nothing can close it."""
+    text = json.dumps(value, allow_nan=False, separators=(",", ":"))
+    for char, escape in _SCRIPT_ESCAPES.items():
+        text = text.replace(char, escape)
+    return text
 
 
 def _vector(values: np.ndarray, digits: int = 4) -> str:

@@ -12,13 +12,27 @@ from numpy.typing import NDArray
 from ..model.labels import DOF_NAMES, LOAD_NAMES
 from .data import ReportData
 
-__all__ = ["db", "mode_labels", "view3d_geometry", "mode_bars", "energy_heatmap",
+__all__ = ["db", "text", "mode_labels", "view3d_geometry", "mode_bars", "energy_heatmap",
            "strain_heatmap", "transmitted_figure", "frf_figure", "box_size"]
 
 Figure = dict[str, Any]
 #: Curves below this fraction of their panel's peak everywhere are roundoff of a zero.
 ZERO_SHARE = 1e-9
 _FONT = {"family": "system-ui, -apple-system, Segoe UI, Roboto, sans-serif", "size": 12}
+
+
+def text(label: str) -> str:
+    """A name or label as plotly shows it: literally, never as markup.
+
+    Plotly renders a subset of HTML in titles, tick labels, legends and hover
+    text (``<a href>``, ``<b>``, ``<br>``); with ``&``, ``<`` and ``>`` as
+    entities a name such as ``<a href=x>`` is drawn as those characters.
+    """
+    return label.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+
+
+def _texts(labels) -> list[str]:
+    return [text(label) for label in labels]
 
 
 def db(values: NDArray[np.float64]) -> list[float | None]:
@@ -50,7 +64,11 @@ def _layout(title: str, **extra: Any) -> dict[str, Any]:
 
 
 def view3d_geometry(data: ReportData) -> dict[str, Any]:
-    """What the 3D view and its animation need: boxes, isolators, mode motions."""
+    """What the 3D view and its animation need: boxes, isolators, mode motions.
+
+    Names and labels are as given (the page sets them as text); the viewer
+    escapes what it hands to plotly with the same rule as :func:`text`.
+    """
     system, modes = data.system, data.modes
     bodies, extent_points = [], []
     for body in system.bodies:
@@ -95,12 +113,12 @@ def mode_bars(data: ReportData) -> Figure:
     modes, labels = data.modes, mode_labels(data)
     buttons = [{"label": label, "method": "update",
                 "args": [{"y": [modes.shapes[:, k].tolist()]},
-                         {"title.text": f"Mode {label}: {modes.descriptions[k]}"}]}
+                         {"title.text": text(f"Mode {label}: {modes.descriptions[k]}")}]}
                for k, label in enumerate(labels)]
     return {
-        "data": [{"type": "bar", "x": list(modes.dof_labels), "y": modes.shapes[:, 0].tolist(),
+        "data": [{"type": "bar", "x": _texts(modes.dof_labels), "y": modes.shapes[:, 0].tolist(),
                   "marker": {"color": "#3b6ea5"}, "name": "mode shape"}],
-        "layout": _layout(f"Mode {labels[0]}: {modes.descriptions[0]}",
+        "layout": _layout(text(f"Mode {labels[0]}: {modes.descriptions[0]}"),
                           yaxis={"title": {"text": "mass-normalised component"}},
                           xaxis={"tickangle": -60, "automargin": True},
                           updatemenus=[{"buttons": buttons, "x": 1.0, "xanchor": "right",
@@ -128,8 +146,8 @@ def strain_heatmap(data: ReportData) -> Figure:
 def _heatmap(values: NDArray[np.float64], rows: list[str], columns: list[str],
              title: str) -> Figure:
     return {
-        "data": [{"type": "heatmap", "z": np.clip(values, 0, None).tolist(), "x": columns,
-                  "y": rows, "zmin": 0, "zmax": 1,
+        "data": [{"type": "heatmap", "z": np.clip(values, 0, None).tolist(),
+                  "x": _texts(columns), "y": _texts(rows), "zmin": 0, "zmax": 1,
                   "colorscale": [[0.0, "#ffffff"], [0.25, "#c6dbef"], [1.0, "#08306b"]],
                   "colorbar": {"title": {"text": "share"}},
                   "hovertemplate": "%{y} in mode %{x}: %{z:.3f}<extra></extra>"}],
@@ -153,7 +171,7 @@ def transmitted_figure(data: ReportData, body: str) -> Figure:
     paper's Figures 9 and 10.  A component that stays below :data:`ZERO_SHARE`
     of its panel's largest value is zero by symmetry and is not drawn.
     """
-    traces, layout = [], _layout(f"Force on the foundation per unit load on {body} "
+    traces, layout = [], _layout(f"Force on the foundation per unit load on {text(body)} "
                                  "(sum over grounded isolators of |F|, dB re 1 N per N "
                                  "or per N m)", height=640, showlegend=True)
     colours = {"Fx": "#1f77b4", "Fy": "#2ca02c", "Fz": "#d62728"}
@@ -199,8 +217,9 @@ def frf_figure(data: ReportData, body: str) -> Figure:
         traces.append({"type": "scatter", "mode": "lines",
                        "x": result.frequencies_hz.tolist(),
                        "y": db(np.abs(result.select(output, input))),
-                       "name": f"{output} / {input}", "meta": {"output": output, "input": input}})
+                       "name": text(f"{output} / {input}"),
+                       "meta": {"output": output, "input": input}})
     return {"data": traces, "layout": _layout(
-        f"Driving-point receptance of {body} (dB re 1 m/N, or rad/(N m) for rotations)",
+        f"Driving-point receptance of {text(body)} (dB re 1 m/N, or rad/(N m) for rotations)",
         height=420, xaxis={"type": "log", "title": {"text": "frequency (Hz)"}},
         yaxis={"title": {"text": "dB"}}, shapes=_forcing_lines(data, "x"))}

@@ -14,6 +14,8 @@
   const EDGES = [[0, 1], [1, 3], [3, 2], [2, 0], [4, 5], [5, 7], [7, 6], [6, 4],
                  [0, 4], [1, 5], [2, 6], [3, 7]];
   let mode = 0, phase = Math.PI / 2, running = true;
+  // Plotly draws some HTML in hover text and names; a name is shown as itself.
+  const text = (s) => String(s).replace(/&/g, "&amp;").replace(/</g, "&lt;").replace(/>/g, "&gt;");
 
   function move(point, bodyIndex, scale) {
     if (bodyIndex === null || bodyIndex === undefined) return point;
@@ -46,7 +48,7 @@
   function traces() {
     const g = geometry();
     const out = G.bodies.map((b, n) => ({
-      type: "mesh3d", name: b.name, hovertext: b.name, hoverinfo: "text",
+      type: "mesh3d", name: text(b.name), hovertext: text(b.name), hoverinfo: "text",
       x: g.boxes[n].map((v) => v[0]), y: g.boxes[n].map((v) => v[1]), z: g.boxes[n].map((v) => v[2]),
       i: FACES.map((f) => f[0]), j: FACES.map((f) => f[1]), k: FACES.map((f) => f[2]),
       color: b.intermediate ? "#e67e22" : "#3b6ea5", opacity: 0.45, flatshading: true,
@@ -57,7 +59,7 @@
                y: g.struts.y, z: g.struts.z, line: { color: "#c0392b", width: 5 }, hoverinfo: "skip" });
     out.push({ type: "scatter3d", mode: "markers", name: "attachments", x: g.tops.x, y: g.tops.y,
                z: g.tops.z, marker: { size: 3, color: "#c0392b" },
-               text: G.isolators.map((iso) => iso.name), hoverinfo: "text" });
+               text: G.isolators.map((iso) => text(iso.name)), hoverinfo: "text" });
     return out;
   }
 
