@@ -231,3 +231,24 @@ def test_forcing_input_of_the_wrong_type_says_what_is_expected(value, key, match
     data["forcing"][0]["input"] = value
     with pytest.raises(ModelError, match=rf"^forcing\[0\]\.{key}: {match}$"):
         vibiso.load(data)
+
+
+def test_a_load_whose_resultant_is_zero_has_undefined_isolation_not_nan(tmp_path, capsys):
+    """Equal and opposite forces on two bodies: nothing to normalise the transmitted force by."""
+    from vibiso.cli import main
+    from vibiso.report import collect, render_report
+
+    text = GENSET.read_text(encoding="utf-8").replace(
+        'input = { "genset.Fy" = 1.0, "genset.Fz" = 1.0 }',
+        'input = { "genset.Fz" = 1.0, "raft.Fz" = -1.0 }')
+    path = _write(tmp_path, text)
+    assert main(["forcing", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "1st order residual unbalance: 25 Hz;" in out
+    assert "isolation undefined (the load's resultant is zero)" in out and "nan" not in out
+    assert main(["forcing", str(path), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out, parse_constant=_reject)
+    assert data["forcing"][2]["isolation_db"] is None
+    assert data["forcing"][2]["transmissibility"] is None
+    html = render_report(collect(vibiso.load(path)))
+    assert "<td>undefined</td><td>undefined</td>" in html and ">nan<" not in html

@@ -42,6 +42,12 @@ def _script_json(value: Any) -> str:
     return text
 
 
+def _number(value: float, spec: str) -> str:
+    """A number for the page; "undefined" where it is not finite (a load whose resultant is
+    zero has no transmissibility)."""
+    return format(value, spec) if np.isfinite(value) else "undefined"
+
+
 def _vector(values: np.ndarray, digits: int = 4) -> str:
     return ", ".join(f"{v:.{digits}g}" for v in values)
 
@@ -105,7 +111,8 @@ def render_report(data: ReportData) -> str:
         "forcing": [{"name": c.forcing.name, "frequency": c.forcing.frequency_hz,
                      "nearest": "; ".join(f"mode {k + 1} at {f:.4g} Hz ({r:.3f})"
                                           for k, f, r in c.nearest),
-                     "transmissibility": c.transmissibility, "isolation_db": c.isolation_db,
+                     "transmissibility": _number(c.transmissibility, ".4g"),
+                     "isolation_db": _number(c.isolation_db, ".1f"),
                      "summed_vertical_force": c.summed_vertical_force, "warnings": c.warnings}
                     for c in data.forcing],
         "transmitted_ids": transmitted_ids, "frf_ids": frf_ids,
