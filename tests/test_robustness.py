@@ -252,3 +252,24 @@ def test_a_load_whose_resultant_is_zero_has_undefined_isolation_not_nan(tmp_path
     assert data["forcing"][2]["transmissibility"] is None
     html = render_report(collect(vibiso.load(path)))
     assert "<td>undefined</td><td>undefined</td>" in html and ">nan<" not in html
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # the modal path's, until it is fixed
+@pytest.mark.parametrize("command", ["frf", "transmitted"])
+def test_undamped_resonance_never_prints_nan(capsys, command):
+    """The issue's repro: exactly at a natural frequency of an undamped model."""
+    from vibiso.cli import main
+
+    args = [command, str(SINGLE), "--input", "machine.Fy",
+            "--freq", "20.078349490401106:20.078349490401106:1", "--json"]
+    if command == "frf":
+        args += ["--output", "machine.y"]
+    status = main(args)
+    out, err = capsys.readouterr()
+    if status == 0:
+        data = json.loads(out, parse_constant=_reject)
+        assert None not in np.ravel(data["real"]).tolist()
+    else:
+        assert status == 1 and out == ""
+        assert (f"vibiso: error: {command}: the response is undefined (nan) at 20.07834949 Hz, "
+                "as for an undamped model driven exactly at a natural frequency") in err

@@ -107,6 +107,7 @@ def _cmd_frf(args: argparse.Namespace) -> None:
     system = load(args.file)
     result = _sweep(lambda f: system.frf(f, inputs=args.input, outputs=args.output,
                                          kind=args.kind), freq, "frf")
+    _defined(result.values, freq, "frf")
     pairs = [(o, i) for o in range(len(result.outputs)) for i in range(len(result.inputs))]
     names = [f"{result.outputs[o]}/{result.inputs[i]}" for o, i in pairs]
     if args.json:
@@ -133,6 +134,7 @@ def _cmd_transmitted(args: argparse.Namespace) -> None:
     excitation = dict.fromkeys(args.input, 1.0)
     system = load(args.file)
     result = _sweep(lambda f: system.transmitted_forces(f, excitation), freq, "transmitted")
+    _defined(result.values, freq, "transmitted")
     summed = {name: result.summed_magnitude(name) for name in result.components}
     if args.json:
         _print_json({"frequencies_hz": freq.tolist(), "input": args.input,
@@ -274,6 +276,17 @@ def _sweep(compute, freq: np.ndarray, what: str):
         return parts[0]
     return dataclasses.replace(parts[0], frequencies_hz=freq,
                                values=np.concatenate([p.values for p in parts]))
+
+
+def _defined(values: np.ndarray, freq: np.ndarray, what: str) -> None:
+    """Refuse to print a sweep with nan in it; say where, and the likely cause."""
+    bad = np.isnan(values).reshape(len(freq), -1).any(axis=1)
+    if bad.any():
+        where = ", ".join(f"{f:.10g}" for f in freq[bad][:5]) + (", ..." if bad.sum() > 5 else "")
+        raise VibisoError(f"{what}: the response is undefined (nan) at {where} Hz, as for an "
+                          "undamped model driven exactly at a natural frequency; give the "
+                          "isolators a loss_factor or damping, or leave that frequency out of "
+                          "--freq")
 
 
 def _cmd_report(args: argparse.Namespace) -> None:
