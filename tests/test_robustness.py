@@ -14,6 +14,7 @@ import pytest
 
 import vibiso
 from vibiso import ModelError, VibisoError
+from vibiso.io.model_file import load_dict
 from vibiso.model import geometry
 
 from conftest import EXAMPLES
@@ -129,12 +130,12 @@ LIMIT = r"too large: numbers, and the quantities vibiso derives from them, must 
      r'isolators\[0\] "I1"\.stiffness: 1e\+308 is '),
     ('name = "paper single-stage example"', "gravity = [0, 0, -1e308]", r"gravity: -1e\+308 is "),
     ("cog = [0.0, 0.0, 0.0]", "cog = [0, 0, 1e60]",
-     r'body "machine"\.cog: the inertia about the origin, mass x \|cog\|\^2, reaches 1e\+124, '),
+     r'bodies\[0\] "machine"\.cog: the inertia about the origin, mass x \|cog\|\^2, reaches 1e\+124, '),
     ("point_a = [1.0, 0.50, -0.95]", "point_a = [1.0, 0.50, -1e50]",
-     r'isolator "I1"\.stiffness: the stiffness carried to the CoG of "machine" \(lever arm '
+     r'isolators\[0\] "I1"\.stiffness: the stiffness carried to the CoG of "machine" \(lever arm '
      r"1e\+50 m\) reaches 4\.375e\+106, "),
     ('name = "paper single-stage example"', "gravity = [0, 0, -1e99]",
-     r'body "machine"\.mass: the weight, mass x \|gravity\| \(1e\+99 m/s\^2\), reaches 1e\+103, '),
+     r'bodies\[0\] "machine"\.mass: the weight, mass x \|gravity\| \(1e\+99 m/s\^2\), reaches 1e\+103, '),
     ('name = "paper single-stage example"',
      '[[forcing]]\nname = "f"\nfrequency_hz = 1e60\ninput = "machine.Fz"\n',
      r'forcing\[0\] "f"\.frequency_hz: the inertia force \(2 pi frequency_hz\)\^2 x the largest '
@@ -145,6 +146,22 @@ def test_products_that_would_overflow_are_refused_at_load(tmp_path, old, new, ma
     path = _write(tmp_path, TEXT.replace(old, new, 1))
     with pytest.raises(ModelError, match=r"m\.toml: " + match + LIMIT):
         vibiso.load(path)
+
+
+@pytest.mark.parametrize("change, match", [
+    ({"intermediate": {"mass": 500.0, "inertia": [5.4, 8.3, 10.4], "cog": [0, 0, 1e60]}},
+     r'isolators\[0\] "I1"\.intermediate\.cog: the inertia about the origin'),
+    ({"lower_stiffness": [1e99] * 6, "point_b": [0, 0, 1e10]},
+     r'isolators\[0\] "I1"\.lower_stiffness: the stiffness carried to the CoG of "I1\.mass"'),
+    ({"point_a": [1e60, 0, 0]}, r'isolators\[0\] "I1"\.point_a: the inertia about the origin, '
+     r"mass x \|cog\|\^2, reaches 5e\+122, .* \(the intermediate mass's cog, which defaults "
+     r"to point_a\)$"),
+])
+def test_a_two_stage_isolators_parts_are_named_as_in_the_file(change, match):
+    data = tomllib.loads((EXAMPLES / "paper_two_stage.toml").read_text(encoding="utf-8"))
+    data["isolators"][0].update(change)
+    with pytest.raises(ModelError, match=r"^two\.toml: " + match):
+        load_dict(data, file="two.toml")
 
 
 def test_the_sum_of_stiffnesses_on_a_body_is_checked():

@@ -250,10 +250,54 @@ def _build(model: ModelFile, base: Path) -> System:
         except ModelError as err:
             raise err.located(element=f'forcing[{n}] "{entry.name}"') from None
     # DOF order: bodies in file order, then intermediate masses in isolator order.
-    system = System(bodies=(*bodies, *intermediates), isolators=tuple(springs), name=model.name,
-                    gravity=gravity, load_cases=tuple(load_cases), forcing=tuple(forcing))
+    try:
+        system = System(bodies=(*bodies, *intermediates), isolators=tuple(springs),
+                        name=model.name, gravity=gravity, load_cases=tuple(load_cases),
+                        forcing=tuple(forcing))
+    except ModelError as err:
+        raise _in_file_terms(err, model) from None
     _check_labels(system, model)
     return system
+
+
+#: A two-stage isolator's lower spring takes these keys from lower_<key> when given.
+_LOWER_KEYS = ("stiffness", "loss_factor", "damping", "frequency_table")
+
+
+def _in_file_terms(err: ModelError, model: ModelFile) -> ModelError:
+    """A System's error about ``body "B"`` or ``isolator "S"`` as the file's element and key.
+
+    The System holds what the file's entries became: a two-stage isolator ``I1``
+    is the body ``I1.mass`` and the springs ``I1.upper`` and ``I1.lower``.
+    """
+    match = re.fullmatch(r'(body|isolator) "(.*)"', err.element or "", flags=re.S)
+    if match is None:
+        return err
+    kind, name = match.groups()
+    bodies = {entry.name: n for n, entry in enumerate(model.bodies)}
+    isolators = {entry.name: n for n, entry in enumerate(model.isolators)}
+    key = err.key
+    if kind == "body" and name in bodies:
+        element = f'bodies[{bodies[name]}] "{name}"'
+    elif kind == "isolator" and name in isolators:
+        element = f'isolators[{isolators[name]}] "{name}"'
+    else:
+        owner, _, part = name.rpartition(".")
+        if owner not in isolators or (kind, part) not in (("body", "mass"),
+                                                           ("isolator", "upper"),
+                                                           ("isolator", "lower")):
+            return err
+        entry = model.isolators[isolators[owner]]
+        element = f'isolators[{isolators[owner]}] "{owner}"'
+        if part == "mass" and key == "cog" and entry.intermediate.cog is None:
+            key = "point_a"
+            message = f"{err.message} (the intermediate mass's cog, which defaults to point_a)"
+            return ModelError(message, file=err.file, element=element, key=key)
+        if part == "mass":
+            key = f"intermediate.{key}" if key else "intermediate"
+        elif part == "lower" and key in _LOWER_KEYS and getattr(entry, f"lower_{key}") is not None:
+            key = f"lower_{key}"
+    return ModelError(err.message, file=err.file, element=element, key=key)
 
 
 def _forcing(entry: ForcingEntry, bodies: list[RigidBody]) -> Forcing:
