@@ -290,3 +290,12 @@ def test_undamped_resonance_never_prints_nan(capsys, command):
         assert status == 1 and out == ""
         assert (f"vibiso: error: {command}: the response is undefined (nan) at 20.07834949 Hz, "
                 "as for an undamped model driven exactly at a natural frequency") in err
+
+
+@pytest.mark.parametrize("source, match", [
+    (None, "got NoneType"), (123, "got int"), (["m.toml"], "got list"), (b"m.toml", "got bytes"),
+    ("", r'got an empty path \(""\)'),
+])
+def test_load_of_something_that_is_not_a_model(source, match):
+    with pytest.raises(ModelError, match=r"^expected the path of a TOML model file.*" + match):
+        vibiso.load(source)

@@ -52,6 +52,11 @@ def load(source: str | PathLike[str] | Mapping[str, Any]) -> System:
     """
     if isinstance(source, Mapping):
         return load_dict(source)
+    if not isinstance(source, (str, PathLike)) or isinstance(source, bytes):
+        raise ModelError("expected the path of a TOML model file (a str or a pathlib.Path), or "
+                         f"the model as a dict, got {type(source).__name__}")
+    if not str(source).strip():
+        raise ModelError('expected the path of a TOML model file, got an empty path ("")')
     path = Path(source)
     try:
         raw = path.read_bytes()
