@@ -299,3 +299,30 @@ def test_undamped_resonance_never_prints_nan(capsys, command):
 def test_load_of_something_that_is_not_a_model(source, match):
     with pytest.raises(ModelError, match=r"^expected the path of a TOML model file.*" + match):
         vibiso.load(source)
+
+
+# --- the report's and the notebook's arguments -------------------------------------------
+
+def test_report_arguments_are_checked(tmp_path):
+    from vibiso.report import collect, write_report
+
+    system = vibiso.load(SINGLE)
+    with pytest.raises(ModelError, match=r"^system: expected a vibiso\.System, got str$"):
+        collect("model.toml")
+    with pytest.raises(ModelError, match=r"^frequencies_hz: expected numbers, got a string"):
+        collect(system, frequencies_hz="abc")
+    with pytest.raises(ModelError, match=r"^source: cannot read the model file '.*missing\.toml'"):
+        collect(system, source=tmp_path / "missing.toml")
+    with pytest.raises(VibisoError, match=r"^cannot write the report .*r\.html: No such file"):
+        write_report(system, tmp_path / "no" / "r.html")
+    with pytest.raises(ModelError, match=r"^path: expected the report's file name, got int$"):
+        write_report(system, 5)
+
+
+@pytest.mark.parametrize("function", ["system_html", "modes_html", "frf_html",
+                                      "transmitted_html"])
+def test_notebook_functions_check_their_argument(function):
+    from vibiso import notebook
+
+    with pytest.raises(ModelError, match=r"^expected a vibiso \w+, got str$"):
+        getattr(notebook, function)("x")

@@ -304,8 +304,8 @@ def _cmd_report(args: argparse.Namespace) -> None:
         try:
             write_report(system, args.output, source=args.file,
                          on_step=lambda step: bar.update(1))
-        except OSError as err:
-            raise VibisoError(f"-o: cannot write {args.output}: {err.strerror or err}") from None
+        except VibisoError as err:
+            raise VibisoError(f"-o: {err}") from None
 
 
 def _parser() -> argparse.ArgumentParser:

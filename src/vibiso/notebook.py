@@ -13,12 +13,23 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .errors import ModelError
+
 if TYPE_CHECKING:
     from .engine.modes import Modes
     from .model.system import System
     from .analysis.response import FrequencyResponse, TransmittedForces
 
 __all__ = ["system_html", "modes_html", "frf_html", "transmitted_html"]
+
+def _expect(value: object, module: str, name: str) -> None:
+    """Refuse an argument of the wrong type with a message, not an AttributeError."""
+    import importlib
+
+    kind = getattr(importlib.import_module(module, __package__), name)
+    if not isinstance(value, kind):
+        raise ModelError(f"expected a vibiso {name}, got {type(value).__name__}")
+
 
 _CELL = ' style="text-align:left;vertical-align:top;padding:1px 8px"'
 
@@ -74,6 +85,7 @@ def system_html(system: System) -> str:
     -------
     str
     """
+    _expect(system, ".model.system", "System")
     bodies = [(b.name, f"{b.mass:.6g}", _numbers(np.diag(b.inertia)), _numbers(b.cog))
               for b in system.bodies]
     isolators = [(i.name, f"{i.body_a} \N{RIGHTWARDS ARROW} {i.body_b}", _numbers(i.point_a),
@@ -101,6 +113,7 @@ def modes_html(modes: Modes) -> str:
     -------
     str
     """
+    _expect(modes, ".engine.modes", "Modes")
     rows = [(k + 1, f"{modes.frequencies_hz[k]:.2f}",
              ", ".join(f"{label} {100 * share:.0f}%" for label, share in modes.dominant_dofs(k)),
              modes.descriptions[k]) for k in range(len(modes))]
@@ -121,6 +134,7 @@ def frf_html(result: FrequencyResponse) -> str:
     -------
     str
     """
+    _expect(result, ".analysis.response", "FrequencyResponse")
     rows = [(output, input, *_peak(result.frequencies_hz, np.abs(result.values[:, o, i])))
             for o, output in enumerate(result.outputs) for i, input in enumerate(result.inputs)]
     return _block(
@@ -142,6 +156,7 @@ def transmitted_html(result: TransmittedForces) -> str:
     -------
     str
     """
+    _expect(result, ".analysis.response", "TransmittedForces")
     excitation = ", ".join(label if amplitude == 1 else
                            f"{label} \N{MULTIPLICATION SIGN} {_complex(amplitude)}"
                            for label, amplitude in result.excitation.items())

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..errors import ModelError, VibisoError
 from . import figures
 from .data import STEPS, ReportData, collect
 
@@ -146,8 +147,21 @@ def write_report(system: System, path: str | Path, *, source: str | Path | None 
     -------
     Path
         ``path``.
+
+    Raises
+    ------
+    VibisoError
+        When the file cannot be written (a ``ModelError`` for a bad argument).
     """
+    try:
+        out = Path(path)
+    except TypeError:
+        raise ModelError(f"expected the report's file name, got {type(path).__name__}",
+                         key="path") from None
     data = collect(system, source=source, on_step=on_step)
-    out = Path(path)
-    out.write_text(render_report(data), encoding="utf-8")
+    page = render_report(data)
+    try:
+        out.write_text(page, encoding="utf-8")
+    except OSError as err:
+        raise VibisoError(f"cannot write the report {out}: {err.strerror or err}") from None
     return out

@@ -16,7 +16,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import __version__
-from ..errors import AnalysisError
+from ..errors import AnalysisError, ModelError
+from ..model import coerce
 from ..analysis.forcing import ForcingCheck
 from ..engine.modes import EffectiveMass, Modes, effective_mass, strain_energy
 from ..model.labels import LOAD_NAMES
@@ -96,6 +97,22 @@ def collect(system: System, source: str | Path | None = None,
         Called with each name of :data:`STEPS` once that step is done
         (a progress bar's hook).
     """
+    from ..model.system import System
+
+    if not isinstance(system, System):
+        raise ModelError(f"expected a vibiso.System, got {type(system).__name__}", key="system")
+    if on_step is not None and not callable(on_step):
+        raise ModelError(f"expected a function of the step's name, got {on_step!r}",
+                         key="on_step")
+    if frequencies_hz is not None:
+        frequencies_hz = coerce.as_float_array(frequencies_hz, "frequencies_hz")
+    source_bytes = None
+    if source is not None:
+        try:
+            source_bytes = Path(source).read_bytes()
+        except (OSError, TypeError) as err:
+            raise ModelError(f"cannot read the model file {source!r}: "
+                             f"{getattr(err, 'strerror', None) or err}", key="source") from None
     step = on_step or (lambda name: None)
     modes = system.modes()
     mass = effective_mass(system, modes)
@@ -124,9 +141,8 @@ def collect(system: System, source: str | Path | None = None,
             for load in loads:
                 transmitted[load] = system.transmitted_forces(freq, load)
     step("frequency response")
-    if source is not None:
-        path = Path(source)
-        name, digest = path.name, hashlib.sha256(path.read_bytes()).hexdigest()
+    if source_bytes is not None:
+        name, digest = Path(source).name, hashlib.sha256(source_bytes).hexdigest()
     else:
         name, digest = "(in memory)", None
     return ReportData(system=system, source_name=name, source_sha256=digest,
