@@ -111,7 +111,7 @@ def collect(system: System, source: str | Path | None = None,
         try:
             source_bytes = Path(source).read_bytes()
         except (OSError, TypeError) as err:
-            raise ModelError(f"cannot read the model file {source!r}: "
+            raise ModelError(f"cannot read the model file {str(source)!r}: "
                              f"{getattr(err, 'strerror', None) or err}", key="source") from None
     step = on_step or (lambda name: None)
     modes = system.modes()
