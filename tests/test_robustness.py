@@ -326,3 +326,13 @@ def test_notebook_functions_check_their_argument(function):
 
     with pytest.raises(ModelError, match=r"^expected a vibiso \w+, got str$"):
         getattr(notebook, function)("x")
+
+
+def test_freq_beyond_what_the_model_can_be_solved_at(capsys):
+    from vibiso.cli import main
+
+    assert main(["transmitted", str(SINGLE), "--input", "machine.Fz", "--freq", "1:1e60:3"]) == 1
+    assert (r"vibiso: error: --freq: at 1e+60 Hz the inertia force (2 pi f)^2 x the largest mass "
+            "or inertia (10000) exceeds 1e+100") in capsys.readouterr().err
+    assert main(["transmitted", str(SINGLE), "--input", "machine.Fz", "--freq", "1e6:1e7:2"]) == 0
+    assert "      1e+07  " in capsys.readouterr().out

@@ -64,6 +64,21 @@ def _frequencies(text: str, log: bool) -> np.ndarray:
     return np.linspace(start, stop, count)
 
 
+def _hz(f: float) -> str:
+    """A frequency for the text tables: fixed point, or exponent when it would not fit."""
+    return f"{f:>11.4f}" if f < 1e6 else f"{f:>11.5g}"
+
+
+def _within_reach(system, freq: np.ndarray) -> None:
+    """Refuse a grid whose inertia forces (2 pi f)^2 m would overflow the solve."""
+    largest = max(max(body.mass, float(np.abs(body.inertia).max())) for body in system.bodies)
+    top = float(freq.max())
+    if (2 * np.pi * top) ** 2 * largest > LARGEST:
+        raise VibisoError(f"--freq: at {top:g} Hz the inertia force (2 pi f)^2 x the largest "
+                          f"mass or inertia ({largest:g}) exceeds {LARGEST:g}, beyond what "
+                          "vibiso computes with; give a lower STOP")
+
+
 def _finite(value):
     """``value`` with every nan or inf float as None (JSON null), lists and dicts walked."""
     if isinstance(value, dict):
@@ -105,6 +120,7 @@ def _cmd_modes(args: argparse.Namespace) -> None:
 def _cmd_frf(args: argparse.Namespace) -> None:
     freq = _frequencies(args.freq, args.log)
     system = load(args.file)
+    _within_reach(system, freq)
     result = _sweep(lambda f: system.frf(f, inputs=args.input, outputs=args.output,
                                          kind=args.kind), freq, "frf")
     _defined(result.values, freq, "frf")
@@ -126,13 +142,14 @@ def _cmd_frf(args: argparse.Namespace) -> None:
         for f, row in zip(freq, result.values):
             cells = [f"{abs(row[o, i]):>18.6e} {np.degrees(np.angle(row[o, i])):>+11.2f}"
                      for o, i in pairs]
-            print(f"{f:>11.4f}  " + "  ".join(cells))
+            print(f"{_hz(f)}  " + "  ".join(cells))
 
 
 def _cmd_transmitted(args: argparse.Namespace) -> None:
     freq = _frequencies(args.freq, args.log)
     excitation = dict.fromkeys(args.input, 1.0)
     system = load(args.file)
+    _within_reach(system, freq)
     result = _sweep(lambda f: system.transmitted_forces(f, excitation), freq, "transmitted")
     _defined(result.values, freq, "transmitted")
     summed = {name: result.summed_magnitude(name) for name in result.components}
@@ -156,7 +173,7 @@ def _cmd_transmitted(args: argparse.Namespace) -> None:
               f"sum over {len(result.isolators)} grounded isolators of |component|")
         print(f"{'f (Hz)':>11}  " + "  ".join(f"{'sum|' + c + '|':>12}" for c in result.components))
         for n, f in enumerate(freq):
-            print(f"{f:>11.4f}  " + "  ".join(f"{summed[c][n]:>12.5e}" for c in result.components))
+            print(f"{_hz(f)}  " + "  ".join(f"{summed[c][n]:>12.5e}" for c in result.components))
 
 
 def _cmd_static(args: argparse.Namespace) -> None:
@@ -239,6 +256,7 @@ def _cmd_plot(args: argparse.Namespace) -> None:
     else:
         freq = (_frequencies(args.freq, args.log) if args.freq
                 else default_frequencies(system.modes().frequencies_hz, forcing_hz))
+        _within_reach(system, freq)
         inputs = args.input or [f"{first}.Fz"]
         if args.what == "frf":
             result = system.frf(freq, inputs=inputs, outputs=args.output or [f"{first}.z"],
