@@ -336,3 +336,19 @@ def test_freq_beyond_what_the_model_can_be_solved_at(capsys):
             "or inertia (10000) exceeds 1e+100") in capsys.readouterr().err
     assert main(["transmitted", str(SINGLE), "--input", "machine.Fz", "--freq", "1e6:1e7:2"]) == 0
     assert "      1e+07  " in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("table, match", [
+    ({"stiffness_ratio": [1e99, 1.0, 1.0]}, "ratio x"),
+    ({"loss_factor": [1e99, 0.0, 0.0]}, "ratio x"),
+])
+def test_a_frequency_table_that_would_overflow_is_refused(table, match):
+    data = tomllib.loads(TEXT)
+    data["isolators"][0]["frequency_table"] = {
+        "frequency_hz": [10.0, 100.0, 1000.0], "stiffness_ratio": [1.0, 1.35, 1.9],
+        "loss_factor": [0.08, 0.11, 0.15], **table}
+    with pytest.raises(ModelError, match=r'^f\.toml: isolators\[0\] "I1"\.frequency_table: the '
+                       r"table's largest stiffness ratio x \(1 \+ its largest loss factor\) x the "
+                       r'stiffness carried to the CoG of "machine" \(lever arm 1\.46714 m\) '
+                       r"reaches [0-9.]+e\+10[0-9], too large"):
+        load_dict(data, file="f.toml")

@@ -455,6 +455,7 @@ def _check_scale(system: System) -> None:
     summed = np.zeros(len(system.bodies))
     for iso in system.isolators:
         ratio = 1.0 if iso.table is None else float(np.max(iso.table.ratio))
+        table_loss = 0.0 if iso.table is None else float(np.max(iso.table.loss_factor))
         on_a, on_b = iso.force_points
         to_local = block_rotation(iso.axes).T
         try:
@@ -469,8 +470,9 @@ def _check_scale(system: System) -> None:
                 check(stiffness, f"the stiffness {where}", "stiffness")
                 check(stiffness * iso.loss_factor, f"loss_factor x the stiffness {where}",
                       "loss_factor")
-                check(stiffness * ratio, f"the table's largest stiffness ratio x the "
-                      f"stiffness {where}", "frequency_table")
+                check(stiffness * ratio * (1 + table_loss), "the table's largest stiffness "
+                      f"ratio x (1 + its largest loss factor) x the stiffness {where}",
+                      "frequency_table")
                 check(np.abs(local.T @ iso.damping @ local).max(), f"the damping {where}",
                       "damping")
                 summed[index[body_name]] += stiffness * max(ratio, 1.0)
