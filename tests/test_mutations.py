@@ -30,6 +30,17 @@ pytestmark = pytest.mark.slow
 FILES = sorted(EXAMPLES.glob("*.toml"))
 TEXTS = {path: path.read_bytes() for path in FILES}
 DATA = {path: tomllib.loads(text.decode("utf-8")) for path, text in TEXTS.items()}
+# The examples have no frequency table or point load, so one seed adds them (dict mutants only).
+_TABLED = copy.deepcopy(DATA[EXAMPLES / "genset_on_raft.toml"])
+_TABLED["isolators"][0]["frequency_table"] = {
+    "frequency_hz": [10.0, 100.0, 1000.0], "stiffness_ratio": [1.0, 1.35, 1.9],
+    "loss_factor": [0.08, 0.11, 0.15]}
+_TABLED["isolators"][1]["frequency_table"] = {
+    "frequency_hz": [5.0, 50.0], "stiffness": [[1.3e6, 4.4e5, 4.4e5, 500.0, 500.0, 500.0]] * 2}
+_TABLED["forcing"][0]["load"] = {"body": "genset", "point": [0.8, 0.0, 0.4],
+                                 "direction": [0, 0, 1]}
+del _TABLED["forcing"][0]["input"]
+SEEDS = [(path, DATA[path]) for path in FILES] + [(EXAMPLES / "genset_on_raft.toml", _TABLED)]
 MUTATIONS = settings(max_examples=400, deadline=None, derandomize=True, database=None,
                      suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
@@ -41,6 +52,10 @@ WRONG_TYPES = ["1.0", "", True, [], [1.0], {"a": 1.0}, [[1.0, 2.0], [3.0]], [Non
 #: Failures in code this test does not own (engine/, analysis/), skipped by name until
 #: they are fixed there; each entry is (name, predicate on the mutant's outcome).
 KNOWN_ELSEWHERE: list[tuple[str, object]] = [
+    # engine/solvers.py: the direct solve of a model whose stiffnesses span 1e20 or more (a
+    # lever arm of 1e12 m, say) raises numpy's LinAlgError "Singular matrix" from
+    # transmitted_forces (check_forcing) instead of an AnalysisError.
+    ("singular direct solve", lambda outcome: isinstance(outcome[3], np.linalg.LinAlgError)),
 ]
 
 
@@ -80,10 +95,13 @@ def _delete(data, path):
 @st.composite
 def mutants(draw):
     """("dict", path, data) or ("bytes", path, content): one mutated example."""
-    path = draw(st.sampled_from(FILES))
-    kind = draw(st.sampled_from(["delete", "type", "extreme", "extreme", "scale", "bytes",
-                                 "encoding"]))
-    data = copy.deepcopy(DATA[path])
+    seed = draw(st.sampled_from(range(len(SEEDS))))
+    path = SEEDS[seed][0]
+    kinds = ["delete", "type", "extreme", "extreme", "scale"]
+    if seed < len(FILES):
+        kinds += ["bytes", "encoding"]
+    kind = draw(st.sampled_from(kinds))
+    data = copy.deepcopy(SEEDS[seed][1])
     if kind == "delete":
         for _ in range(draw(st.integers(1, 2))):
             where = draw(st.sampled_from(_paths(data)))
