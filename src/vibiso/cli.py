@@ -33,22 +33,30 @@ from .analysis.response import KINDS, default_frequencies
 from .analysis.static import LOCAL_COMPONENTS
 from .errors import VibisoError, VibisoWarning
 from .io import load
+from .model.coerce import LARGEST
 from .model.labels import LOAD_NAMES
 
 __all__ = ["main"]
 
 
+#: The most frequencies a --freq grid may have.
+MAX_POINTS = 1_000_000
+
+
 def _frequencies(text: str, log: bool) -> np.ndarray:
     """``START:STOP:N`` as a frequency grid (log-spaced with ``--log``)."""
+    allowed = (f"START and STOP in Hz, finite, with 0 <= START <= STOP <= {LARGEST:g}, "
+               f"and N a whole number from 1 to {MAX_POINTS:,}")
     parts = text.split(":")
     try:
-        start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
         if len(parts) != 3:
             raise ValueError
-    except (ValueError, IndexError):
-        raise VibisoError(f'--freq: expected START:STOP:N (e.g. 1:200:400), got "{text}"') from None
-    if count < 1 or stop < start or start < 0:
-        raise VibisoError(f"--freq: need 0 <= START <= STOP and N >= 1, got {text}")
+        start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
+    except ValueError:
+        raise VibisoError(f'--freq: expected START:STOP:N (e.g. 1:200:400), got "{text}"; '
+                          f"{allowed}") from None
+    if not (0 <= start <= stop <= LARGEST and 1 <= count <= MAX_POINTS):
+        raise VibisoError(f'--freq: got "{text}"; {allowed}')
     if log:
         if start <= 0:
             raise VibisoError("--freq with --log: START must be > 0 Hz")
@@ -56,10 +64,42 @@ def _frequencies(text: str, log: bool) -> np.ndarray:
     return np.linspace(start, stop, count)
 
 
+def _hz(f: float) -> str:
+    """A frequency for the text tables: fixed point, or exponent when it would not fit."""
+    return f"{f:>11.4f}" if f < 1e6 else f"{f:>11.5g}"
+
+
+def _within_reach(system, freq: np.ndarray) -> None:
+    """Refuse a grid whose inertia forces (2 pi f)^2 m would overflow the solve."""
+    largest = max(max(body.mass, float(np.abs(body.inertia).max())) for body in system.bodies)
+    top = float(freq.max())
+    if (2 * np.pi * top) ** 2 * largest > LARGEST:
+        raise VibisoError(f"--freq: at {top:g} Hz the inertia force (2 pi f)^2 x the largest "
+                          f"mass or inertia ({largest:g}) exceeds {LARGEST:g}, beyond what "
+                          "vibiso computes with; give a lower STOP")
+
+
+def _finite(value):
+    """``value`` with every nan or inf float as None (JSON null), lists and dicts walked."""
+    if isinstance(value, dict):
+        return {key: _finite(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(item) for item in value]
+    if isinstance(value, (float, np.floating)):
+        return float(value) if np.isfinite(value) else None
+    return value
+
+
+def _print_json(value, indent: int | None = None) -> None:
+    """Strict JSON on standard output: an undefined number is null, never NaN or Infinity."""
+    json.dump(_finite(value), sys.stdout, indent=indent, allow_nan=False)
+    print()
+
+
 def _cmd_modes(args: argparse.Namespace) -> None:
     modes = load(args.file).modes()
     if args.json:
-        json.dump({
+        _print_json({
             "frequencies_hz": modes.frequencies_hz.tolist(),
             "dof_labels": list(modes.dof_labels),
             "descriptions": list(modes.descriptions),
@@ -67,8 +107,7 @@ def _cmd_modes(args: argparse.Namespace) -> None:
                               for k in range(len(modes))],
             "kinetic_energy": modes.kinetic_energy.tolist(),
             "shapes": modes.shapes.tolist(),
-        }, sys.stdout, indent=1)
-        print()
+        }, indent=1)
         return
     print(f"{'mode':>4}  {'f (Hz)':>9}  {'dominant DOFs (kinetic energy)':<44}  description")
     for k in range(len(modes)):
@@ -81,16 +120,16 @@ def _cmd_modes(args: argparse.Namespace) -> None:
 def _cmd_frf(args: argparse.Namespace) -> None:
     freq = _frequencies(args.freq, args.log)
     system = load(args.file)
+    _within_reach(system, freq)
     result = _sweep(lambda f: system.frf(f, inputs=args.input, outputs=args.output,
                                          kind=args.kind), freq, "frf")
+    _defined(result.values, freq, "frf")
     pairs = [(o, i) for o in range(len(result.outputs)) for i in range(len(result.inputs))]
     names = [f"{result.outputs[o]}/{result.inputs[i]}" for o, i in pairs]
     if args.json:
-        json.dump({"kind": result.kind, "frequencies_hz": freq.tolist(),
+        _print_json({"kind": result.kind, "frequencies_hz": freq.tolist(),
                    "outputs": list(result.outputs), "inputs": list(result.inputs),
-                   "real": result.values.real.tolist(), "imag": result.values.imag.tolist()},
-                  sys.stdout)
-        print()
+                   "real": result.values.real.tolist(), "imag": result.values.imag.tolist()})
     elif args.csv:
         writer = csv.writer(sys.stdout, lineterminator="\n")
         writer.writerow(["frequency_hz", *[f"{n}.{part}" for n in names for part in ("re", "im")]])
@@ -103,21 +142,22 @@ def _cmd_frf(args: argparse.Namespace) -> None:
         for f, row in zip(freq, result.values):
             cells = [f"{abs(row[o, i]):>18.6e} {np.degrees(np.angle(row[o, i])):>+11.2f}"
                      for o, i in pairs]
-            print(f"{f:>11.4f}  " + "  ".join(cells))
+            print(f"{_hz(f)}  " + "  ".join(cells))
 
 
 def _cmd_transmitted(args: argparse.Namespace) -> None:
     freq = _frequencies(args.freq, args.log)
     excitation = dict.fromkeys(args.input, 1.0)
     system = load(args.file)
+    _within_reach(system, freq)
     result = _sweep(lambda f: system.transmitted_forces(f, excitation), freq, "transmitted")
+    _defined(result.values, freq, "transmitted")
     summed = {name: result.summed_magnitude(name) for name in result.components}
     if args.json:
-        json.dump({"frequencies_hz": freq.tolist(), "input": args.input,
+        _print_json({"frequencies_hz": freq.tolist(), "input": args.input,
                    "isolators": list(result.isolators), "components": list(result.components),
                    "real": result.values.real.tolist(), "imag": result.values.imag.tolist(),
-                   "summed_magnitude": {k: v.tolist() for k, v in summed.items()}}, sys.stdout)
-        print()
+                   "summed_magnitude": {k: v.tolist() for k, v in summed.items()}})
     elif args.csv:
         writer = csv.writer(sys.stdout, lineterminator="\n")
         columns = [f"{iso}.{c}.{part}" for iso in result.isolators for c in result.components
@@ -134,13 +174,13 @@ def _cmd_transmitted(args: argparse.Namespace) -> None:
               f"sum over {len(result.isolators)} grounded isolators of |component|")
         print(f"{'f (Hz)':>11}  " + "  ".join(f"{'sum|' + c + '|':>12}" for c in result.components))
         for n, f in enumerate(freq):
-            print(f"{f:>11.4f}  " + "  ".join(f"{summed[c][n]:>12.5e}" for c in result.components))
+            print(f"{_hz(f)}  " + "  ".join(f"{summed[c][n]:>12.5e}" for c in result.components))
 
 
 def _cmd_static(args: argparse.Namespace) -> None:
     results = load(args.file).static()
     if args.json:
-        json.dump({"cases": [{
+        _print_json({"cases": [{
             "name": r.case,
             "displacements": dict(zip(r.dof_labels, r.displacements.tolist())),
             "applied": r.applied.tolist(),
@@ -148,8 +188,7 @@ def _cmd_static(args: argparse.Namespace) -> None:
             "isolators": [{"name": iso.name, "axial_load": iso.axial_load,
                            "forces": dict(zip(LOCAL_COMPONENTS, iso.forces.tolist())),
                            "deflection": iso.deflection.tolist(), "flags": list(iso.flags)}
-                          for iso in r.isolators]} for r in results]}, sys.stdout, indent=1)
-        print()
+                          for iso in r.isolators]} for r in results]}, indent=1)
         return
     for r in results:
         print(f"load case: {r.case}; total applied force "
@@ -165,21 +204,20 @@ def _cmd_static(args: argparse.Namespace) -> None:
 def _cmd_forcing(args: argparse.Namespace) -> None:
     checks = load(args.file).check_forcing()
     if args.json:
-        json.dump({"forcing": [{
+        _print_json({"forcing": [{
             "name": c.forcing.name, "frequency_hz": c.forcing.frequency_hz,
             "nearest": [{"mode": k + 1, "frequency_hz": f, "ratio": r} for k, f, r in c.nearest],
             "warnings": c.warnings, "transmissibility": c.transmissibility,
             "isolation_db": c.isolation_db, "transmitted": c.transmitted,
-            "summed_vertical_force": c.summed_vertical_force} for c in checks]},
-            sys.stdout, indent=1)
-        print()
+            "summed_vertical_force": c.summed_vertical_force} for c in checks]}, indent=1)
         return
     if not checks:
         print("the model file has no [[forcing]] entries")
     for c in checks:
         near = ", ".join(f"mode {k + 1} at {f:.4g} Hz (ratio {r:.3f})" for k, f, r in c.nearest)
-        print(f"{c.forcing.name}: {c.forcing.frequency_hz:.4g} Hz; nearest {near}; "
-              f"isolation {c.isolation_db:.1f} dB")
+        isolation = (f"isolation {c.isolation_db:.1f} dB" if np.isfinite(c.isolation_db)
+                     else "isolation undefined (the load's resultant is zero)")
+        print(f"{c.forcing.name}: {c.forcing.frequency_hz:.4g} Hz; nearest {near}; {isolation}")
         for warning in c.warnings:
             print(f"  warning: {warning}")
 
@@ -219,6 +257,7 @@ def _cmd_plot(args: argparse.Namespace) -> None:
     else:
         freq = (_frequencies(args.freq, args.log) if args.freq
                 else default_frequencies(system.modes().frequencies_hz, forcing_hz))
+        _within_reach(system, freq)
         inputs = args.input or [f"{first}.Fz"]
         if args.what == "frf":
             result = system.frf(freq, inputs=inputs, outputs=args.output or [f"{first}.z"],
@@ -258,6 +297,17 @@ def _sweep(compute, freq: np.ndarray, what: str):
                                values=np.concatenate([p.values for p in parts]))
 
 
+def _defined(values: np.ndarray, freq: np.ndarray, what: str) -> None:
+    """Refuse to print a sweep with nan in it; say where, and the likely cause."""
+    bad = np.isnan(values).reshape(len(freq), -1).any(axis=1)
+    if bad.any():
+        where = ", ".join(f"{f:.10g}" for f in freq[bad][:5]) + (", ..." if bad.sum() > 5 else "")
+        raise VibisoError(f"{what}: the response is undefined (nan) at {where} Hz, as for an "
+                          "undamped model driven exactly at a natural frequency; give the "
+                          "isolators a loss_factor or damping, or leave that frequency out of "
+                          "--freq")
+
+
 def _cmd_report(args: argparse.Namespace) -> None:
     try:
         import jinja2  # noqa: F401  (only to fail here, with the fix, when missing)
@@ -274,8 +324,8 @@ def _cmd_report(args: argparse.Namespace) -> None:
         try:
             write_report(system, args.output, source=args.file,
                          on_step=lambda step: bar.update(1))
-        except OSError as err:
-            raise VibisoError(f"-o: cannot write {args.output}: {err.strerror or err}") from None
+        except VibisoError as err:
+            raise VibisoError(f"-o: {err}") from None
 
 
 def _parser() -> argparse.ArgumentParser:

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..errors import ModelError, VibisoError
 from . import figures
 from .data import STEPS, ReportData, collect
 
@@ -28,9 +29,25 @@ if TYPE_CHECKING:
 __all__ = ["write_report", "render_report", "collect", "ReportData", "STEPS"]
 
 
+#: Characters escaped in inline JSON: ``<`` so that no ``</script>``, ``<!--`` or
+#: ``<script`` in a name can end the block or switch the parser's state, and the two
+#: line separators that older JavaScript treats as line ends.
+_SCRIPT_ESCAPES = {"<": "\\u003c", ">": "\\u003e", "&": "\\u0026", "\u2028": "\\u2028",
+                   "\u2029": "\\u2029"}
+
+
 def _script_json(value: Any) -> str:
-    """JSON safe inside a <script> element (no "</" can close it early)."""
-    return json.dumps(value, allow_nan=False, separators=(",", ":")).replace("</", "<\\/")
+    """JSON safe inside a <script> element: no ``<`` at all, so nothing can close it."""
+    text = json.dumps(value, allow_nan=False, separators=(",", ":"))
+    for char, escape in _SCRIPT_ESCAPES.items():
+        text = text.replace(char, escape)
+    return text
+
+
+def _number(value: float, spec: str) -> str:
+    """A number for the page; "undefined" where it is not finite (a load whose resultant is
+    zero has no transmissibility)."""
+    return format(value, spec) if np.isfinite(value) else "undefined"
 
 
 def _vector(values: np.ndarray, digits: int = 4) -> str:
@@ -96,7 +113,8 @@ def render_report(data: ReportData) -> str:
         "forcing": [{"name": c.forcing.name, "frequency": c.forcing.frequency_hz,
                      "nearest": "; ".join(f"mode {k + 1} at {f:.4g} Hz ({r:.3f})"
                                           for k, f, r in c.nearest),
-                     "transmissibility": c.transmissibility, "isolation_db": c.isolation_db,
+                     "transmissibility": _number(c.transmissibility, ".4g"),
+                     "isolation_db": _number(c.isolation_db, ".1f"),
                      "summed_vertical_force": c.summed_vertical_force, "warnings": c.warnings}
                     for c in data.forcing],
         "transmitted_ids": transmitted_ids, "frf_ids": frf_ids,
@@ -130,8 +148,21 @@ def write_report(system: System, path: str | Path, *, source: str | Path | None 
     -------
     Path
         ``path``.
+
+    Raises
+    ------
+    VibisoError
+        When the file cannot be written (a ``ModelError`` for a bad argument).
     """
+    try:
+        out = Path(path)
+    except TypeError:
+        raise ModelError(f"expected the report's file name, got {type(path).__name__}",
+                         key="path") from None
     data = collect(system, source=source, on_step=on_step)
-    out = Path(path)
-    out.write_text(render_report(data), encoding="utf-8")
+    page = render_report(data)
+    try:
+        out.write_text(page, encoding="utf-8")
+    except OSError as err:
+        raise VibisoError(f"cannot write the report {out}: {err.strerror or err}") from None
     return out
