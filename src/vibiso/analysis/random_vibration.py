@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
+import scipy.integrate
 from numpy.typing import ArrayLike, NDArray
 
 from .base_motion import BaseMotion, base_motion_response
@@ -57,7 +58,7 @@ class RandomResponse:
     grounded: tuple[str, ...]
 
     def _integrate(self, psd: NDArray[np.float64]) -> NDArray[np.float64]:
-        return np.sqrt(np.trapezoid(psd, self.frequencies_hz, axis=0))
+        return np.sqrt(scipy.integrate.trapezoid(psd, self.frequencies_hz, axis=0))
 
     def motion_rms(self, output: str, kind: str = "displacement") -> float:
         """RMS displacement or acceleration of one DOF over the grid."""
