@@ -1,0 +1,45 @@
+"""Small models the cases share, built with vibiso's public API only.
+
+An isolator's local axes default to p = global z (axial), q = x, r = y, so a
+stiffness list is ``[k_z, k_x, k_y, k_about_z, k_about_x, k_about_y]``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+import vibiso
+
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
+
+
+def example(name: str) -> vibiso.System:
+    """One of the paper's example systems, from ``examples/``."""
+    return vibiso.load(EXAMPLES / f"{name}.toml")
+
+
+def oscillator(mass: float, k: float, *, c: float = 0.0, eta: float = 0.0,
+               inertia=(10.0, 12.0, 14.0)) -> vibiso.System:
+    """A body on one isolator at its CoG: z is a single-DOF oscillator ``m, k, c, eta``.
+
+    The other five directions get stiffnesses that keep them far from the
+    vertical mode; at the CoG they are uncoupled from it anyway.
+    """
+    body = vibiso.RigidBody("m", mass, list(inertia))
+    stiffness = [k, 3.1 * k, 4.3 * k, 50.0 * k, 60.0 * k, 70.0 * k]
+    iso = vibiso.Isolator("k", "m", [0.0, 0.0, 0.0], stiffness, damping=[c, 0, 0, 0, 0, 0],
+                          loss_factor=eta)
+    return vibiso.System((body,), (iso,))
+
+
+def mode_in(modes: vibiso.Modes, labels: list[str]) -> list[int]:
+    """The modes whose kinetic energy lies (more than 99.9 %) in the DOFs ``labels``."""
+    rows = [modes.dof_labels.index(label) for label in labels]
+    share = modes.kinetic_energy[rows].sum(axis=0)
+    return [k for k in range(len(modes)) if share[k] > 0.999]
+
+
+def hz(omega: float) -> float:
+    return omega / (2 * np.pi)
