@@ -130,10 +130,17 @@ def markdown(outcomes: list[Outcome], cross_code_note: str) -> str:
         "and the cross-code cases below.",
         "",
     ]
+    placed = set()
     for prefix, title, blurb in SECTIONS:
         part = [o for o in own if o.case.id.startswith(prefix + "-")]
+        placed.update(id(o) for o in part)
         lines += [f"## {title}", "", blurb, ""]
         for outcome in part:
+            lines += _case(outcome)
+    others = [o for o in own if id(o) not in placed]
+    if others:
+        lines += ["## Other cases", ""]
+        for outcome in others:
             lines += _case(outcome)
     lines += [CROSS_BEGIN, "", "## Cross-code cases", "",
               "The same models solved in an independent open code, when it is installed; "
