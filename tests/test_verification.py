@@ -58,10 +58,10 @@ def test_the_page_is_what_the_command_writes(outcomes):
             "the cross-code section is stale: run python -m vibiso.verification")
 
 
-def test_the_command_writes_the_page_and_exits_zero(tmp_path, capsys):
+def test_the_command_writes_the_page_and_exits_zero(outcomes, tmp_path, capsys):
     out = tmp_path / "verification.md"
     assert verification.main(["-o", str(out)]) == 0
-    assert out.read_text() == verification.render(verification.run_all())
+    assert out.read_text() == verification.render(outcomes)
     assert "0 failed" in capsys.readouterr().out
 
 
@@ -99,3 +99,20 @@ def test_a_wrong_check_fails_the_command(monkeypatch, tmp_path):
     monkeypatch.setattr(verification.runner, "all_cases", lambda: [bad])
     assert verification.main(["-o", str(tmp_path / "v.md")]) == 1
     assert "**FAIL**" in (tmp_path / "v.md").read_text()
+
+
+def test_the_opposite_loss_factor_convention_fails_a_case(monkeypatch):
+    """K (1 - i eta) instead of K (1 + i eta) with e^{i w t}: magnitudes are the same,
+    the phase of the response is not. Simulated through the public Isolator class, so
+    that it reaches every code path that reads the loss factor."""
+    import vibiso
+
+    original = vibiso.Isolator.__post_init__
+
+    def opposite(self):
+        original(self)
+        object.__setattr__(self, "loss_factor", -self.loss_factor)
+
+    monkeypatch.setattr(vibiso.Isolator, "__post_init__", opposite)
+    failed = {o.case.id for o in verification.run_all() if not o.passed}
+    assert "VM-PUB-08" in failed, failed
