@@ -12,12 +12,19 @@ import numpy as np
 
 import vibiso
 
-EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
+def repository_root() -> Path:
+    """The clone the manual belongs to: the source tree vibiso runs from, or else the
+    working directory (for an installed vibiso run from a clone's root)."""
+    for candidate in (Path(__file__).resolve().parents[3], Path.cwd()):
+        if (candidate / "examples" / "paper_two_stage.toml").is_file():
+            return candidate
+    raise FileNotFoundError("the verification cases read the paper's examples from "
+                            "examples/: run them from the root of a clone of vibiso")
 
 
 def example(name: str) -> vibiso.System:
     """One of the paper's example systems, from ``examples/``."""
-    return vibiso.load(EXAMPLES / f"{name}.toml")
+    return vibiso.load(repository_root() / "examples" / f"{name}.toml")
 
 
 def oscillator(mass: float, k: float, *, c: float = 0.0, eta: float = 0.0,

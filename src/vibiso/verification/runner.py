@@ -9,9 +9,9 @@ from pathlib import Path
 
 from . import cases_crosscode, cases_paper, cases_published
 from .case import Case, Outcome, run_case
+from .models import repository_root
 from .report import markdown
 
-DEFAULT_OUTPUT = Path(__file__).resolve().parents[3] / "docs" / "verification.md"
 
 
 def all_cases() -> list[Case]:
@@ -43,11 +43,13 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m vibiso.verification",
                                      description="Run every verification case and write the "
                                                  "verification manual.")
-    parser.add_argument("-o", "--output", type=Path, default=DEFAULT_OUTPUT,
+    parser.add_argument("-o", "--output", type=Path, default=None,
                         help="where to write the markdown (default: docs/verification.md)")
     parser.add_argument("--check", action="store_true",
                         help="write nothing; exit 1 also when the file differs")
     args = parser.parse_args(argv)
+    if args.output is None:
+        args.output = repository_root() / "docs" / "verification.md"
     outcomes = run_all()
     text = render(outcomes)
     failed = [o for o in outcomes if not o.passed]
