@@ -428,8 +428,8 @@ CASES = [
          "1e-9: the fixed-point property is exact", den_hartog_damped_absorber, published=True),
     Case("VM-PUB-06", "Viscous SDOF at resonance",
          "FRF with viscous damping: dynamic magnification at resonance and at its peak",
-         "Closed forms from Rao, *Mechanical Vibrations*, 5th ed., Sec. 3.4 (damped harmonic "
-         "response) and Thomson & Dahleh Sec. 3.1: |X k/F| = 1/(2 zeta) at r = 1, peak "
+         "Closed forms from Rao, *Mechanical Vibrations*, 5th ed., Ch. 3 (response of a damped "
+         "system under harmonic force) and Thomson & Dahleh, 5th ed., Ch. 3: |X k/F| = 1/(2 zeta) at r = 1, peak "
          "1/(2 zeta sqrt(1 - zeta^2)) at r = sqrt(1 - 2 zeta^2)",
          "m = 100 kg, k = 4e5 N/m, c = 2 zeta sqrt(k m), zeta = 0.05 and 0.2",
          "1e-10 on magnitudes (exact); 1e-6 on the peak's frequency, which a bounded scalar "
@@ -437,7 +437,8 @@ CASES = [
          viscous_peak, published=True),
     Case("VM-PUB-07", "Force transmissibility, viscous",
          "transmitted force to a rigid foundation with viscous damping",
-         "Closed form from Rao, 5th ed., Sec. 3.6 (transmissibility): "
+         "Closed form from Rao, 5th ed., Ch. 9 (vibration isolation) and Thomson & Dahleh, "
+         "5th ed., Ch. 3 (vibration isolation): "
          "T = sqrt((1 + (2 zeta r)^2) / ((1 - r^2)^2 + (2 zeta r)^2)); T = 1 at r = sqrt 2 for "
          "any damping",
          "m = 250 kg, k = 1e6 N/m, zeta = 0.1; r = 0.5, sqrt 2, 3, 10",
@@ -454,14 +455,16 @@ CASES = [
          "1e-10: exact closed forms", hysteretic, published=True),
     Case("VM-PUB-09", "Base excitation",
          "base motion: absolute displacement transmissibility and relative (isolator) motion",
-         "Closed forms from Rao, 5th ed., Sec. 3.6.2 (base excitation): "
+         "Closed forms from Rao, 5th ed., Ch. 3 (response of a damped system under the "
+         "harmonic motion of the base, and its relative motion): "
          "X/Y = sqrt((1 + (2 zeta r)^2) / ((1 - r^2)^2 + (2 zeta r)^2)), "
          "Z/Y = r^2 / sqrt((1 - r^2)^2 + (2 zeta r)^2)",
          "m = 250 kg, k = 1e6 N/m, zeta = 0.15; r = 0.5, 1, 2.5; unit vertical base "
          "acceleration", "1e-10: exact closed forms", base_excitation, published=True),
     Case("VM-PUB-10", "Rotating unbalance",
          "unbalance excitation: response of a spring-mounted machine to a rotating unbalance",
-         "Closed form from Rao, 5th ed., Sec. 3.7 (response under rotating unbalance): "
+         "Closed form from Rao, 5th ed., Ch. 3 (response of a damped system under rotating "
+         "unbalance): "
          "M X/(m e) = r^2 / sqrt((1 - r^2)^2 + (2 zeta r)^2)",
          "M = 300 kg, k = 1.2e6 N/m, zeta = 0.1, m e = 0.05 kg m about a shaft along x through "
          "the CoG; r = 0.5, 1, 3",
@@ -469,14 +472,14 @@ CASES = [
     Case("VM-PUB-11", "Static deflection and natural frequency",
          "statics and modes: the isolator-selection rule f_n = sqrt(g / delta_st) / 2 pi",
          "Closed form from Harris' Shock and Vibration Handbook, 5th ed., Ch. 30 (and Rao, 5th "
-         "ed., Sec. 2.2): a mass on linear springs has f_n = (1/2 pi) sqrt(g/delta_st); "
+         "ed., Ch. 2): a mass on linear springs has f_n = (1/2 pi) sqrt(g/delta_st); "
          "delta_st = W/(4k) by equilibrium",
          "m = 800 kg on four vertical mounts at (+-0.5, +-0.4, 0) m, each k = m g/(4 x 5 mm), "
          "g = 9.81 m/s^2", "1e-10: exact", static_deflection_rule, published=True),
     Case("VM-PUB-12", "Torsional spring-inertia systems",
          "modes: rotational stiffness about the isolator's axis; one and two discs on a shaft",
-         "Closed forms from Rao, 5th ed., Sec. 2.5 (torsional vibration: k_t = G I_p / L, "
-         "I_p = pi d^4 / 32) and Sec. 5.4 (torsional two-degree-of-freedom system)",
+         "Closed forms from Rao, 5th ed., Ch. 2 (free vibration of an undamped torsional "
+         "system: k_t = G I_p / L, I_p = pi d^4 / 32) and Ch. 5 (torsional system)",
          "steel shaft G = 79.3 GPa, d = 50 mm, L = 1.2 m (k_t = G pi d^4 / 32 / L); J1 = 8 kg m^2; "
          "second disc J2 = 3 kg m^2 on a shaft of 0.6 k_t",
          "1e-10: exact closed forms", torsion, published=True),
