@@ -101,8 +101,9 @@ def rafted_bushing():
 _EXUDYN = ("J. Gerstmayr, Exudyn - a C++-based Python package for flexible multibody "
            "systems, *Multibody System Dynamics*, 2024; "
            "`ObjectConnectorRigidBodySpringDamper` and `ComputeODE2Eigenvalues`")
-_TOLERANCE = ("1e-6: Exudyn linearises its connectors by numerical differentiation (its "
-              "default), which agrees to about 1e-7 when the isolator's two points are one")
+_TOLERANCE = ("1e-6: Exudyn linearises its connectors numerically for the eigen-solution; "
+              "the agreement is at round-off for the single and two-stage examples and about "
+              "1e-7 for the intrinsic (bushing) formulation")
 
 CASES = [
     Case("VM-X-01", "Single-stage example in Exudyn", "modes: all 6 natural frequencies",
