@@ -77,6 +77,107 @@ def static_limits():
     return checks
 
 
+def _skew(r):
+    """The paper's eq. 9, R = [[0, -rz, ry], [rz, 0, -rx], [-ry, rx, 0]]."""
+    x, y, z = r
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+def _paper_parts(n):
+    """Isolator n (1-based): Table 2 inclined +30 deg about x when odd, -30 when even;
+    eqs. 7-8 (10-13): K_x = A K_p A^T, K_alpha = A K_lambda A^T."""
+    t = np.radians(30.0 if n % 2 else -30.0)
+    c, s_ = np.cos(t), np.sin(t)
+    # columns of the unrotated frame: p = z, q = x, r = y
+    a = np.array([[1, 0, 0], [0, c, -s_], [0, s_, c]]) @ np.array([[0.0, 1, 0], [0, 0, 1],
+                                                                     [1, 0, 0]])
+    kp, kl = np.diag([1e7, 2e6, 2.5e6]), np.diag([3e6, 4e6, 5e6])
+    return a @ kp @ a.T, a @ kl @ a.T
+
+
+TABLE3 = [(1, .5, -.95), (1, -.5, -.95), (0, .5, -.95), (0, -.5, -.95), (-1, .5, -.95),
+          (-1, -.5, -.95)]
+TABLE4_R1 = [(1, .85, .2), (1, -.85, .2), (0, .85, .2), (0, -.85, .2), (-1, .85, .2),
+             (-1, -.85, .2)]
+TABLE5 = [(1, .85, -.2), (1, -.85, -.2), (0, .85, -.2), (0, -.85, -.2), (-1, .85, -.2),
+          (-1, -.85, -.2)]
+
+
+def _single_stage_k():
+    kxx, kxa, kaa = np.zeros((3, 3)), np.zeros((3, 3)), np.zeros((3, 3))
+    for n, r0 in enumerate(TABLE3, start=1):
+        kx, ka = _paper_parts(n)
+        r = _skew(r0)
+        kxx += kx                                  # eq. 4
+        kxa += kx @ r.T                            # eq. 5
+        kaa += r @ kx @ r.T + ka                   # eq. 6
+    return np.block([[kxx, kxa], [kxa.T, kaa]])
+
+
+def _two_stage_k():
+    k = np.zeros((42, 42))
+    x0, a0 = slice(0, 3), slice(3, 6)
+    for n, r0 in enumerate(TABLE3, start=1):
+        kx, ka = _paper_parts(n)
+        r = _skew(r0)
+        xi, ai = slice(6 * n, 6 * n + 3), slice(6 * n + 3, 6 * n + 6)
+        k[x0, x0] += kx                            # eq. 16
+        k[x0, a0] += kx @ r.T
+        k[x0, xi] -= kx
+        k[a0, a0] += ka + r @ kx @ r.T             # eq. 23
+        k[a0, ai] -= ka
+        k[a0, x0] += r @ kx
+        k[a0, xi] -= r @ kx
+        k[xi, xi] += kx + kx                       # eq. 27
+        k[xi, x0] -= kx
+        k[xi, a0] -= kx @ r.T
+        k[ai, a0] -= ka                            # eq. 29
+        k[ai, ai] += ka + ka
+    return k
+
+
+def _rafted_k():
+    x0, a0, x1, a1 = slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12)
+    k = np.zeros((12, 12))
+    for n, (p0, p1) in enumerate(zip(TABLE3, TABLE4_R1), start=1):
+        kx, ka = _paper_parts(n)
+        r0, r1 = _skew(p0), _skew(p1)
+        k[x0, x0] += kx                            # eq. 42
+        k[x0, a0] += kx @ r0.T
+        k[x0, x1] -= kx
+        k[x0, a1] -= kx @ r1.T
+        k[a0, a0] += ka + r0 @ kx @ r0.T           # eq. 47
+        k[a0, a1] -= ka + r0 @ kx @ r1.T
+        k[a0, x0] += r0 @ kx
+        k[a0, x1] -= r0 @ kx
+        k[x1, x0] -= kx                            # eq. 49, upper part
+        k[x1, a0] -= kx @ r0.T
+        k[x1, x1] += kx
+        k[x1, a1] += kx @ r1.T
+        k[a1, x0] -= r1 @ kx                       # eq. 54, upper part
+        k[a1, a0] -= r1 @ kx @ r0.T + ka
+        k[a1, x1] += r1 @ kx
+        k[a1, a1] += ka + r1 @ kx @ r1.T
+    for n, p1 in enumerate(TABLE5, start=1):
+        kx, ka = _paper_parts(n)
+        r1 = _skew(p1)
+        k[x1, x1] += kx                            # eq. 49, lower part
+        k[x1, a1] += kx @ r1.T
+        k[a1, x1] += r1 @ kx                       # eq. 54, lower part
+        k[a1, a1] += ka + r1 @ kx @ r1.T
+    return k
+
+
+def paper_matrices():
+    checks = []
+    for name, expected in zip(SYSTEMS, (_single_stage_k(), _two_stage_k(), _rafted_k())):
+        got = example(name).matrices.stiffness
+        scale = float(np.abs(expected).max())
+        checks.append(Check(f"{name}: max |K_vibiso - K_paper| (N/m, N/rad, N m/rad)", 0.0,
+                            float(np.abs(got - expected).max()), 1e-12, "", scale=scale))
+    return checks
+
+
 def inclined_static():
     kp, kr, theta = 1e7, 2.5e6, np.radians(30)
     k_v = kp * np.cos(theta) ** 2 + kr * np.sin(theta) ** 2
@@ -231,6 +332,35 @@ def series_springs():
                     "N") for f, e, g in zip(freq, force, result.component("Fz")[:, 0])]
     checks += [Check(f"power into the foundation at {f:g} Hz", float(e), float(g), 1e-10, "W")
                for f, e, g in zip(freq, power, result.total_power)]
+    # insertion loss against the machine bolted to the same springs, and on a rigid one
+    bolted = kfc / (kfc - w**2 * m)
+    il = vibiso.insertion_loss(system, foundation, freq, "machine.Fz", measure="force")
+    checks += [Check(f"insertion loss (force) at {f:g} Hz", float(e), float(g), 1e-10, "dB")
+               for f, e, g in zip(freq, 20 * np.log10(np.abs(bolted / force)), il.values_db)]
+    rigid = vibiso.rigid_insertion_loss(system, freq, "machine.Fz")
+    checks += [Check(f"rigid-foundation insertion loss 1/|T| at {f:g} Hz", float(e), float(g),
+                     1e-10, "dB")
+               for f, e, g in zip(freq, 20 * np.log10(np.abs((kc - w**2 * m) / kc)),
+                                  rigid.values_db)]
+    return checks
+
+
+def engine_order():
+    m, k = 250.0, 2e6
+    body = vibiso.RigidBody("m", m, [12.0, 15.0, 20.0])
+    system = vibiso.System((body,), (vibiso.Isolator("k", "m", [0, 0, 0],
+                                                     [k, 8e5, 1.2e6, 3e4, 4e4, 5e4]),))
+    rpm = np.array([300.0, 1500.0, 2700.0])
+    order = vibiso.EngineOrder(2, "m", force=[0, 0, 150.0], phase_deg=30)
+    got = vibiso.order_response(system, order, rpm).response("order 2").motion("m.z")
+    w = 2 * np.pi * 2 * rpm / 60
+    expected = 150 * np.exp(1j * np.pi / 6) / (k - m * w**2)
+    checks = []
+    for r, e, g in zip(rpm, expected, got):
+        checks.append(Check(f"|z| at {r:g} rpm (order 2)", float(abs(e)), float(abs(g)), 1e-10,
+                            "m"))
+        checks.append(Check(f"phase of z at {r:g} rpm", float(np.degrees(np.angle(e))),
+                            float(np.degrees(np.angle(g))), 1e-10, "deg"))
     return checks
 
 
@@ -260,10 +390,15 @@ CASES = [
          "moment balances the 1 N m and its net vertical force is zero",
          "the three examples (moment: single and two-stage, whose points coincide)",
          "1e-9: exact in exact arithmetic", static_limits),
-    Case("VM-PAP-06", "Inclined mounts under gravity", "statics of the single-stage example",
+    Case("VM-PAP-06", "Assembled stiffness matrices", "assembly of the three examples",
+         f"the paper {PAPER}, eqs. 3-9 (single stage), 16-29 (two-stage) and 39-64 (rafted), "
+         "written out again here with numpy from Tables 2-5",
+         "the three examples; isolators inclined +-30 deg about x (odd +, even -)",
+         "1e-12 of the largest entry: the same sums in another order", paper_matrices),
+    Case("VM-PAP-07", "Inclined mounts under gravity", "statics of the single-stage example",
          "closed form by symmetry: delta = W/(6 k_v), k_v = k_p cos^2 30 + k_r sin^2 30",
          "examples/paper_single_stage.toml, g = 9.81 m/s^2", "1e-10: exact", inclined_static),
-    Case("VM-PAP-07", "The weight reaches the foundation", "statics of the three examples",
+    Case("VM-PAP-08", "The weight reaches the foundation", "statics of the three examples",
          "equilibrium: the ground reaction is the total weight", "the three examples",
          "1e-10: exact", weight_carried),
     Case("VM-CF-01", "Body on one spring at its CoG", "modes: six uncoupled oscillators",
@@ -300,8 +435,16 @@ CASES = [
          "isolator; a load (0.2, 1, 0.5) N at (0.4, -0.3, 0.2) m from the machine's CoG; 2, 9, "
          "30 Hz", "1e-9: exact in exact arithmetic", power_balance),
     Case("VM-CF-07", "Mass on two springs in series (flexible foundation)",
-         "foundation coupling: transmitted force and power into a lossy spring foundation",
+         "foundation coupling: transmitted force, power into a lossy spring foundation and "
+         "insertion losses",
          "closed form: the series spring k k_f/(k + k_f), each complex",
-         "m = 500 kg, k = 2e6 N/m (eta 0.08) on k_f = 5e6 N/m (eta 0.2)", "1e-10: exact",
+         "m = 500 kg, k = 2e6 N/m (eta 0.08) on k_f = 5e6 N/m (eta 0.2); insertion loss "
+         "against the machine bolted to the same springs, 20 log10 |k_f/(k_f - w^2 m)| / "
+         "|F_T|, and on a rigid foundation 1/|T| = |(k - w^2 m)/k|", "1e-10: exact",
          series_springs),
+    Case("VM-CF-08", "Engine order on an oscillator",
+         "engine-order excitation: amplitude and phase against shaft speed",
+         "closed form: z = F e^{i phi} / (k - m (2 pi n rpm/60)^2) for order n",
+         "m = 250 kg, k = 2e6 N/m at the CoG; order 2, F_z = 150 N, phase 30 deg; 300 rpm "
+         "(below the 14.2 Hz mode), 1500 and 2700 rpm (above)", "1e-10: exact", engine_order),
 ]

@@ -429,7 +429,8 @@ CASES = [
     Case("VM-PUB-06", "Viscous SDOF at resonance",
          "FRF with viscous damping: dynamic magnification at resonance and at its peak",
          "Closed forms from Rao, *Mechanical Vibrations*, 5th ed., Ch. 3 (response of a damped "
-         "system under harmonic force) and Thomson & Dahleh, 5th ed., Ch. 3: |X k/F| = 1/(2 zeta) at r = 1, peak "
+         "system under harmonic force) and Thomson & Dahleh, 5th ed., Ch. 3: "
+         "|X k/F| = 1/(2 zeta) at r = 1, peak "
          "1/(2 zeta sqrt(1 - zeta^2)) at r = sqrt(1 - 2 zeta^2)",
          "m = 100 kg, k = 4e5 N/m, c = 2 zeta sqrt(k m), zeta = 0.05 and 0.2",
          "1e-10 on magnitudes (exact); 1e-6 on the peak's frequency, which a bounded scalar "
@@ -480,7 +481,8 @@ CASES = [
          "modes: rotational stiffness about the isolator's axis; one and two discs on a shaft",
          "Closed forms from Rao, 5th ed., Ch. 2 (free vibration of an undamped torsional "
          "system: k_t = G I_p / L, I_p = pi d^4 / 32) and Ch. 5 (torsional system)",
-         "steel shaft G = 79.3 GPa, d = 50 mm, L = 1.2 m (k_t = G pi d^4 / 32 / L); J1 = 8 kg m^2; "
+         "steel shaft G = 79.3 GPa, d = 50 mm, L = 1.2 m (k_t = G pi d^4 / 32 / L); "
+         "J1 = 8 kg m^2; "
          "second disc J2 = 3 kg m^2 on a shaft of 0.6 k_t",
          "1e-10: exact closed forms", torsion, published=True),
     Case("VM-PUB-13", "Coupled horizontal-rocking modes",

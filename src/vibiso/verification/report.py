@@ -2,8 +2,8 @@
 regenerated identically and a test can tell when it has drifted.
 
 Values are printed to 6 significant digits and errors to 2, with every error
-below 1e-9 (or below a power of ten within 1 % of a looser tolerance) printed as
-"< 1e-09": the digits that could differ between BLAS builds
+below a floor printed as "< floor" (1e-9, or a power of ten within 1 % of a looser
+tolerance, and never above the tolerance): the digits that could differ between BLAS builds
 or numpy versions never reach the file, while the pass/fail judgement uses the
 full values.
 """
@@ -42,7 +42,10 @@ def floor(check: Check) -> float:
     tolerance where that is larger (a search or a numerical derivative's last digits)."""
     if check.tolerance <= 0:
         return ERROR_FLOOR
-    return max(ERROR_FLOOR, 10.0 ** math.floor(math.log10(check.tolerance / 100)))
+    level = max(ERROR_FLOOR, 10.0 ** math.floor(math.log10(check.tolerance / 100)))
+    # never above the tolerance itself: "< 1e-09" against a tolerance of 1e-12 would not
+    # say that the case passed
+    return min(level, 10.0 ** math.floor(math.log10(check.tolerance)))
 
 
 def error(check: Check) -> str:
@@ -83,8 +86,7 @@ def _case(outcome: Outcome) -> list[str]:
     for c in outcome.checks:
         kind = "" if c.reference != 0 else (f" (abs. / {value(c.scale)})" if c.scale else
                                             " (abs.)")
-        shown = ("0 (to 1e-9)" if c.reference == 0 and c.error < ERROR_FLOOR
-                 else value(c.value))
+        shown = "~0" if c.reference == 0 and c.error < floor(c) else value(c.value)
         lines.append(f"| {_escape(c.quantity)} | {c.unit} | {value(c.reference)} | "
                      f"{shown} | {error(c)}{kind} | {tolerance(c.tolerance)} | "
                      f"{'ok' if c.passed else '**FAIL**'} |")
