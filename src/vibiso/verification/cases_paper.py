@@ -41,8 +41,8 @@ def rafted_z_modes():
     for target in (6.68, 16.87):
         k = int(np.argmin(abs(modes.frequencies_hz - target)))
         checks.append(_printed(f"z mode near {target} Hz", target, modes.frequencies_hz[k]))
-        checks.append(Check(f"its kinetic energy in machine.z + raft.z ('little or no motion "
-                            f"of other DOFs')", 1.0, float(modes.kinetic_energy[rows, k].sum()),
+        checks.append(Check("its kinetic energy in machine.z + raft.z ('little or no motion "
+                            "of other DOFs')", 1.0, float(modes.kinetic_energy[rows, k].sum()),
                             0.01))
     return checks
 
