@@ -88,7 +88,8 @@ def test_every_plot_is_drawn(page):
                              "document.getElementById('figures-data').textContent)).length")
     drawn = page.evaluate("document.querySelectorAll('.js-plotly-plot').length")
     assert drawn == expected + 1  # and the 3D view
-    lines = page.evaluate("document.querySelectorAll('#fig-transmitted-0 .scatterlayer path.js-line').length")
+    lines = page.evaluate("document.querySelectorAll("
+                          "'#fig-transmitted-0 .scatterlayer path.js-line').length")
     assert lines >= 6
 
 

@@ -130,16 +130,18 @@ LIMIT = r"too large: numbers, and the quantities vibiso derives from them, must 
      r'isolators\[0\] "I1"\.stiffness: 1e\+308 is '),
     ('name = "paper single-stage example"', "gravity = [0, 0, -1e308]", r"gravity: -1e\+308 is "),
     ("cog = [0.0, 0.0, 0.0]", "cog = [0, 0, 1e60]",
-     r'bodies\[0\] "machine"\.cog: the inertia about the origin, mass x \|cog\|\^2, reaches 1e\+124, '),
+     (r'bodies\[0\] "machine"\.cog: the inertia about the origin, mass x \|cog\|\^2, '
+     r"reaches 1e\+124, ")),
     ("point_a = [1.0, 0.50, -0.95]", "point_a = [1.0, 0.50, -1e50]",
-     r'isolators\[0\] "I1"\.stiffness: the stiffness carried to the CoG of "machine" \(lever arm '
-     r"1e\+50 m\) reaches 4\.375e\+106, "),
+     (r'isolators\[0\] "I1"\.stiffness: the stiffness carried to the CoG of "machine" \(lever arm '
+     r"1e\+50 m\) reaches 4\.375e\+106, ")),
     ('name = "paper single-stage example"', "gravity = [0, 0, -1e99]",
-     r'bodies\[0\] "machine"\.mass: the weight, mass x \|gravity\| \(1e\+99 m/s\^2\), reaches 1e\+103, '),
+     (r'bodies\[0\] "machine"\.mass: the weight, mass x \|gravity\| \(1e\+99 m/s\^2\), '
+     r"reaches 1e\+103, ")),
     ('name = "paper single-stage example"',
      '[[forcing]]\nname = "f"\nfrequency_hz = 1e60\ninput = "machine.Fz"\n',
-     r'forcing\[0\] "f"\.frequency_hz: the inertia force \(2 pi frequency_hz\)\^2 x the largest '
-     r"mass or inertia reaches 3\.94784e\+125, "),
+     (r'forcing\[0\] "f"\.frequency_hz: the inertia force \(2 pi frequency_hz\)\^2 x the largest '
+     r"mass or inertia reaches 3\.94784e\+125, ")),
 ])
 def test_products_that_would_overflow_are_refused_at_load(tmp_path, old, new, match):
     assert old in TEXT
@@ -153,9 +155,9 @@ def test_products_that_would_overflow_are_refused_at_load(tmp_path, old, new, ma
      r'isolators\[0\] "I1"\.intermediate\.cog: the inertia about the origin'),
     ({"lower_stiffness": [1e99] * 6, "point_b": [0, 0, 1e10]},
      r'isolators\[0\] "I1"\.lower_stiffness: the stiffness carried to the CoG of "I1\.mass"'),
-    ({"point_a": [1e60, 0, 0]}, r'isolators\[0\] "I1"\.point_a: the inertia about the origin, '
+    ({"point_a": [1e60, 0, 0]}, (r'isolators\[0\] "I1"\.point_a: the inertia about the origin, '
      r"mass x \|cog\|\^2, reaches 5e\+122, .* \(the intermediate mass's cog, which defaults "
-     r"to point_a\)$"),
+     r"to point_a\)$")),
 ])
 def test_a_two_stage_isolators_parts_are_named_as_in_the_file(change, match):
     data = tomllib.loads((EXAMPLES / "paper_two_stage.toml").read_text(encoding="utf-8"))
@@ -239,9 +241,10 @@ def test_forcing_amplitude_zero_is_refused(tmp_path):
 
 @pytest.mark.parametrize("value, key, match", [
     ({"genset.Fz": "1.0"}, r"input\.genset\.Fz", r"expected a number \(an amplitude\), got '1\.0'"),
-    ({"genset.Fz": [1.0]}, r"input\.genset\.Fz", r"expected a number \(an amplitude\), got \[1\.0\]"),
-    (5, "input", r'expected a load label such as "machine\.Fz", or a table of labels and '
-     r'numbers such as \{ "machine\.Fz" = 1\.0 \}, got 5'),
+    ({"genset.Fz": [1.0]}, r"input\.genset\.Fz",
+     r"expected a number \(an amplitude\), got \[1\.0\]"),
+    (5, "input", (r'expected a load label such as "machine\.Fz", or a table of labels and '
+     r'numbers such as \{ "machine\.Fz" = 1\.0 \}, got 5')),
 ])
 def test_forcing_input_of_the_wrong_type_says_what_is_expected(value, key, match):
     data = tomllib.loads(GENSET.read_text(encoding="utf-8"))

@@ -275,7 +275,7 @@ def _in_file_terms(err: ModelError, model: ModelFile) -> ModelError:
     The System holds what the file's entries became: a two-stage isolator ``I1``
     is the body ``I1.mass`` and the springs ``I1.upper`` and ``I1.lower``.
     """
-    match = re.fullmatch(r'(body|isolator) "(.*)"', err.element or "", flags=re.S)
+    match = re.fullmatch(r'(body|isolator) "(.*)"', err.element or "", flags=re.DOTALL)
     if match is None:
         return err
     kind, name = match.groups()
