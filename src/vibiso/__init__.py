@@ -19,6 +19,7 @@ from .errors import (AnalysisError, ModelError, RigidBodyModeWarning, VibisoErro
                      VibisoWarning)
 from .analysis.excitation import (EngineOrder, LoadResponse, PointLoad, Unbalance, load_response,
                          order_response, unbalance_response)
+from .analysis.harmonic import HarmonicResponse
 from .analysis.foundation.coupling import Foundation, FoundationResponse, foundation_response
 from .analysis.foundation.insertion import InsertionLoss, insertion_loss, rigid_insertion_loss
 from .io import load
@@ -48,6 +49,7 @@ __all__ = [
     "assemble",
     "Modes",
     "solve_modes",
+    "HarmonicResponse",
     "FrequencyResponse",
     "TransmittedForces",
     "frf",

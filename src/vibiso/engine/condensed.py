@@ -120,6 +120,7 @@ def two_stage_plan(system: System):
             "upper_types": mount_types([isos[upper[i]] for i in inner]),
             "lower_types": mount_types([isos[lower[i]] for i in inner]),
             "others": [(isos[e], maps[e]) for e in others],
+            "others_types": mount_types([isos[e] for e in others]),
             "a": np.array(a_of), "b": np.array(b_of),
             **{k: np.array(v) for k, v in g.items()},
             "mass": np.array([bodies[i].mass_matrix for i in inner])}
@@ -183,8 +184,12 @@ def _add_outer(system, plan, omega, schur) -> None:
     """
     for k, n in enumerate(plan["outer"]):
         schur[k, k] -= omega[:, None, None] ** 2 * system.bodies[n].mass_matrix
-    for iso, emap in plan["others"]:
-        block = emap.local.T @ element_dynamic_stiffness(iso, omega) @ emap.local
+    if not plan["others"]:
+        return
+    types = plan["others_types"]
+    stiffness = type_stiffness(types.representatives, omega)  # once per mount type
+    for (_iso, emap), t in zip(plan["others"], types.type_of, strict=True):
+        block = emap.local.T @ stiffness[t] @ emap.local
         ks = [plan["where"][d // 6] for d in emap.dofs[::6]]
         for r, kr in enumerate(ks):
             for c, kc in enumerate(ks):
