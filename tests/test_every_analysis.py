@@ -19,6 +19,7 @@ from vibiso.analysis.excitation import (EngineOrder, Unbalance, load_response, o
                                         unbalance_response)
 from vibiso.analysis.random_vibration import random_response
 from vibiso.model.frequency_table import FrequencyTable
+from vibiso.model.units import angular
 
 from strategies import off_resonance_frequencies, systems
 
@@ -28,10 +29,12 @@ PROPERTY = settings(max_examples=12, deadline=None,
                     phases=[Phase.explicit, Phase.reuse, Phase.generate])
 
 
-def _close(actual, desired):
+def _close(actual, desired, floor=0.0):
+    """Norm-wise at each frequency; ``floor`` (nfreq,) adds to the scale where the result
+    is a small difference of terms of that size."""
     axes = tuple(range(1, desired.ndim))
     error = np.abs(actual - desired).max(axis=axes, initial=0.0)
-    scale = np.abs(desired).max(axis=axes, initial=0.0)
+    scale = np.abs(desired).max(axis=axes, initial=0.0) + floor
     assert np.all(error <= RTOL * scale), (error / np.where(scale > 0, scale, 1)).max()
 
 
@@ -66,8 +69,24 @@ def _analyses(system, freq):
 
     yield ("orders", lambda m: order_response(system, [order, other], 30 * freq, method=m),
            same_orders)
+    # Base motion: well below the modes the bodies move with the ground, and each element's
+    # deflection and force is the small difference of its two sides' large motions (every
+    # path and the direct solve alike), so those are compared on the scale of the terms
+    # that cancel: the ground's motion, and the stiffest element's force for it.
+    w2 = angular(freq) ** 2
+    lever = 1.0 + max(np.abs(iso.point_b - base.about).max() for iso in system.isolators)
+    ground = np.abs(base.acceleration).max() * lever / w2
+    stiffest = max(np.abs(iso.stiffness).max() * 2.3 + np.sqrt(w2).max()
+                   * np.abs(iso.damping).max() for iso in system.isolators)
+
+    def same_base(a, b):
+        _close(a.displacements, b.displacements)
+        _close(a.deflections, b.deflections, ground)
+        _close(a.forces, b.forces, stiffest * ground)
+        _close(a.transmitted, b.transmitted, stiffest * ground)
+
     yield ("base motion", lambda m: base_motion_response(system, freq, base, method=m),
-           _same_load_response)
+           same_base)
 
     def same_random(a, b):
         for name in ("displacement_psd", "deflection_psd", "force_psd", "transmitted_psd"):
@@ -91,7 +110,10 @@ def _check(system, freq):
                 continue
             if hasattr(result, "method"):
                 assert result.method == path, (name, result.method)
-            same(result, reference)
+            try:
+                same(result, reference)
+            except AssertionError as err:
+                raise AssertionError(f"{name} on the {path} path: {err}") from None
             ran.add(path)
     return ran
 

@@ -65,7 +65,7 @@ from .assembly import sparse_matrices
 from .modes import is_rigid
 from .condensed import (CHUNK_ENTRIES, condensable, loads_at, mount_groups, observe_outputs,
                         solve_condensed, two_stage_plan)
-from .elements import warn_outside_tables
+from .elements import complex_stiffness, warn_outside_tables
 
 if TYPE_CHECKING:
     from ..model.system import System
@@ -293,12 +293,10 @@ def _modal(basis, freq, loads, observe):
     w = angular(freq)
     observed = np.asarray(observe @ shapes)
     modal_loads = shapes.T @ loads
-    # frequencies x modes: l_k - w^2 + i sign(w) d_k + i w c_k (no hysteresis at 0 Hz)
-    h = np.empty((len(freq), len(eigenvalues)), dtype=complex)
-    h.real = eigenvalues - w[:, None] ** 2
-    h.imag = np.sign(w)[:, None] * structural
-    if np.any(damping):
-        h.imag += w[:, None] * damping
+    # frequencies x modes: the modal complex stiffness l_k + i sign(w) d_k + i w c_k (the
+    # element layer's one formula, on the diagonal modal matrices) minus w^2
+    h = complex_stiffness(eigenvalues, structural, damping, w)[:, 0]
+    h.real -= w[:, None] ** 2
     if modal_loads.ndim == 2 and modal_loads.shape[1] == 1 and np.isrealobj(observed):
         # One load: the weights in place, then one real product on their float view with
         # the output map interleaved for real and imaginary parts, frequency first (so a
