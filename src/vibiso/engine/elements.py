@@ -273,10 +273,13 @@ def isolator_forces(isolators: tuple[Isolator, ...] | list[Isolator],
     """
     types = mount_types(isolators) if types is None else types
     stiffness = type_stiffness(types.representatives, omega)
-    out = np.empty(np.broadcast_shapes(deflections.shape), dtype=complex)
+    out = np.empty(deflections.shape, dtype=complex)
+    if len(types.members) == 1:  # one mount type: no gather, no temporaries
+        np.matmul(stiffness[0][:, None], deflections, out=out)
+        return np.negative(out, out=out)
     for t, members in enumerate(types.members):
-        out[:, members] = -(stiffness[t][:, None] @ deflections[:, members])
-    return out
+        out[:, members] = stiffness[t][:, None] @ deflections[:, members]
+    return np.negative(out, out=out)
 
 
 @dataclass(frozen=True, eq=False)
@@ -322,6 +325,9 @@ class GroundForceMap:
             tabled = [self.isolators[n] for n in self.tabled]
             on_a = isolator_forces(tabled, omega, blocks[:, n_plain + n_damped:])
             rotations = np.array([block_rotation(iso.axes) for iso in tabled])
+            if len(self.tabled) == len(self.isolators):  # no gather, no temporaries
+                np.matmul(rotations[None], on_a, out=out)
+                return np.negative(out, out=out)
             out[:, self.tabled] = -(rotations[None] @ on_a)
         return out
 
