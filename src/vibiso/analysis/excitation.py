@@ -28,11 +28,11 @@ import scipy.sparse
 from ..engine import elements, solvers
 from ..errors import AnalysisError, ModelError, did_you_mean
 from ..model import coerce
-from ..model.geometry import point_transfer
+from ..model.geometry import block_rotation, point_transfer
 from ..model.labels import LOAD_NAMES
 from ..model.units import angular
 from .harmonic import HarmonicResponse
-from .response import TransmittedForces, frequency_grid, grounded_forces
+from .response import TransmittedForces, frequency_grid
 
 if TYPE_CHECKING:
     from ..model.system import System
@@ -427,8 +427,7 @@ def element_response(system: System, freq: NDArray[np.float64], loads: NDArray[n
     isolators = system.isolators
     grounded = [n for n, iso in enumerate(isolators) if iso.grounded]
     ndof, niso, nf = system.ndof, len(isolators), len(freq)
-    observe = scipy.sparse.vstack([scipy.sparse.identity(ndof, format="csr"),
-                                   elements.deflection_map(system, isolators)]).tocsr()
+    observe = _observe_all(system)
     observed, used = solvers.solve(system, freq, loads, observe, method)
     nin = observed.shape[2]
     deflections = observed[:, ndof:].reshape(nf, niso, 6, nin)
@@ -437,8 +436,9 @@ def element_response(system: System, freq: NDArray[np.float64], loads: NDArray[n
     omega = angular(freq)
     forces = elements.isolator_forces(isolators, omega, deflections, _types(system))
     g_isolators = [isolators[n] for n in grounded]
-    transmitted = grounded_forces(g_isolators, omega, deflections[:, grounded]) if grounded \
-        else np.zeros((nf, 0, 6, nin), dtype=complex)
+    # on the foundation: the opposite of the force on body_a, in global axes
+    rotations = np.array([block_rotation(iso.axes) for iso in g_isolators]).reshape(-1, 6, 6)
+    transmitted = -(rotations[None] @ forces[:, grounded])
     values = np.concatenate([observed, forces.reshape(nf, 6 * niso, nin),
                              transmitted.reshape(nf, -1, nin)], axis=1)
     outputs = (*system.dof_labels,
@@ -450,6 +450,16 @@ def element_response(system: System, freq: NDArray[np.float64], loads: NDArray[n
         dof_labels=system.dof_labels, isolators=tuple(iso.name for iso in isolators),
         grounded=tuple(iso.name for iso in g_isolators),
         points=np.array([iso.force_points[1] for iso in g_isolators]).reshape(-1, 3))
+
+
+def _observe_all(system: System) -> scipy.sparse.csr_matrix:
+    """Every DOF, then every isolator's local deflection (built once per system)."""
+    cache = system.__dict__.setdefault("_solver_cache", {})
+    if "observe all" not in cache:
+        cache["observe all"] = scipy.sparse.vstack([
+            scipy.sparse.identity(system.ndof, format="csr"),
+            elements.deflection_map(system, system.isolators)]).tocsr()
+    return cache["observe all"]
 
 
 def _types(system: System) -> elements.MountTypes:

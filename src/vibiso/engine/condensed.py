@@ -31,10 +31,18 @@ CHUNK_ENTRIES = 4_000_000
 
 
 def observe_outputs(observe, q):
-    """``(nfreq, nout, nloads)`` = ``observe @ q[f]`` for every frequency (sparse or dense)."""
+    """``(nfreq, nout, nloads)`` = ``observe @ q[f]`` for every frequency (sparse or dense).
+
+    A real map is applied to the float view of ``q`` (real and imaginary parts
+    interleaved): one real product instead of a complex one.
+    """
     nf, ndof, nl = q.shape
-    flat = observe @ q.transpose(1, 0, 2).reshape(ndof, nf * nl)
-    return np.asarray(flat).reshape(-1, nf, nl).transpose(1, 0, 2)
+    flat = np.ascontiguousarray(q.transpose(1, 0, 2)).reshape(ndof, nf * nl)
+    if observe.dtype.kind == "f":
+        product = np.ascontiguousarray(observe @ flat.view(float)).view(complex)
+    else:
+        product = np.asarray(observe @ flat)
+    return product.reshape(-1, nf, nl).transpose(1, 0, 2)
 
 
 def loads_at(loads, part, nf):

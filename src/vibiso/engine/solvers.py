@@ -253,6 +253,8 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
         raise AnalysisError("the loads must be finite (a load amplitude is NaN or infinite)")
     if not scipy.sparse.issparse(observe):
         observe = np.asarray(observe, dtype=float)
+    elif system.ndof <= SPARSE_LIMIT:  # small: a dense real product is faster
+        observe = observe.toarray()
     if method not in METHODS:
         raise AnalysisError(f"unknown method {method!r}; use one of {', '.join(METHODS)}")
     check_static(system, freq)
