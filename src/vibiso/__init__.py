@@ -30,6 +30,7 @@ from .analysis.foundation import (
     FoundationResponse,
     foundation_response,
 )
+from .analysis.harmonic import HarmonicResponse
 from .analysis.foundation.insertion import InsertionLoss, insertion_loss, rigid_insertion_loss
 from .analysis.random_vibration import RandomResponse, random_response
 from .analysis.response import (
@@ -89,6 +90,7 @@ __all__ = [
     "Forcing",
     "ForcingCheck",
     "check_forcing",
+from .analysis.harmonic import HarmonicResponse
     "FrequencyResponse",
     "TransmittedForces",
     "TransmittedSummary",

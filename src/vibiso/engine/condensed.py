@@ -31,10 +31,18 @@ CHUNK_ENTRIES = 4_000_000
 
 
 def observe_outputs(observe, q):
-    """``(nfreq, nout, nloads)`` = ``observe @ q[f]`` for every frequency (sparse or dense)."""
+    """``(nfreq, nout, nloads)`` = ``observe @ q[f]`` for every frequency (sparse or dense).
+
+    A real map is applied to the float view of ``q`` (real and imaginary parts
+    interleaved): one real product instead of a complex one.
+    """
     nf, ndof, nl = q.shape
-    flat = observe @ q.transpose(1, 0, 2).reshape(ndof, nf * nl)
-    return np.asarray(flat).reshape(-1, nf, nl).transpose(1, 0, 2)
+    flat = np.ascontiguousarray(q.transpose(1, 0, 2)).reshape(ndof, nf * nl)
+    if observe.dtype.kind == "f":
+        product = np.ascontiguousarray(observe @ flat.view(float)).view(complex)
+    else:
+        product = np.asarray(observe @ flat)
+    return product.reshape(-1, nf, nl).transpose(1, 0, 2)
 
 
 def loads_at(loads, part, nf):
@@ -120,6 +128,7 @@ def two_stage_plan(system: System):
             "upper_types": mount_types([isos[upper[i]] for i in inner]),
             "lower_types": mount_types([isos[lower[i]] for i in inner]),
             "others": [(isos[e], maps[e]) for e in others],
+            "others_types": mount_types([isos[e] for e in others]),
             "a": np.array(a_of), "b": np.array(b_of),
             **{k: np.array(v) for k, v in g.items()},
             "mass": np.array([bodies[i].mass_matrix for i in inner])}
@@ -183,8 +192,12 @@ def _add_outer(system, plan, omega, schur) -> None:
     """
     for k, n in enumerate(plan["outer"]):
         schur[k, k] -= omega[:, None, None] ** 2 * system.bodies[n].mass_matrix
-    for iso, emap in plan["others"]:
-        block = emap.local.T @ element_dynamic_stiffness(iso, omega) @ emap.local
+    if not plan["others"]:
+        return
+    types = plan["others_types"]
+    stiffness = type_stiffness(types.representatives, omega)  # once per mount type
+    for (_iso, emap), t in zip(plan["others"], types.type_of, strict=True):
+        block = emap.local.T @ stiffness[t] @ emap.local
         ks = [plan["where"][d // 6] for d in emap.dofs[::6]]
         for r, kr in enumerate(ks):
             for c, kc in enumerate(ks):
