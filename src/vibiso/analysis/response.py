@@ -13,7 +13,6 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.linalg
 import scipy.sparse
 from numpy.typing import ArrayLike, NDArray
 
@@ -21,7 +20,7 @@ from ..engine import solvers
 from ..engine.assembly import element_map, element_stiffness
 from ..model.geometry import block_rotation
 from ..errors import AnalysisError, did_you_mean
-from ..engine.modes import is_rigid
+from ..engine.rigid import has_rigid_body_modes
 from ..model.labels import DOF_NAMES, LOAD_NAMES
 
 if TYPE_CHECKING:
@@ -194,9 +193,7 @@ def check_static(system: System, freq: NDArray[np.float64]) -> None:
     """Refuse 0 Hz for a model with rigid-body modes (its stiffness is singular)."""
     if not np.any(freq == 0):
         return
-    mats = system.matrices
-    eigenvalues = scipy.linalg.eigh(mats.stiffness, mats.mass, eigvals_only=True)
-    if is_rigid(eigenvalues).any():
+    if has_rigid_body_modes(system):
         raise AnalysisError(
             "the response at 0 Hz is undefined: the model has rigid-body modes "
             "(some motion meets no spring), so its stiffness matrix is singular")

@@ -19,7 +19,7 @@ from ..model import coerce
 from ..engine.assembly import element_map
 from ..errors import AnalysisError, ModelError
 from ..model.geometry import block_rotation
-from ..engine.modes import is_rigid
+from ..engine.rigid import has_rigid_body_modes
 from .response import load_resultant, load_vector
 
 if TYPE_CHECKING:
@@ -167,7 +167,7 @@ def solve_static(system: System, gravity: ArrayLike = (0.0, 0.0, -STANDARD_GRAVI
     """
     gravity = coerce.as_vector(gravity, "gravity")
     mats = system.matrices
-    if is_rigid(scipy.linalg.eigh(mats.stiffness, mats.mass, eigvals_only=True)).any():
+    if has_rigid_body_modes(system):
         raise AnalysisError("no static equilibrium: the model has rigid-body modes "
                             "(some motion meets no spring)")
     cases = [("gravity", gravity, {})] + [

@@ -29,6 +29,8 @@ from numpy.typing import NDArray
 from ..model.labels import DOF_NAMES
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+
     from ..model.system import System
 
 __all__ = ["describe_mode", "COUPLED_SHARE", "DIRECTION_SHARE", "MEMBER_SHARE", "LEAD_SHARE"]
@@ -57,13 +59,15 @@ def _directions(energy: NDArray[np.float64], leading: bool = True) -> str:
     return f"coupled {text}" if len(picked) > 1 and leading else text
 
 
-def describe_mode(system: System, dof_energy: NDArray[np.float64],
-                  body_energy: NDArray[np.float64]) -> str:
+def describe_mode(system: System | Sequence[tuple[str, str | None]],
+                  dof_energy: NDArray[np.float64], body_energy: NDArray[np.float64]) -> str:
     """Describe one mode from its kinetic-energy shares.
 
     Parameters
     ----------
-    system : System
+    system : System or sequence of (name, intermediate_of)
+        The bodies: a system, or each body's name and the isolator it is the
+        intermediate mass of (None for an ordinary body).
     dof_energy : (ndof,) array_like
         Kinetic-energy fraction of every DOF.
     body_energy : (nbodies,) array_like
@@ -75,10 +79,12 @@ def describe_mode(system: System, dof_energy: NDArray[np.float64],
         e.g. ``"rz rotation of machine coupled to y translation of intermediate
         masses I1, I2, I5, I6"``.
     """
-    per_direction = np.asarray(dof_energy).reshape(len(system.bodies), len(DOF_NAMES))
+    named = ([(b.name, b.intermediate_of) for b in system.bodies]
+             if hasattr(system, "bodies") else list(system))
+    per_direction = np.asarray(dof_energy).reshape(len(named), len(DOF_NAMES))
     groups: dict[str, list[int]] = {}
-    for n, body in enumerate(system.bodies):
-        key = "intermediate" if body.intermediate_of else body.name
+    for n, (name, intermediate_of) in enumerate(named):
+        key = "intermediate" if intermediate_of else name
         groups.setdefault(key, []).append(n)
     shares = {key: float(body_energy[members].sum()) for key, members in groups.items()}
     ranked = sorted(shares, key=shares.get, reverse=True)
@@ -94,7 +100,7 @@ def describe_mode(system: System, dof_energy: NDArray[np.float64],
         energy = body_energy[members]
         moving_members = [n for n, e in zip(members, energy) if e >= MEMBER_SHARE * energy.max()]
         text = _directions(per_direction[moving_members].sum(axis=0), leading)
-        moving = [system.bodies[n].intermediate_of for n in moving_members]
+        moving = [named[n][1] for n in moving_members]
         if len(moving) == len(members):
             return f"{text} of {'intermediate masses' if leading else 'all intermediate masses'}"
         if len(moving) == 1:

@@ -1,14 +1,26 @@
 """Natural frequencies, mode shapes and how the energy of each mode is shared.
 
 The undamped problem ``K phi = w^2 M phi`` (the paper's eq. 66) is solved as a
-symmetric-definite generalised eigenproblem, so repeated frequencies (the
-two-stage example's groups of six) come out with an M-orthonormal basis.
+symmetric-definite eigenproblem, so repeated frequencies (the two-stage
+example's groups of six) come out with an M-orthonormal basis.
+
+The rigid-body modes are not found from the eigenvalues: they are the motions
+that meet no stiffness (:mod:`vibiso.engine.rigid`), removed exactly before
+the elastic modes are solved for.  A dense eigen-solution loses relative
+accuracy in a low mode as ``eps w_max^2 / w^2``; when the eigenvalues spread
+over more than :data:`SPREAD_LIMIT` (a light intermediate mass, stiffnesses
+from 1 to 1e12 N/m), the elastic modes come instead from the singular values
+of the stiffness square root (:func:`vibiso.engine.rigid.stiffness_root`),
+accurate to ``eps w_max / w``.
 """
 
 from __future__ import annotations
 
+import math
+import numbers
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -17,23 +29,22 @@ from numpy.typing import NDArray
 
 from .assembly import element_map
 from .describe import describe_mode
-from ..errors import AnalysisError, RigidBodyModeWarning
+from .rigid import RigidMotions, rigid_motions, stiffness_root
+from ..errors import AnalysisError, RigidBodyModeWarning, did_you_mean
 from ..model.geometry import point_transfer
 from ..model.labels import DOF_NAMES
 
 if TYPE_CHECKING:
     from ..model.system import System
 
-__all__ = ["Modes", "solve_modes", "is_rigid", "RIGID_TOLERANCE", "EffectiveMass",
-           "effective_mass", "strain_energy"]
+__all__ = ["Modes", "Eigenpairs", "solve_modes", "solve_eigenpairs", "SPREAD_LIMIT",
+           "DENSE_LIMIT", "SPARSE_DEFAULT_MODES", "EffectiveMass", "effective_mass",
+           "strain_energy"]
 
-#: An eigenvalue at most this fraction of the largest one is a rigid-body mode.
-RIGID_TOLERANCE = 1e-10
-
-
-def is_rigid(eigenvalues: NDArray[np.float64]) -> NDArray[np.bool_]:
-    """Which generalised eigenvalues of (K, M) are rigid-body (zero-frequency) modes."""
-    return eigenvalues <= RIGID_TOLERANCE * max(eigenvalues.max(), 0.0)
+#: Largest ratio of the elastic eigenvalues for which the dense eigen-solution is
+#: used (its lowest eigenvalue then keeps about 11 digits); above it, the SVD of
+#: the stiffness square root.
+SPREAD_LIMIT = 1e5
 
 
 @dataclass(frozen=True, eq=False)
@@ -53,24 +64,40 @@ class Modes:
         of the same body by a product of inertia can hold a small negative share.
     body_energy : (nbodies, nmodes) ndarray
         The same summed over each body's six DOFs (never negative).
-    descriptions : tuple of str
-        Plain-language description of each mode's dominant motion.
     dof_labels, body_names : tuple of str
     intermediate_bodies : tuple of str
         The bodies that are intermediate masses of two-stage isolators.
+    method : str
+        The eigen-solver that ran: ``"dense"``, ``"dense square-root"`` (the
+        SVD of the stiffness square root, for widely spread eigenvalues) or
+        ``"sparse shift-invert"``.
+    nrigid : int
+        How many of the modes are rigid-body modes (the first ``nrigid``).
+    descriptions : tuple of str
+        Plain-language description of each mode's dominant motion, built on
+        first use.
     """
 
     frequencies_hz: NDArray[np.float64]
     shapes: NDArray[np.float64]
     kinetic_energy: NDArray[np.float64]
     body_energy: NDArray[np.float64]
-    descriptions: tuple[str, ...]
     dof_labels: tuple[str, ...]
     body_names: tuple[str, ...]
     intermediate_bodies: tuple[str, ...] = ()
+    method: str = "dense"
+    nrigid: int = 0
+    intermediate_of: tuple[str | None, ...] = field(default=(), repr=False)
 
     def __len__(self) -> int:
         return len(self.frequencies_hz)
+
+    @cached_property
+    def descriptions(self) -> tuple[str, ...]:
+        """Plain-language description of each mode (:func:`~vibiso.engine.describe.describe_mode`)."""
+        bodies = tuple(zip(self.body_names, self.intermediate_of or (None,) * len(self.body_names)))
+        return tuple(describe_mode(bodies, self.kinetic_energy[:, k], self.body_energy[:, k])
+                     for k in range(len(self)))
 
     def dominant_dofs(self, mode: int, share: float = 0.1) -> list[tuple[str, float]]:
         """The DOFs holding at least ``share`` of mode ``mode``'s kinetic energy.
@@ -85,6 +112,10 @@ class Modes:
 
     def shape(self, mode: int, body: str) -> NDArray[np.float64]:
         """``(6,)`` motion of ``body`` in mode ``mode``, ordered x, y, z, rx, ry, rz."""
+        if body not in self.body_names:
+            known = ", ".join(f'"{name}"' for name in self.body_names)
+            hint = did_you_mean(body, self.body_names) if isinstance(body, str) else ""
+            raise AnalysisError(f"unknown body {body!r}{hint}; the bodies are {known}")
         n = self.body_names.index(body)
         return self.shapes[6 * n:6 * n + 6, mode]
 
@@ -94,11 +125,58 @@ class Modes:
         return modes_html(self)
 
 
-#: Above this many DOFs, or when ``n`` or ``fmax`` is given, the lowest modes are
-#: found by a sparse shift-invert eigensolver instead of a dense one.
+@dataclass(frozen=True, eq=False)
+class Eigenpairs:
+    """The undamped eigen-solution, ascending, with the rigid-body modes first.
+
+    Attributes
+    ----------
+    eigenvalues : (nmodes,) ndarray
+        ``w^2`` (rad^2/s^2); exactly zero for the rigid-body modes.
+    shapes : (ndof, nmodes) ndarray
+        M-orthonormal.
+    nrigid : int
+    method : str
+        ``"dense"``, ``"dense square-root"`` or ``"sparse shift-invert"``.
+    rigid : RigidMotions
+        The rigid-body modes and the groups of bodies that carry them.
+    """
+
+    eigenvalues: NDArray[np.float64]
+    shapes: NDArray[np.float64]
+    nrigid: int
+    method: str
+    rigid: RigidMotions
+
+
+#: Above this many DOFs the lowest modes are found by a sparse shift-invert
+#: eigensolver instead of a dense one (also below it when ``n`` or ``fmax`` is given).
 DENSE_LIMIT = 2000
 #: Modes found by default on the sparse path.
 SPARSE_DEFAULT_MODES = 30
+
+
+def _check_count(n: object, ndof: int) -> int | None:
+    if n is None:
+        return None
+    if isinstance(n, bool) or not isinstance(n, numbers.Integral):
+        raise AnalysisError(f"n must be a whole number of modes, 1 to {ndof}, got {n!r}")
+    if not 1 <= n <= ndof:
+        raise AnalysisError(f"n must be 1 to {ndof} (the model's number of DOFs), got {n}; "
+                            "leave n out for all of them")
+    return int(n)
+
+
+def _check_frequency(value: object, key: str) -> float | None:
+    if value is None:
+        return None
+    try:
+        number = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise AnalysisError(f"{key} must be a frequency in Hz, got {value!r}") from None
+    if not math.isfinite(number) or number < 0:
+        raise AnalysisError(f"{key} must be a finite frequency >= 0 Hz, got {value!r}")
+    return number
 
 
 def solve_modes(system: System, reference_hz: float | None = None, n: int | None = None,
@@ -106,44 +184,136 @@ def solve_modes(system: System, reference_hz: float | None = None, n: int | None
     """Natural frequencies and mass-normalised mode shapes of ``system``.
 
     Warns with :class:`~vibiso.errors.RigidBodyModeWarning` when the model has
-    zero-frequency modes (a body or motion with no elastic path to the ground).
+    zero-frequency modes (a body or motion that meets no stiffness; see
+    :mod:`vibiso.engine.rigid`).
 
     Parameters
     ----------
     system : System
     reference_hz : float, optional
         Frequency at which isolators with a frequency table take their
-        stiffness; default their static stiffness.
+        stiffness; default their static stiffness.  Dense solver only.
     n : int, optional
-        Only the ``n`` lowest modes.
+        Only the ``n`` lowest modes, 1 to ``system.ndof``; more than the
+        model has is an :class:`~vibiso.errors.AnalysisError`.
     fmax : float, optional
-        Only the modes up to ``fmax`` Hz.  With ``n`` or ``fmax``, or more than
-        :data:`DENSE_LIMIT` DOFs, a sparse shift-invert solver finds them
-        (without ``n`` or ``fmax`` then the lowest :data:`SPARSE_DEFAULT_MODES`).
+        Only the modes up to ``fmax`` Hz (finite, >= 0).  With ``n`` or
+        ``fmax``, or more than :data:`DENSE_LIMIT` DOFs, a sparse shift-invert
+        solver finds them (without ``n`` or ``fmax`` then the lowest
+        :data:`SPARSE_DEFAULT_MODES`), unless they are all or nearly all of
+        the model's modes, which the dense solver finds.
 
     Returns
     -------
     Modes
+        Its ``method`` says which solver ran.
     """
-    if n is not None or fmax is not None or system.ndof > DENSE_LIMIT:
+    n = _check_count(n, system.ndof)
+    fmax = _check_frequency(fmax, "fmax")
+    reference_hz = _check_frequency(reference_hz, "reference_hz")
+    pairs = None
+    if system.ndof > DENSE_LIMIT or (reference_hz is None and (fmax is not None or (
+            n is not None and n < system.ndof - 1))):
         if reference_hz is not None:
-            raise AnalysisError("reference_hz goes with the dense solver: leave out n and fmax")
-        eigenvalues, shapes, mass = _sparse_modes(system, n, fmax)
+            raise AnalysisError(f"reference_hz goes with the dense solver, which takes at most "
+                                f"{DENSE_LIMIT} DOFs; this model has {system.ndof}")
+        pairs = _sparse_modes(system, n, fmax)
+    if pairs is None:
+        pairs = solve_eigenpairs(system, reference_hz)
+    sparse = pairs.method == "sparse shift-invert"
+    eigenvalues, shapes = pairs.eigenvalues, pairs.shapes
+    if not sparse and (n is not None or fmax is not None):
+        keep = np.ones(len(eigenvalues), dtype=bool)
+        if fmax is not None:
+            keep &= np.sqrt(eigenvalues) / (2 * np.pi) <= fmax
+        if n is not None:
+            keep &= np.arange(len(keep)) < n
+        eigenvalues, shapes = eigenvalues[keep], shapes[:, keep]
+    if pairs.nrigid:
+        warnings.warn(
+            f"{pairs.nrigid} rigid-body (zero-frequency) mode(s): some motion meets no "
+            f"spring: {pairs.rigid.summary()}", RigidBodyModeWarning, stacklevel=3)
+    return _modes(system, eigenvalues, shapes, pairs.method,
+                  min(pairs.nrigid, len(eigenvalues)))
+
+
+def _mass_root(system: System) -> NDArray[np.float64]:
+    """Lower Cholesky factor ``L`` of the (block-diagonal) mass matrix, ``M = L L^T``."""
+    ndof = system.ndof
+    out = np.zeros((ndof, ndof))
+    for k, body in enumerate(system.bodies):
+        out[6 * k:6 * k + 6, 6 * k:6 * k + 6] = np.linalg.cholesky(body.mass_matrix)
+    return out
+
+
+def solve_eigenpairs(system: System, reference_hz: float | None = None) -> Eigenpairs:
+    """All eigenpairs of ``(K, M)``, rigid-body modes exact and first.
+
+    The one dense eigen-solution of vibiso: the modes and the modal solver
+    paths take their eigenvalues and shapes from here.  The rigid-body modes
+    ``Z`` come from :func:`vibiso.engine.rigid.rigid_motions` with eigenvalue
+    exactly 0; the elastic modes are solved for in the M-orthogonal
+    complement of ``Z``, by a dense symmetric eigen-solution, or when their
+    eigenvalues spread over more than :data:`SPREAD_LIMIT` by the SVD of the
+    stiffness square root (``"dense square-root"``), which keeps the relative
+    accuracy of the lowest ones.
+
+    Parameters
+    ----------
+    system : System
+    reference_hz : float, optional
+        Frequency at which isolators with a frequency table take their stiffness.
+
+    Returns
+    -------
+    Eigenpairs
+    """
+    mats = system.matrices
+    stiffness = mats.stiffness if reference_hz is None else mats.stiffness_at(reference_hz)
+    rigid = rigid_motions(system)
+    basis = rigid.basis
+    nrigid = basis.shape[1]
+    lower = _mass_root(system)
+    # y = L^T q: the mass becomes the identity and the rigid modes L^T Z orthonormal.
+    if nrigid:
+        q, _ = scipy.linalg.qr(lower.T @ basis)
+        complement = q[:, nrigid:]
     else:
-        mats = system.matrices
-        stiffness = mats.stiffness if reference_hz is None else mats.stiffness_at(reference_hz)
-        eigenvalues, shapes = scipy.linalg.eigh(stiffness, mats.mass)
-        mass = mats.mass
-    return _modes(system, eigenvalues, shapes, mass)
+        complement = None
+    to_shapes = scipy.linalg.solve_triangular(lower, np.eye(system.ndof), lower=True,
+                                              trans="T")  # L^-T
+    if complement is not None:
+        to_shapes = to_shapes @ complement
+    method = "dense"
+    values = np.zeros(0)
+    vectors = np.zeros((to_shapes.shape[1], 0))
+    if to_shapes.shape[1]:
+        standard = to_shapes.T @ stiffness @ to_shapes
+        values, vectors = np.linalg.eigh((standard + standard.T) / 2)
+        if values[0] <= 0 or values[-1] > SPREAD_LIMIT * values[0]:
+            root = stiffness_root(system, reference_hz) @ to_shapes
+            _, singular, right = np.linalg.svd(root, full_matrices=False)
+            if len(singular) < to_shapes.shape[1]:  # fewer isolator rows than DOFs
+                singular = np.r_[singular, np.zeros(to_shapes.shape[1] - len(singular))]
+                right = np.vstack([right, scipy.linalg.null_space(right).T])
+            values, vectors = singular[::-1] ** 2, right[::-1].T
+            method = "dense square-root"
+    eigenvalues = np.r_[np.zeros(nrigid), values]
+    shapes = np.hstack([basis, to_shapes @ vectors])
+    return Eigenpairs(eigenvalues=eigenvalues, shapes=shapes, nrigid=nrigid, method=method,
+                      rigid=rigid)
 
 
-def _sparse_modes(system: System, n: int | None, fmax: float | None):
-    """The lowest modes by shift-invert Lanczos on the sparse matrices."""
+def _sparse_modes(system: System, n: int | None, fmax: float | None) -> Eigenpairs | None:
+    """The lowest modes by shift-invert Lanczos on the sparse matrices; None when
+    ``fmax`` takes in (nearly) every mode of a model small enough for the dense solver."""
     from scipy.sparse.linalg import eigsh
 
     from .assembly import assemble_sparse
 
     mass, stiffness = assemble_sparse(system)
+    rigid = rigid_motions(system)
+    nrigid = len(rigid)
     limit = system.ndof - 1
     count = min(n or SPARSE_DEFAULT_MODES, limit)
     # Shift below zero so that K - sigma M is positive definite even with rigid modes.
@@ -153,9 +323,19 @@ def _sparse_modes(system: System, n: int | None, fmax: float | None):
         order = np.argsort(eigenvalues)
         eigenvalues, shapes = eigenvalues[order], shapes[:, order]
         top = np.sqrt(max(eigenvalues[-1], 0.0)) / (2 * np.pi)
-        if fmax is None or top > fmax or count >= limit:
+        if fmax is None or top > fmax:
             break
+        if count >= limit:  # the highest mode could still be below fmax
+            if system.ndof <= DENSE_LIMIT:
+                return None
+            raise AnalysisError(f"fmax = {fmax:g} Hz is above all but the highest of the "
+                                f"model's {system.ndof} modes, which the sparse solver cannot "
+                                "reach; give a lower fmax or n")
         count = min(2 * count, limit)
+    # The rigid-body modes are known exactly: they replace the lowest nrigid pairs.
+    found = min(nrigid, len(eigenvalues))
+    eigenvalues[:found] = 0.0
+    shapes[:, :found] = rigid.basis[:, :found]
     if fmax is not None:
         keep = np.sqrt(np.clip(eigenvalues, 0, None)) / (2 * np.pi) <= fmax
         if n is not None:
@@ -163,34 +343,26 @@ def _sparse_modes(system: System, n: int | None, fmax: float | None):
         eigenvalues, shapes = eigenvalues[keep], shapes[:, keep]
     # M-normalise (eigsh returns them so already, up to rounding).
     shapes = shapes / np.sqrt(np.einsum("ik,ik->k", shapes, mass @ shapes))
-    return eigenvalues, shapes, mass
+    return Eigenpairs(eigenvalues=eigenvalues, shapes=shapes, nrigid=nrigid,
+                      method="sparse shift-invert", rigid=rigid)
 
 
-def _modes(system: System, eigenvalues, shapes, mass) -> Modes:
-    """Modes from eigenpairs: rigid modes, signs, energies and descriptions."""
-    rigid = is_rigid(eigenvalues)
-    if rigid.any():
-        shares = np.abs(shapes[:, rigid] * (mass @ shapes[:, rigid])).sum(axis=1)
-        moving = [system.dof_labels[j] for j in np.argsort(-shares)[:6] if shares[j] > 1e-6]
-        warnings.warn(
-            f"{int(rigid.sum())} rigid-body (zero-frequency) mode(s): some motion meets no "
-            f"spring; moving DOFs include {', '.join(moving)}",
-            RigidBodyModeWarning, stacklevel=3)
-    eigenvalues = np.where(rigid, 0.0, eigenvalues)
+def _modes(system: System, eigenvalues, shapes, method: str, nrigid: int) -> Modes:
+    """Modes from eigenpairs: signs and energies (descriptions are built when asked)."""
+    mass = system.matrices.mass
     # A deterministic sign: each shape's largest component is positive.
     peak = np.argmax(np.abs(shapes), axis=0)
     shapes = shapes * np.sign(shapes[peak, np.arange(shapes.shape[1])])
     energy = shapes * (mass @ shapes)  # columns sum to phi^T M phi = 1
     nbodies = len(system.bodies)
     body_energy = energy.reshape(nbodies, len(DOF_NAMES), -1).sum(axis=1)
-    frequencies = np.sqrt(eigenvalues) / (2 * np.pi)
-    descriptions = tuple(describe_mode(system, energy[:, k], body_energy[:, k])
-                         for k in range(len(frequencies)))
+    frequencies = np.sqrt(np.clip(eigenvalues, 0.0, None)) / (2 * np.pi)
     return Modes(frequencies_hz=frequencies, shapes=shapes, kinetic_energy=energy,
-                 body_energy=body_energy, descriptions=descriptions,
-                 dof_labels=system.dof_labels,
+                 body_energy=body_energy, dof_labels=system.dof_labels,
                  body_names=tuple(b.name for b in system.bodies),
-                 intermediate_bodies=tuple(b.name for b in system.bodies if b.intermediate_of))
+                 intermediate_bodies=tuple(b.name for b in system.bodies if b.intermediate_of),
+                 method=method, nrigid=nrigid,
+                 intermediate_of=tuple(b.intermediate_of for b in system.bodies))
 
 
 @dataclass(frozen=True, eq=False)
