@@ -237,13 +237,16 @@ def solve_modes(system: System, reference_hz: float | None = None, n: int | None
                   min(pairs.nrigid, len(eigenvalues)))
 
 
-def _mass_root(system: System) -> NDArray[np.float64]:
-    """Lower Cholesky factor ``L`` of the (block-diagonal) mass matrix, ``M = L L^T``."""
+def _mass_roots(system: System) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``(L, L^-T)`` for the (block-diagonal) mass matrix ``M = L L^T``, a body at a time."""
     ndof = system.ndof
-    out = np.zeros((ndof, ndof))
-    for k, body in enumerate(system.bodies):
-        out[6 * k:6 * k + 6, 6 * k:6 * k + 6] = np.linalg.cholesky(body.mass_matrix)
-    return out
+    lower = np.linalg.cholesky(np.array([b.mass_matrix for b in system.bodies]))
+    inverse_t = np.linalg.inv(lower).transpose(0, 2, 1)
+    out, out_inv = np.zeros((ndof, ndof)), np.zeros((ndof, ndof))
+    for k in range(len(system.bodies)):
+        out[6 * k:6 * k + 6, 6 * k:6 * k + 6] = lower[k]
+        out_inv[6 * k:6 * k + 6, 6 * k:6 * k + 6] = inverse_t[k]
+    return out, out_inv
 
 
 def solve_eigenpairs(system: System, reference_hz: float | None = None) -> Eigenpairs:
@@ -273,17 +276,12 @@ def solve_eigenpairs(system: System, reference_hz: float | None = None) -> Eigen
     rigid = rigid_motions(system)
     basis = rigid.basis
     nrigid = basis.shape[1]
-    lower = _mass_root(system)
-    # y = L^T q: the mass becomes the identity and the rigid modes L^T Z orthonormal.
+    lower, to_shapes = _mass_roots(system)
+    # y = L^T q: the mass becomes the identity and the rigid modes L^T Z orthonormal;
+    # the elastic modes are q = L^-T Q2 y with Q2 the orthogonal complement of L^T Z.
     if nrigid:
         q, _ = scipy.linalg.qr(lower.T @ basis)
-        complement = q[:, nrigid:]
-    else:
-        complement = None
-    to_shapes = scipy.linalg.solve_triangular(lower, np.eye(system.ndof), lower=True,
-                                              trans="T")  # L^-T
-    if complement is not None:
-        to_shapes = to_shapes @ complement
+        to_shapes = to_shapes @ q[:, nrigid:]
     method = "dense"
     values = np.zeros(0)
     vectors = np.zeros((to_shapes.shape[1], 0))

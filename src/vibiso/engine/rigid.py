@@ -193,11 +193,12 @@ def _element_roots(system: System, scale: float, reference_hz: float | None = No
     # Rotations in metres: K' = S^-1 K S^-1 with S = diag(1, 1, 1, L, L, L).
     unscale = np.r_[np.ones(3), np.full(3, 1.0 / scale)]
     scaled = stiffness * unscale[:, None] * unscale[None, :]
-    values, vectors = np.linalg.eigh(scaled)
     diagonal = np.all(stiffness == stiffness * np.eye(6), axis=(1, 2))
     # A diagonal stiffness is taken exactly; otherwise rounding-level values are zero.
-    values[diagonal] = np.diagonal(scaled[diagonal], axis1=1, axis2=2)
-    vectors[diagonal] = np.eye(6)
+    values = np.diagonal(scaled, axis1=1, axis2=2).copy()
+    vectors = np.broadcast_to(np.eye(6), (n, 6, 6)).copy()
+    if not diagonal.all():
+        values[~diagonal], vectors[~diagonal] = np.linalg.eigh(scaled[~diagonal])
     top = np.abs(values).max(axis=1, initial=0.0)
     stiff = np.where(diagonal[:, None], values > 0, values > _ELEMENT_ROUNDING * top[:, None])
     kept = np.where(stiff, values, 0.0)
@@ -246,10 +247,24 @@ def stiffness_root(system: System, reference_hz: float | None = None) -> scipy.s
 
 def _groups(system: System, bodies: NDArray[np.intp]):
     """Connected groups of bodies (the ground joins nothing)."""
-    from scipy.sparse.csgraph import connected_components
-
     nbodies = len(system.bodies)
     joined = bodies[(bodies >= 0).all(axis=1)]
+    if nbodies <= 64:  # a few bodies: union-find costs less than building a graph
+        parent = list(range(nbodies))
+
+        def root(k: int) -> int:
+            while parent[k] != k:
+                parent[k] = parent[parent[k]]
+                k = parent[k]
+            return k
+
+        for a, b in joined.tolist():
+            parent[root(a)] = root(b)
+        roots = [root(k) for k in range(nbodies)]
+        first = {r: g for g, r in enumerate(dict.fromkeys(roots))}
+        return np.array([first[r] for r in roots], dtype=np.intp)
+    from scipy.sparse.csgraph import connected_components
+
     graph = scipy.sparse.coo_matrix((np.ones(len(joined)), (joined[:, 0], joined[:, 1])),
                                     shape=(nbodies, nbodies))
     _, labels = connected_components(graph, directed=False)
@@ -261,6 +276,15 @@ def _null_space(matrix, dofs: int) -> NDArray[np.float64]:
     meet nothing (eigenvalue at most :data:`DIRECTION_TOLERANCE` of its largest)."""
     if dofs <= DENSE_GROUP_DOFS:
         dense = matrix.toarray() if scipy.sparse.issparse(matrix) else matrix
+        # Most groups have no free direction: a Cholesky factor of D minus the
+        # tolerance proves it (every eigenvalue above it) at a fraction of an eigh.
+        bound = np.abs(dense).sum(axis=1).max(initial=0.0)  # >= the largest eigenvalue
+        if bound > 0:
+            try:
+                np.linalg.cholesky(dense - DIRECTION_TOLERANCE * bound * np.eye(dofs))
+                return np.zeros((dofs, 0))
+            except np.linalg.LinAlgError:
+                pass
         values, vectors = np.linalg.eigh(dense)
         return vectors[:, values <= DIRECTION_TOLERANCE * max(values[-1], 0.0)]
     from scipy.sparse.linalg import eigsh
@@ -314,7 +338,11 @@ def rigid_motions(system: System) -> RigidMotions:
     keep = (cols[:, :, None] >= 0) & (cols[:, None, :] >= 0)
     rows_i = np.broadcast_to(cols[:, :, None], blocks.shape)[keep]
     cols_i = np.broadcast_to(cols[:, None, :], blocks.shape)[keep]
-    matrix = scipy.sparse.csr_matrix((blocks[keep], (rows_i, cols_i)), shape=(ndof, ndof))
+    if ndof <= DENSE_GROUP_DOFS:
+        matrix = np.zeros((ndof, ndof))
+        np.add.at(matrix, (rows_i, cols_i), blocks[keep])
+    else:
+        matrix = scipy.sparse.csr_matrix((blocks[keep], (rows_i, cols_i)), shape=(ndof, ndof))
     root_rows = None
     basis_parts, groups = [], []
     element_group = labels[bodies[:, 0]] if len(bodies) else np.zeros(0, dtype=np.intp)
@@ -324,7 +352,9 @@ def rigid_motions(system: System) -> RigidMotions:
         names = tuple(system.bodies[n].name for n in members)
         in_group = element_group == g
         grounded = bool(np.any(bodies[in_group, 1] < 0))
-        free = _null_space(matrix[dofs][:, dofs], len(dofs))
+        block = matrix[np.ix_(dofs, dofs)] if isinstance(matrix, np.ndarray) \
+            else matrix[dofs][:, dofs]
+        free = _null_space(block, len(dofs))
         if free.shape[1]:
             free = free * np.tile(unscale[:6], len(members))[:, None]  # back to radians
             if root_rows is None:
