@@ -66,3 +66,21 @@ def test_descriptions_are_built_on_first_use_and_match_describe_mode(two_stage):
     assert "descriptions" in vars(modes) and modes.descriptions is text
     assert text == tuple(describe_mode(two_stage, modes.kinetic_energy[:, k],
                                        modes.body_energy[:, k]) for k in range(len(modes)))
+
+
+def test_sparse_path_returns_the_exact_rigid_modes_first():
+    """Two bodies joined to each other only: the sparse solver's lowest 8 modes are
+    the 6 rigid ones (exactly 0 Hz) and the 2 lowest of a dense scipy solution."""
+    a = vibiso.RigidBody("a", 2.0, [1.0, 1.2, 1.4])
+    b = vibiso.RigidBody("b", 3.0, [1.0, 2.0, 1.5], [1.0, 0.2, 0.0])
+    link = vibiso.Isolator("k", "a", [0.5, 0.1, 0.0], [1e4, 2e4, 3e4, 1e2, 2e2, 3e2],
+                           body_b="b")
+    system = vibiso.System((a, b), (link,))
+    mats = system.matrices
+    reference = np.sqrt(np.abs(scipy.linalg.eigvalsh(mats.stiffness, mats.mass))) / (2 * np.pi)
+    with pytest.warns(vibiso.RigidBodyModeWarning, match="6 rigid-body"):
+        modes = system.modes(n=8)
+    assert modes.method == "sparse shift-invert" and modes.nrigid == 6
+    np.testing.assert_array_equal(modes.frequencies_hz[:6], 0.0)
+    np.testing.assert_allclose(modes.frequencies_hz[6:], reference[6:8], rtol=1e-10)
+    np.testing.assert_allclose(modes.shapes.T @ mats.mass @ modes.shapes, np.eye(8), atol=1e-10)

@@ -287,13 +287,26 @@ def _null_space(matrix, dofs: int) -> NDArray[np.float64]:
                 pass
         values, vectors = np.linalg.eigh(dense)
         return vectors[:, values <= DIRECTION_TOLERANCE * max(values[-1], 0.0)]
-    from scipy.sparse.linalg import eigsh
+    from scipy.sparse.linalg import eigsh, splu
 
     matrix = scipy.sparse.csc_matrix(matrix)
     top = abs(matrix).sum(axis=1).max()  # bounds the largest eigenvalue
     if top == 0:
         return np.eye(dofs)
+    # Sylvester's law of inertia: a symmetric LDL^T of D minus the tolerance (an LU with
+    # diagonal pivots only) has as many negative pivots as D has free directions.
+    shifted = matrix - DIRECTION_TOLERANCE * top * scipy.sparse.identity(dofs, format="csc")
     count = 12
+    try:
+        lu = splu(shifted, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                  options={"SymmetricMode": True})
+    except RuntimeError:  # exactly singular: there are free directions
+        lu = None
+    if lu is not None and np.array_equal(lu.perm_r, lu.perm_c):
+        negative = int(np.sum(lu.U.diagonal() < 0))
+        if negative == 0:
+            return np.zeros((dofs, 0))
+        count = negative + 1
     while True:
         count = min(count, dofs - 1)
         values, vectors = eigsh(matrix, k=count, sigma=-1e-3 * top, which="LM")
