@@ -211,15 +211,15 @@ def solve_modes(system: System, reference_hz: float | None = None, n: int | None
     n = _check_count(n, system.ndof)
     fmax = _check_frequency(fmax, "fmax")
     reference_hz = _check_frequency(reference_hz, "reference_hz")
-    pairs = None
+    pairs, mass = None, None
     if system.ndof > DENSE_LIMIT or (reference_hz is None and (fmax is not None or (
             n is not None and n < system.ndof - 1))):
         if reference_hz is not None:
             raise AnalysisError(f"reference_hz goes with the dense solver, which takes at most "
                                 f"{DENSE_LIMIT} DOFs; this model has {system.ndof}")
-        pairs = _sparse_modes(system, n, fmax)
+        pairs, mass = _sparse_modes(system, n, fmax)
     if pairs is None:
-        pairs = solve_eigenpairs(system, reference_hz)
+        pairs, mass = solve_eigenpairs(system, reference_hz), system.matrices.mass
     sparse = pairs.method == "sparse shift-invert"
     eigenvalues, shapes = pairs.eigenvalues, pairs.shapes
     if not sparse and (n is not None or fmax is not None):
@@ -233,7 +233,7 @@ def solve_modes(system: System, reference_hz: float | None = None, n: int | None
         warnings.warn(
             f"{pairs.nrigid} rigid-body (zero-frequency) mode(s): some motion meets no "
             f"spring: {pairs.rigid.summary()}", RigidBodyModeWarning, stacklevel=3)
-    return _modes(system, eigenvalues, shapes, pairs.method,
+    return _modes(system, eigenvalues, shapes, mass, pairs.method,
                   min(pairs.nrigid, len(eigenvalues)))
 
 
@@ -302,9 +302,10 @@ def solve_eigenpairs(system: System, reference_hz: float | None = None) -> Eigen
                       rigid=rigid)
 
 
-def _sparse_modes(system: System, n: int | None, fmax: float | None) -> Eigenpairs | None:
-    """The lowest modes by shift-invert Lanczos on the sparse matrices; None when
-    ``fmax`` takes in (nearly) every mode of a model small enough for the dense solver."""
+def _sparse_modes(system: System, n: int | None, fmax: float | None):
+    """``(Eigenpairs, sparse mass)``: the lowest modes by shift-invert Lanczos on the
+    sparse matrices; ``(None, None)`` when ``fmax`` takes in (nearly) every mode of a
+    model small enough for the dense solver."""
     from scipy.sparse.linalg import eigsh
 
     from .assembly import assemble_sparse
@@ -325,7 +326,7 @@ def _sparse_modes(system: System, n: int | None, fmax: float | None) -> Eigenpai
             break
         if count >= limit:  # the highest mode could still be below fmax
             if system.ndof <= DENSE_LIMIT:
-                return None
+                return None, None
             raise AnalysisError(f"fmax = {fmax:g} Hz is above all but the highest of the "
                                 f"model's {system.ndof} modes, which the sparse solver cannot "
                                 "reach; give a lower fmax or n")
@@ -342,12 +343,11 @@ def _sparse_modes(system: System, n: int | None, fmax: float | None) -> Eigenpai
     # M-normalise (eigsh returns them so already, up to rounding).
     shapes = shapes / np.sqrt(np.einsum("ik,ik->k", shapes, mass @ shapes))
     return Eigenpairs(eigenvalues=eigenvalues, shapes=shapes, nrigid=nrigid,
-                      method="sparse shift-invert", rigid=rigid)
+                      method="sparse shift-invert", rigid=rigid), mass
 
 
-def _modes(system: System, eigenvalues, shapes, method: str, nrigid: int) -> Modes:
+def _modes(system: System, eigenvalues, shapes, mass, method: str, nrigid: int) -> Modes:
     """Modes from eigenpairs: signs and energies (descriptions are built when asked)."""
-    mass = system.matrices.mass
     # A deterministic sign: each shape's largest component is positive.
     peak = np.argmax(np.abs(shapes), axis=0)
     shapes = shapes * np.sign(shapes[peak, np.arange(shapes.shape[1])])
