@@ -249,3 +249,17 @@ def test_a_rotated_6x6_stiffness_with_a_zero_direction_is_free_there():
     free = basis[3:, 0] / np.linalg.norm(basis[3:, 0])
     direction = iso.axes @ block[3:, 3:][:, 2]  # the local axis with no stiffness, global
     assert abs(free @ direction) == pytest.approx(1.0, rel=1e-12)
+
+
+@pytest.mark.xfail(reason="engine/solvers.py's _modal_basis still takes scipy.linalg.eigh(K, M); "
+                          "it passes once that line takes modes.solve_eigenpairs (engine branch)",
+                   strict=False)
+def test_light_two_stage_default_frf_is_the_direct_solve():
+    """Issue 9's done-when: the default (modal) path agrees with the direct solve to 1e-9."""
+    system = _light_two_stage()
+    freq = np.geomspace(0.5, 5000.0, 200)
+    loads = ["machine.Fx", "machine.Fz", "machine.My", "I1.mass.Fz"]
+    auto = system.frf(freq, loads, list(system.dof_labels))
+    direct = system.frf(freq, loads, list(system.dof_labels), method="direct")
+    error = np.abs(auto.values - direct.values).max(axis=(1, 2))
+    assert np.all(error <= 1e-9 * np.abs(direct.values).max(axis=(1, 2)))

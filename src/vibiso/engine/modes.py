@@ -94,7 +94,8 @@ class Modes:
 
     @cached_property
     def descriptions(self) -> tuple[str, ...]:
-        """Plain-language description of each mode (:func:`~vibiso.engine.describe.describe_mode`)."""
+        """Plain-language description of each mode, built on first use
+        (:func:`~vibiso.engine.describe.describe_mode`)."""
         bodies = tuple(zip(self.body_names, self.intermediate_of or (None,) * len(self.body_names)))
         return tuple(describe_mode(bodies, self.kinetic_energy[:, k], self.body_energy[:, k])
                      for k in range(len(self)))
