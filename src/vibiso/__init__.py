@@ -90,7 +90,7 @@ __all__ = [
     "Forcing",
     "ForcingCheck",
     "check_forcing",
-from .analysis.harmonic import HarmonicResponse
+    "HarmonicResponse",
     "FrequencyResponse",
     "TransmittedForces",
     "TransmittedSummary",

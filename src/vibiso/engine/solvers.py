@@ -62,7 +62,8 @@ from numpy.typing import NDArray
 from ..errors import AnalysisError
 from ..model.units import angular, hertz
 from .assembly import sparse_matrices
-from .modes import is_rigid
+from .modes import solve_eigenpairs
+from .rigid import has_rigid_body_modes
 from .condensed import (CHUNK_ENTRIES, condensable, loads_at, mount_groups, observe_outputs,
                         solve_condensed, two_stage_plan)
 from .elements import complex_stiffness, warn_outside_tables
@@ -97,7 +98,8 @@ COMPLEX_BASIS_TOLERANCE = 1e-12
 def _modal_basis(system: System):
     """Real modes and the modal damping, if the damping is proportional."""
     mats = system.matrices
-    eigenvalues, shapes = scipy.linalg.eigh(mats.stiffness, mats.mass)
+    pairs = _eigenpairs(system)
+    eigenvalues, shapes = pairs.eigenvalues, pairs.shapes
     out = {}
     for name, matrix in (("structural", mats.structural), ("damping", mats.damping)):
         modal = shapes.T @ matrix @ shapes
@@ -136,29 +138,32 @@ def choose_method(system: System, frequencies_hz: NDArray[np.float64] | None = N
 def _beyond_modal_limit(system: System, frequencies_hz) -> bool:
     if frequencies_hz is None or not len(frequencies_hz):
         return False
-    eigenvalues = _eigenvalues(system)
-    elastic = eigenvalues[~is_rigid(eigenvalues)]
+    elastic = _eigenvalues(system)[_eigenpairs(system).nrigid:]
     if not elastic.size:
         return False
     predicted = np.finfo(float).eps * angular(np.max(frequencies_hz)) ** 2 / elastic[0]
     return bool(predicted > MODAL_ACCURACY)
 
 
-def _eigenvalues(system: System) -> NDArray[np.float64]:
-    """The generalised eigenvalues of (K, M), ascending (computed once per system)."""
+def _eigenpairs(system: System):
+    """The dense eigenpairs of (K, M), rigid-body modes exact and first (computed once
+    per system): :func:`vibiso.engine.modes.solve_eigenpairs`, the one eigen-solution."""
     cache = system.__dict__.setdefault("_solver_cache", {})
-    if "eigenvalues" not in cache:
-        basis = _cached(system, "modal")
-        cache["eigenvalues"] = basis[0] if basis is not None else scipy.linalg.eigh(
-            system.matrices.stiffness, system.matrices.mass, eigvals_only=True)
-    return cache["eigenvalues"]
+    if "pairs" not in cache:
+        cache["pairs"] = solve_eigenpairs(system)
+    return cache["pairs"]
+
+
+def _eigenvalues(system: System) -> NDArray[np.float64]:
+    """The generalised eigenvalues of (K, M), ascending, rigid-body modes exactly 0."""
+    return _eigenpairs(system).eigenvalues
 
 
 def check_static(system: System, freq: NDArray[np.float64]) -> None:
     """Refuse 0 Hz for a model with rigid-body modes (its stiffness is singular)."""
     if not np.any(np.asarray(freq) == 0):
         return
-    if is_rigid(_eigenvalues(system)).any():
+    if has_rigid_body_modes(system):
         raise AnalysisError(
             "the response at 0 Hz is undefined: the model has rigid-body modes "
             "(some motion meets no spring), so its stiffness matrix is singular")
@@ -176,7 +181,7 @@ def _resonant(system: System, freq, tolerance: float):
         return None
     freq = np.asarray(freq, dtype=float)
     eigenvalues = _eigenvalues(system)
-    elastic = np.flatnonzero(~is_rigid(eigenvalues))
+    elastic = np.arange(_eigenpairs(system).nrigid, len(eigenvalues))
     w2 = angular(freq) ** 2
     lam = eigenvalues[elastic]
     hit = (np.abs(lam[None, :] - w2[:, None]) <= tolerance * lam[None, :]) & (w2[:, None] > 0)
