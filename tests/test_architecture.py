@@ -177,10 +177,7 @@ def _describe(cycle: list[str], graph: Mapping[str, Mapping[str, list[str]]]) ->
 # rewrite (issue 8, item 4: one protocol and one module per foundation model) is to
 # remove this one; delete the edge here when it goes.
 KNOWN_CYCLE_EDGES: frozenset[tuple[str, str]] = frozenset({
-    # Foundation.springs() and Foundation.infinite_plate() import Springs and InfinitePlate
-    # inside the classmethod (coupling.py:166, :181), while sources.py:26 imports
-    # POINT_DOFS and Foundation from coupling at module level.
-    ("vibiso.analysis.foundation.coupling", "vibiso.analysis.foundation.sources"),
+    # empty: the foundation models became one module each and no longer import back
 })
 
 
@@ -388,17 +385,7 @@ def private_uses(root: Path, package: str) -> dict[tuple[str, str], str]:
 # what two modules share belongs, public, in the lower one.  The engine and foundation
 # rewrites (issue 8, item 4) are to remove them.
 KNOWN_PRIVATE_USES: frozenset[tuple[str, str]] = frozenset({
-    # base_motion.py:24 reuses the excitation's element forces and complex coercion
-    ("vibiso.analysis.base_motion", "vibiso.analysis.excitation._complex_array"),
-    ("vibiso.analysis.base_motion", "vibiso.analysis.excitation._element_results"),
-    # insertion.py:22 reuses the coupled foundation's attachments, load check and power
-    ("vibiso.analysis.foundation.insertion", "vibiso.analysis.foundation.coupling._attachments"),
-    ("vibiso.analysis.foundation.insertion", "vibiso.analysis.foundation.coupling._check_load"),
-    ("vibiso.analysis.foundation.insertion", "vibiso.analysis.foundation.coupling._excitation"),
-    ("vibiso.analysis.foundation.insertion", "vibiso.analysis.foundation.coupling._power"),
-    # random_vibration.py:20 reuses the excitation's load columns and label picking
-    ("vibiso.analysis.random_vibration", "vibiso.analysis.excitation._load_columns"),
-    ("vibiso.analysis.random_vibration", "vibiso.analysis.excitation._pick"),
+    # empty: what two modules share is public in the lower one
 })
 
 
@@ -433,7 +420,7 @@ def test_private_use_detector_on_a_synthetic_package(tmp_path):
 def test_every_name_in_all_resolves():
     """vibiso.__all__, and every module's __all__, names only what the module has."""
     for name in module_names(SRC, "vibiso"):
-        if name == "vibiso.__main__":
+        if name.endswith(".__main__"):  # running it is the command, not an import
             continue
         try:
             module = importlib.import_module(name)

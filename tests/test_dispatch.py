@@ -14,10 +14,9 @@ from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 
 import vibiso
+from strategies import off_resonance_frequencies, systems
 from vibiso.engine import solvers
 from vibiso.model.frequency_table import FrequencyTable
-
-from strategies import off_resonance_frequencies, systems
 
 RTOL = 1e-9
 PROPERTY = settings(max_examples=15, deadline=None,

@@ -41,7 +41,7 @@ def test_an_undamped_model_driven_at_a_natural_frequency_is_refused_on_every_pat
 
 
 def test_non_finite_load_amplitudes_are_refused(single_stage):
-    with pytest.raises(vibiso.AnalysisError, match='"machine.Fz": the amplitude must be finite'):
+    with pytest.raises(vibiso.AnalysisError, match=r'"machine\.Fz": the amplitude must be finite'):
         single_stage.transmitted_forces([10.0], {"machine.Fz": np.nan})
     with pytest.raises(vibiso.AnalysisError, match="must be finite"):
         solvers.solve(single_stage, np.array([10.0]),

@@ -14,14 +14,18 @@ from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 
 import vibiso
+from strategies import off_resonance_frequencies, systems
 from vibiso.analysis.base_motion import BaseMotion, base_motion_response
-from vibiso.analysis.excitation import (EngineOrder, Unbalance, load_response, order_response,
-                                        unbalance_response)
+from vibiso.analysis.excitation import (
+    EngineOrder,
+    Unbalance,
+    load_response,
+    order_response,
+    unbalance_response,
+)
 from vibiso.analysis.random_vibration import random_response
 from vibiso.model.frequency_table import FrequencyTable
 from vibiso.model.units import angular
-
-from strategies import off_resonance_frequencies, systems
 
 RTOL = 1e-9
 PATHS = ("modal", "complex-modal", "condensed", "sparse")

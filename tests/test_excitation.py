@@ -229,7 +229,8 @@ def test_slow_ground_rotation_leaves_offset_bushings_unstrained():
     about = np.array([0.3, -0.2, 0.1])
     t = acceleration_transmissibility(system, [1e-3], about=about)
     got = t.displacements[0] * -angular(1e-3) ** 2
-    np.testing.assert_allclose(got, vibiso.model.geometry.point_transfer(body.cog - about), atol=1e-6)
+    expected = vibiso.model.geometry.point_transfer(body.cog - about)
+    np.testing.assert_allclose(got, expected, atol=1e-6)
     assert np.abs(t.deflections[0]).max() < 1e-6 * np.abs(t.displacements[0]).max()
 
 

@@ -14,16 +14,16 @@ from hypothesis import strategies as st
 
 import vibiso
 from strategies import log_uniform, off_resonance_frequencies, systems
+from vibiso.analysis.foundation.base import Foundation
+from vibiso.analysis.foundation.coupling import foundation_response
 from vibiso.analysis.foundation.insertion import (
     bolted_response,
     insertion_loss,
     rigid_insertion_loss,
 )
+from vibiso.analysis.foundation.plate import plate_point_mobility
 from vibiso.engine.assembly import element_map, element_stiffness
 from vibiso.errors import AnalysisError, ModelError
-from vibiso.analysis.foundation.base import Foundation
-from vibiso.analysis.foundation.coupling import foundation_response
-from vibiso.analysis.foundation.plate import plate_point_mobility
 from vibiso.io.foundation_csv import read_foundation_csv
 from vibiso.io.foundation_uff import read_foundation_uff
 from vibiso.model.geometry import block_rotation, point_transfer

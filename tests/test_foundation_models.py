@@ -8,12 +8,18 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from strategies import off_resonance_frequencies, systems
 
 import vibiso
-from vibiso.analysis.foundation import (FoundationModel, InfinitePlate, MeasuredReceptance,
-                                        Springs, bolted_response, foundation_response,
-                                        insertion_loss)
+from strategies import off_resonance_frequencies, systems
+from vibiso.analysis.foundation import (
+    FoundationModel,
+    InfinitePlate,
+    MeasuredReceptance,
+    Springs,
+    bolted_response,
+    foundation_response,
+    insertion_loss,
+)
 from vibiso.analysis.foundation.base import Foundation
 from vibiso.engine.assembly import element_map, element_stiffness
 from vibiso.errors import AnalysisError, ModelError

@@ -19,11 +19,10 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 import vibiso
+from conftest import EXAMPLES
 from vibiso import AnalysisError, ModelError, VibisoError, VibisoWarning
 from vibiso.errors import RigidBodyModeWarning
 from vibiso.io.model_file import load_dict
-
-from conftest import EXAMPLES
 
 pytestmark = pytest.mark.slow
 
@@ -218,7 +217,7 @@ def test_mutated_examples_load_or_name_the_culprit(mutant, tmp_path_factory):
     tmp_path = tmp_path_factory.mktemp("mutant", numbered=True)
     try:
         event(_check(kind, path, content, tmp_path))
-    except Exception as err:  # noqa: BLE001 - an unknown class fails; a known one is skipped
+    except Exception as err:
         known = _known((kind, path, content, err))
         if known is None:
             raise

@@ -680,7 +680,7 @@ def test_doc_example_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> No
     (block,) = re.findall(r"```python\n(.*?)```", DOC.read_text(), flags=re.DOTALL)
     (tmp_path / "examples").symlink_to(EXAMPLES)
     monkeypatch.chdir(tmp_path)
-    exec(compile(block, str(DOC), "exec"), {})  # noqa: S102 - the doc's own example
+    exec(compile(block, str(DOC), "exec"), {})
     rafted = vibiso.load(EXAMPLES / "paper_rafted.toml")
     assert (tmp_path / "rafted.bdf").read_text() == to_bdf(rafted)
     assert (tmp_path / "rafted_frf.bdf").read_text() == to_bdf(

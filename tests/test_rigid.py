@@ -17,8 +17,12 @@ import scipy.linalg
 import vibiso
 from vibiso.engine import rigid
 from vibiso.engine.modes import solve_eigenpairs
-from vibiso.engine.rigid import (has_rigid_body_modes, rigid_body_modes, rigid_motions,
-                                 stiffness_root)
+from vibiso.engine.rigid import (
+    has_rigid_body_modes,
+    rigid_body_modes,
+    rigid_motions,
+    stiffness_root,
+)
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 Body, Isolator = vibiso.RigidBody, vibiso.Isolator
@@ -251,9 +255,6 @@ def test_a_rotated_6x6_stiffness_with_a_zero_direction_is_free_there():
     assert abs(free @ direction) == pytest.approx(1.0, rel=1e-12)
 
 
-@pytest.mark.xfail(reason="engine/solvers.py's _modal_basis still takes scipy.linalg.eigh(K, M); "
-                          "it passes once that line takes modes.solve_eigenpairs (engine branch)",
-                   strict=False)
 def test_light_two_stage_default_frf_is_the_direct_solve():
     """Issue 9's done-when: the default (modal) path agrees with the direct solve to 1e-9."""
     system = _light_two_stage()

@@ -13,11 +13,10 @@ import numpy as np
 import pytest
 
 import vibiso
+from conftest import EXAMPLES
 from vibiso import ModelError, VibisoError
 from vibiso.io.model_file import load_dict
 from vibiso.model import geometry
-
-from conftest import EXAMPLES
 
 SINGLE = EXAMPLES / "paper_single_stage.toml"
 TEXT = SINGLE.read_text(encoding="utf-8")
@@ -291,8 +290,9 @@ def test_undamped_resonance_never_prints_nan(capsys, command):
         assert None not in np.ravel(data["real"]).tolist()
     else:
         assert status == 1 and out == ""
-        assert (f"vibiso: error: {command}: the response is undefined (nan) at 20.07834949 Hz, "
-                "as for an undamped model driven exactly at a natural frequency") in err
+        # the engine refuses it on every path, naming the mode (tests/test_engine_rules.py)
+        assert err.startswith("vibiso: error: the model is undamped and 20.078349490401106 Hz "
+                              "is the natural frequency of mode 6")
 
 
 @pytest.mark.parametrize("source, match", [

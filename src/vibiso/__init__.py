@@ -30,8 +30,8 @@ from .analysis.foundation import (
     FoundationResponse,
     foundation_response,
 )
-from .analysis.harmonic import HarmonicResponse
 from .analysis.foundation.insertion import InsertionLoss, insertion_loss, rigid_insertion_loss
+from .analysis.harmonic import HarmonicResponse
 from .analysis.random_vibration import RandomResponse, random_response
 from .analysis.response import (
     FrequencyResponse,
@@ -48,6 +48,7 @@ from .engine.modes import EffectiveMass, Modes, effective_mass, solve_modes
 from .errors import (
     AnalysisError,
     FrequencyTableWarning,
+    IllConditionedWarning,
     ModelError,
     RigidBodyModeWarning,
     VibisoError,
@@ -123,4 +124,5 @@ __all__ = [
     "VibisoWarning",
     "RigidBodyModeWarning",
     "FrequencyTableWarning",
+    "IllConditionedWarning",
 ]

@@ -9,6 +9,8 @@
     vibiso plot FILE --what modes|frf|transmitted [--input LOAD ...] [--output DOF ...]
                [--freq START:STOP:N] [--log] [--mode K] -o fig.png|svg|pdf
     vibiso report FILE -o report.html
+    vibiso export FILE --format nastran -o model.bdf [--sol 103|111] [--nmodes N]
+               [--input LOAD ...] [--freq START:STOP:N] [--log]
 
 A computation that runs longer than a second shows a progress bar on a
 terminal (standard error) and none when standard error is not a terminal.
@@ -35,6 +37,7 @@ from .errors import VibisoError, VibisoWarning
 from .io import load
 from .model.coerce import LARGEST
 from .model.labels import LOAD_NAMES
+from .model.units import angular
 
 __all__ = ["main"]
 
@@ -73,7 +76,7 @@ def _within_reach(system, freq: np.ndarray) -> None:
     """Refuse a grid whose inertia forces (2 pi f)^2 m would overflow the solve."""
     largest = max(max(body.mass, float(np.abs(body.inertia).max())) for body in system.bodies)
     top = float(freq.max())
-    if (2 * np.pi * top) ** 2 * largest > LARGEST:
+    if angular(top) ** 2 * largest > LARGEST:
         raise VibisoError(f"--freq: at {top:g} Hz the inertia force (2 pi f)^2 x the largest "
                           f"mass or inertia ({largest:g}) exceeds {LARGEST:g}, beyond what "
                           "vibiso computes with; give a lower STOP")
@@ -328,6 +331,20 @@ def _cmd_report(args: argparse.Namespace) -> None:
             raise VibisoError(f"-o: {err}") from None
 
 
+def _cmd_export(args: argparse.Namespace) -> None:
+    from .io.nastran import write_bdf
+
+    if args.sol != 111 and (args.input or args.freq):
+        raise VibisoError("--input and --freq go with --sol 111 (frequency response)")
+    system = load(args.file)
+    freq = _frequencies(args.freq, args.log) if args.freq else None
+    try:
+        write_bdf(system, args.output, sol=args.sol, frequencies_hz=freq, nmodes=args.nmodes,
+                  inputs=args.input)
+    except OSError as err:
+        raise VibisoError(f"-o: cannot write {args.output}: {err.strerror or err}") from None
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="vibiso", description="Machinery vibration isolation by the generalised matrix "
@@ -403,6 +420,26 @@ def _parser() -> argparse.ArgumentParser:
     report.add_argument("-o", "--output", required=True, metavar="HTML",
                         help="the report file to write, e.g. report.html")
     report.set_defaults(handler=_cmd_report)
+    export = sub.add_parser("export", help="the model for another program: a Nastran deck "
+                            "(SOL 103 modes or SOL 111 frequency response)")
+    export.add_argument("file", help="TOML model file")
+    export.add_argument("--format", required=True, choices=["nastran"],
+                        help="nastran: a large-field bulk-data deck (docs/nastran.md)")
+    export.add_argument("-o", "--output", required=True, metavar="BDF",
+                        help="the deck to write, e.g. model.bdf")
+    export.add_argument("--sol", type=int, choices=[103, 111], default=103,
+                        help="103: normal modes (default); 111: modal frequency response")
+    export.add_argument("--nmodes", type=int, metavar="N",
+                        help="the number of modes to extract; default all (6 per body)")
+    export.add_argument("--input", action="append", metavar="LOAD",
+                        help="--sol 111: unit load <body>.Fx|Fy|Fz|Mx|My|Mz at the body's CoG, "
+                        "one subcase each; repeatable; default <first body>.Fz")
+    export.add_argument("--freq", metavar="START:STOP:N",
+                        help="--sol 111: frequency grid in Hz (> 0); default 50 log-spaced points "
+                        "a decade, whole decades from a decade below the lowest mode to 3x the "
+                        "highest, widened to hold the forcing frequencies")
+    export.add_argument("--log", action="store_true", help="log-spaced --freq")
+    export.set_defaults(handler=_cmd_export)
     return parser
 
 

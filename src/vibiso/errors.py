@@ -18,6 +18,7 @@ __all__ = [
     "VibisoWarning",
     "RigidBodyModeWarning",
     "FrequencyTableWarning",
+    "IllConditionedWarning",
     "did_you_mean",
 ]
 
@@ -86,6 +87,11 @@ class VibisoWarning(UserWarning):
 
 class RigidBodyModeWarning(VibisoWarning):
     """The model has zero-frequency modes: some motion meets no spring."""
+
+
+class IllConditionedWarning(VibisoWarning):
+    """A legal model whose matrices are so ill-conditioned that a solve loses digits
+    (stiffnesses or lever arms that span many orders of magnitude)."""
 
 
 class FrequencyTableWarning(VibisoWarning):

@@ -134,7 +134,8 @@ class LoadResponse(HarmonicResponse):
                            pick(self.inputs, input, "input")]
 
     def transmitted_forces(self, input: str | None = None) -> TransmittedForces:
-        """One input's forces on the foundation, a :class:`~vibiso.analysis.response.TransmittedForces`."""
+        """One input's forces on the foundation, as
+        :class:`~vibiso.analysis.response.TransmittedForces`."""
         n = pick(self.inputs, input, "input")
         return TransmittedForces(frequencies_hz=self.frequencies_hz,
                                  values=self.transmitted[..., n], isolators=self.grounded,

@@ -28,8 +28,7 @@ from ..model import coerce
 from ..model.geometry import point_transfer
 from ..model.labels import LOAD_NAMES
 from ..model.units import angular
-from .element_response import (LOCAL_AXES, MOTION_KINDS, LoadResponse, element_response,
-                               pick)
+from .element_response import LOCAL_AXES, MOTION_KINDS, LoadResponse, element_response, pick
 from .response import frequency_grid
 
 if TYPE_CHECKING:

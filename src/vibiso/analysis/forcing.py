@@ -10,8 +10,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from ..model import coerce
 from ..errors import ModelError
+from ..model import coerce
 from ..model.labels import LOAD_NAMES
 from .response import load_resultant, load_vector
 
@@ -58,8 +58,8 @@ class Forcing:
             object.__setattr__(self, "amplitude", coerce.as_scalar(self.amplitude, "amplitude"))
             band = coerce.as_vector(self.band, "band", length=2)
             if not 0 < band[0] < 1 < band[1]:
-                raise ModelError(f"expected [low, high] with 0 < low < 1 < high, got {band.tolist()}",
-                                 key="band")
+                raise ModelError("expected [low, high] with 0 < low < 1 < high, got "
+                                 f"{band.tolist()}", key="band")
             object.__setattr__(self, "band", (float(band[0]), float(band[1])))
             if not isinstance(self.input, (str, Mapping)) or not self.input:
                 raise ModelError('expected a load label such as "machine.Fz" or a table of '

@@ -16,9 +16,9 @@ import numpy as np
 import scipy.integrate
 from numpy.typing import ArrayLike, NDArray
 
-from .base_motion import BaseMotion, base_motion_response
 from ..errors import AnalysisError
 from ..model.units import angular
+from .base_motion import BaseMotion, base_motion_response
 from .excitation import PointLoad, load_columns, load_response, pick
 from .response import frequency_grid
 
@@ -110,7 +110,8 @@ def random_response(system: System, frequencies_hz: ArrayLike, psd: ArrayLike,
     -------
     RandomResponse
     """
-    freq = frequency_grid(frequencies_hz, "frequencies_hz", positive=isinstance(excitation, BaseMotion))
+    freq = frequency_grid(frequencies_hz, "frequencies_hz",
+                          positive=isinstance(excitation, BaseMotion))
     if freq.size < 2 or np.any(np.diff(freq) <= 0):
         raise AnalysisError("a random analysis needs at least two strictly increasing "
                             "frequencies (the RMS integrates over them)")

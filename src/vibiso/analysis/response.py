@@ -175,7 +175,7 @@ def default_frequencies(natural_hz: ArrayLike, forcing_hz: Sequence[float] = (),
     if len(forcing_hz):
         low, high = min(low, min(forcing_hz) / 2), max(high, max(forcing_hz) * 2)
     start, stop = np.floor(np.log10(low)), np.ceil(np.log10(high))
-    return np.logspace(start, stop, int(round((stop - start) * points_per_decade)) + 1)
+    return np.logspace(start, stop, round((stop - start) * points_per_decade) + 1)
 
 
 def frequency_grid(values: ArrayLike, key: str = "frequencies_hz", *,

@@ -7,6 +7,7 @@ tension or deflects too much; :func:`solve_static` flags each.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
@@ -17,16 +18,16 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..engine.elements import element_map
 from ..engine.solvers import check_static
-from ..errors import AnalysisError, ModelError
+from ..errors import AnalysisError, IllConditionedWarning, ModelError
 from ..model import coerce
 from ..model.geometry import block_rotation
-from ..model.units import STANDARD_GRAVITY
+from ..model.units import GRAVITY
 from .response import load_resultant, load_vector
 
 if TYPE_CHECKING:
     from ..model.system import Isolator, System
 
-__all__ = ["STANDARD_GRAVITY", "LOCAL_COMPONENTS", "LoadCase", "IsolatorLoads", "StaticResult",
+__all__ = ["GRAVITY", "LOCAL_COMPONENTS", "LoadCase", "IsolatorLoads", "StaticResult",
            "solve_static"]
 
 LOCAL_COMPONENTS = ("Fp", "Fq", "Fr", "Mp", "Mq", "Mr")
@@ -151,7 +152,7 @@ def _load_vector(system: System, acceleration: NDArray[np.float64],
     return out
 
 
-def solve_static(system: System, gravity: ArrayLike = (0.0, 0.0, -STANDARD_GRAVITY),
+def solve_static(system: System, gravity: ArrayLike = (0.0, 0.0, -GRAVITY),
                  load_cases: Sequence[LoadCase] = ()) -> tuple[StaticResult, ...]:
     """Static equilibrium ``K u = f`` under gravity and each load case.
 
@@ -178,7 +179,14 @@ def solve_static(system: System, gravity: ArrayLike = (0.0, 0.0, -STANDARD_GRAVI
         (case.name, case.acceleration + (gravity if case.gravity else 0.0), case.loads)
         for case in load_cases]
     rhs = np.column_stack([_load_vector(system, acc, loads) for _, acc, loads in cases])
-    displacements = scipy.linalg.solve(mats.stiffness, rhs, assume_a="sym")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", scipy.linalg.LinAlgWarning)
+        displacements = scipy.linalg.solve(mats.stiffness, rhs, assume_a="sym")
+    if any(issubclass(w.category, scipy.linalg.LinAlgWarning) for w in caught):
+        warnings.warn(
+            "the stiffness matrix is ill-conditioned (its stiffnesses, or their lever arms, "
+            "span more orders of magnitude than double precision holds): the static "
+            "displacements may have lost digits", IllConditionedWarning, stacklevel=2)
     maps = [element_map(system, iso) for iso in system.isolators]
     results = []
     for n, (name, _, _) in enumerate(cases):

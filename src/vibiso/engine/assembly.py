@@ -21,8 +21,16 @@ import scipy.sparse
 from numpy.typing import NDArray
 
 from ..model.frequency_table import complex_scaling
-from .elements import (ElementMap, complex_stiffness, element_dynamic_stiffness, element_map,
-                       element_stiffness, isolator_gather, mount_types, type_stiffness)
+from .elements import (
+    ElementMap,
+    complex_stiffness,
+    element_dynamic_stiffness,
+    element_map,
+    element_stiffness,
+    isolator_gather,
+    mount_types,
+    type_stiffness,
+)
 
 if TYPE_CHECKING:
     from ..model.system import Isolator, System

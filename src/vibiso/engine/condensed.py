@@ -17,8 +17,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..model.units import angular
-from .elements import (MountTypes, element_dynamic_stiffness, element_map, mount_types,
-                       type_stiffness)
+from .elements import (
+    MountTypes,
+    element_dynamic_stiffness,
+    element_map,
+    mount_types,
+    type_stiffness,
+)
 
 if TYPE_CHECKING:
     from ..model.system import System
@@ -350,7 +355,7 @@ def _condensed_generic(system, freq, loads, observe):
             solved = np.linalg.solve(blocks[i, i], np.concatenate([z_io, f_i], axis=2))
             x_io, x_f = solved[..., :z_io.shape[2]], solved[..., z_io.shape[2]:]
             eliminated[i] = (neighbours, x_io, x_f)
-            for a, c_a in enumerate(neighbours):
+            for c_a in neighbours:
                 rows = slice(6 * where[c_a], 6 * where[c_a] + 6)
                 z_oi = blocks[c_a, i]
                 rhs[:, rows] -= z_oi @ x_f

@@ -27,13 +27,13 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 
-from .assembly import element_map
-from .describe import describe_mode
-from .rigid import RigidMotions, rigid_motions, stiffness_root
 from ..errors import AnalysisError, RigidBodyModeWarning, did_you_mean
 from ..model.geometry import point_transfer
 from ..model.labels import DOF_NAMES
 from ..model.units import hertz
+from .assembly import element_map
+from .describe import describe_mode
+from .rigid import RigidMotions, rigid_motions, stiffness_root
 
 if TYPE_CHECKING:
     from ..model.system import System

@@ -62,11 +62,18 @@ from numpy.typing import NDArray
 from ..errors import AnalysisError
 from ..model.units import angular, hertz
 from .assembly import sparse_matrices
+from .condensed import (
+    CHUNK_ENTRIES,
+    condensable,
+    loads_at,
+    mount_groups,
+    observe_outputs,
+    solve_condensed,
+    two_stage_plan,
+)
+from .elements import complex_stiffness, warn_outside_tables
 from .modes import solve_eigenpairs
 from .rigid import has_rigid_body_modes
-from .condensed import (CHUNK_ENTRIES, condensable, loads_at, mount_groups, observe_outputs,
-                        solve_condensed, two_stage_plan)
-from .elements import complex_stiffness, warn_outside_tables
 
 if TYPE_CHECKING:
     from ..model.system import System
@@ -83,7 +90,9 @@ SPARSE_LIMIT = 1500
 #: ``eps (f_max / f_1)^2`` is above this (see the module docstring).
 MODAL_ACCURACY = 1e-10
 #: ``|l_k - w^2| <= RESONANCE_TOLERANCE l_k`` is a resonance of an undamped model.  Zero:
-#: only an exact hit is refused, since one bit away the response is finite (and tested).
+#: only an exact hit is refused (or the natural frequency exactly as
+#: :class:`~vibiso.engine.modes.Modes` reports it, which may differ from ``sqrt(l_k)`` by
+#: the rounding of the Hz to rad/s round trip), since one bit away the response is finite.
 RESONANCE_TOLERANCE = 0.0
 #: An undamped model driven within this relative distance of ``l_k`` by ``w^2`` is
 #: not given to the modal paths by ``"auto"``.
@@ -141,6 +150,8 @@ def _beyond_modal_limit(system: System, frequencies_hz) -> bool:
     elastic = _eigenvalues(system)[_eigenpairs(system).nrigid:]
     if not elastic.size:
         return False
+    if elastic[0] <= 0:  # a numerically zero elastic mode: the modal sum cannot be trusted
+        return True
     predicted = np.finfo(float).eps * angular(np.max(frequencies_hz)) ** 2 / elastic[0]
     return bool(predicted > MODAL_ACCURACY)
 
@@ -185,6 +196,7 @@ def _resonant(system: System, freq, tolerance: float):
     w2 = angular(freq) ** 2
     lam = eigenvalues[elastic]
     hit = (np.abs(lam[None, :] - w2[:, None]) <= tolerance * lam[None, :]) & (w2[:, None] > 0)
+    hit |= freq[:, None] == hertz(np.sqrt(lam))[None, :]  # a natural frequency passed back
     if not hit.any():
         return None
     f, k = np.argwhere(hit)[0]

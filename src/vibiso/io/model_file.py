@@ -18,16 +18,15 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel, ValidationError
 
-from ..model import coerce
-from ..model.builders import two_stage_isolator
-from ..errors import AnalysisError, ModelError, did_you_mean
 from ..analysis.excitation import PointLoad
 from ..analysis.forcing import Forcing
-from ..model.frequency_table import FrequencyTable
-from ..model.system import (LOAD_NAMES, Isolator, RigidBody, System, check_references,
-                     isolator_axes)
 from ..analysis.response import load_vector
 from ..analysis.static import LoadCase
+from ..errors import AnalysisError, ModelError, did_you_mean
+from ..model import coerce
+from ..model.builders import two_stage_isolator
+from ..model.frequency_table import FrequencyTable
+from ..model.system import LOAD_NAMES, Isolator, RigidBody, System, check_references, isolator_axes
 from .foundation_build import build_foundation
 from .frequency_table_csv import read_table_csv
 from .schema import ForcingEntry, FrequencyTableEntry, IsolatorEntry, ModelFile, PointLoadEntry

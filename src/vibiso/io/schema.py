@@ -12,6 +12,8 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from ..model.units import GRAVITY
+
 __all__ = ["ModelFile", "BodyEntry", "IsolatorEntry", "OrientationEntry", "AxesEntry",
            "IntermediateEntry", "LoadCaseEntry", "ForcingEntry", "FrequencyTableEntry",
            "FoundationEntry", "PointLoadEntry"]
@@ -124,7 +126,7 @@ class ModelFile(_Entry):
     name: str = ""
     bodies: list[BodyEntry] = Field(min_length=1)
     isolators: list[IsolatorEntry] = Field(default_factory=list)
-    gravity: list[Any] = Field(default_factory=lambda: [0.0, 0.0, -9.81])
+    gravity: list[Any] = Field(default_factory=lambda: [0.0, 0.0, -GRAVITY])
     load_cases: list[LoadCaseEntry] = Field(default_factory=list)
     forcing: list[ForcingEntry] = Field(default_factory=list)
     foundation: FoundationEntry | None = None

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import coerce
 from ..errors import FrequencyTableWarning, ModelError
+from . import coerce
 
 __all__ = ["FrequencyTable", "AXIS_NAMES", "complex_scaling"]
 

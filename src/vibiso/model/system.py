@@ -13,20 +13,21 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import coerce
 from ..errors import ModelError, did_you_mean
+from . import coerce
 from .geometry import block_rotation, compose_rotations, point_transfer
 from .labels import DOF_NAMES, GROUND, LOAD_NAMES
+from .units import GRAVITY, angular
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
 
-    from ..engine.assembly import Matrices
     from ..analysis.forcing import Forcing, ForcingCheck
-    from .frequency_table import FrequencyTable
-    from ..engine.modes import Modes
     from ..analysis.response import FrequencyResponse, TransmittedForces
     from ..analysis.static import LoadCase, StaticResult
+    from ..engine.assembly import Matrices
+    from ..engine.modes import Modes
+    from .frequency_table import FrequencyTable
 
 __all__ = ["GROUND", "DOF_NAMES", "LOAD_NAMES", "DEFAULT_AXES", "FORMULATIONS", "RigidBody",
            "Isolator", "System", "isolator_axes", "check_references"]
@@ -301,7 +302,8 @@ class System:
     isolators : sequence of Isolator
     name : str
     gravity : (3,) array_like
-        m/s^2, for the static analysis; default ``[0, 0, -9.81]``.
+        m/s^2, for the static analysis; default ``[0, 0, -9.81]``
+        (:data:`vibiso.model.units.GRAVITY`).
     load_cases : sequence of LoadCase
         Extra quasi-static load cases (:mod:`vibiso.analysis.static`).
     forcing : sequence of Forcing
@@ -311,7 +313,7 @@ class System:
     bodies: tuple[RigidBody, ...]
     isolators: tuple[Isolator, ...]
     name: str = ""
-    gravity: NDArray[np.float64] = field(default_factory=lambda: np.array([0.0, 0.0, -9.81]))
+    gravity: NDArray[np.float64] = field(default_factory=lambda: np.array([0.0, 0.0, -GRAVITY]))
     load_cases: tuple[LoadCase, ...] = ()
     forcing: tuple[Forcing, ...] = ()
 
@@ -379,7 +381,8 @@ class System:
 
     def frf(self, frequencies_hz: ArrayLike, inputs: Sequence[str], outputs: Sequence[str],
             kind: str = "receptance", method: str = "auto") -> FrequencyResponse:
-        """Frequency response between unit loads and DOFs; see :func:`vibiso.analysis.response.frf`."""
+        """Frequency response between unit loads and DOFs; see
+        :func:`vibiso.analysis.response.frf`."""
         from ..analysis.response import frf
         return frf(self, frequencies_hz, inputs, outputs, kind, method)
 
@@ -390,7 +393,8 @@ class System:
         return solve_static(self, self.gravity, self.load_cases)
 
     def check_forcing(self) -> list[ForcingCheck]:
-        """Each forcing frequency against the modes; see :func:`vibiso.analysis.forcing.check_forcing`."""
+        """Each forcing frequency against the modes; see
+        :func:`vibiso.analysis.forcing.check_forcing`."""
         from ..analysis.forcing import check_forcing
         modes = self.modes() if self.forcing else None
         return [check_forcing(self, forcing, modes) for forcing in self.forcing]
@@ -482,7 +486,7 @@ def _check_scale(system: System) -> None:
             raise err.located(element=f'isolator "{iso.name}"') from None
     heaviest = max(max(body.mass, float(np.abs(body.inertia).max())) for body in system.bodies)
     for n, forcing in enumerate(system.forcing):
-        omega = 2 * np.pi * forcing.frequency_hz
+        omega = angular(forcing.frequency_hz)
         try:
             if not any(forcing.excitation.values()):
                 zero = "amplitude 0" if forcing.amplitude == 0 else "every amplitude 0"

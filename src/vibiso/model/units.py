@@ -9,10 +9,12 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["STANDARD_GRAVITY", "angular", "hertz"]
+__all__ = ["GRAVITY", "angular", "hertz"]
 
-#: Standard acceleration of gravity, m/s^2 (ISO 80000-3): the default gravity everywhere.
-STANDARD_GRAVITY = 9.80665
+#: The one default acceleration of gravity, m/s^2, of System, the model file and
+#: solve_static: 9.81, the value engineers and mount catalogues quote (standard gravity,
+#: 9.80665, differs by 0.03 %; give ``gravity`` explicitly to use it).
+GRAVITY = 9.81
 
 
 def angular(frequencies_hz: ArrayLike) -> NDArray[np.float64]:

@@ -100,7 +100,7 @@ def run_case(case: Case) -> Outcome:
         checks = case.run()
     except Skip as reason:
         return Outcome(case, skipped=str(reason))
-    except Exception as exc:  # noqa: BLE001 - a verification run reports every failure
+    except Exception as exc:
         last = traceback.extract_tb(exc.__traceback__)[-1]
         return Outcome(case, error=f"{type(exc).__name__}: {exc} (at {last.name}, line "
                                    f"{last.lineno})")

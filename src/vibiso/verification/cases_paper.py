@@ -7,6 +7,7 @@ import numpy as np
 
 import vibiso
 
+from ..model.units import angular, hertz
 from .case import Case, Check
 from .models import example
 
@@ -242,7 +243,7 @@ def one_spring():
                       + np.sqrt(np.array([k[3], k[4], k[5]]) / [inertia[2], inertia[0],
                                                                  inertia[1]]).tolist())
     freq = system.modes().frequencies_hz
-    return [Check(f"mode {n}", float(w / (2 * np.pi)), float(f), 1e-12, "Hz")
+    return [Check(f"mode {n}", float(hertz(w)), float(f), 1e-12, "Hz")
             for n, (w, f) in enumerate(zip(expected, freq), start=1)]
 
 
@@ -255,7 +256,7 @@ def four_mounts():
                                  [kp, kq, kr, krp, krq, krr])
     omega2 = [4 * kp / m, 4 * kq / m, 4 * kr / m, 4 * (kp * b**2 + krq) / ixx,
               4 * (kp * a**2 + krr) / iyy, 4 * (kq * b**2 + kr * a**2 + krp) / izz]
-    expected = np.sort(np.sqrt(omega2) / (2 * np.pi))
+    expected = np.sort(hertz(np.sqrt(omega2)))
     freq = system.modes().frequencies_hz
     return [Check(f"mode {n}", float(e), float(f), 1e-12, "Hz")
             for n, (e, f) in enumerate(zip(expected, freq), start=1)]
@@ -303,12 +304,14 @@ def power_balance():
         load = vibiso.PointLoad("machine", system.body("machine").cog + [0.4, -0.3, 0.2],
                                 [0.2, 1.0, 0.5])
         result = vibiso.load_response(system, freq, load)
-        w = 2 * np.pi * freq
+        w = angular(freq)
         vector = load.vector(system)
         power_in = 0.5 * np.real(vector[None] * np.conj(1j * w[:, None]
                                                         * result.displacements[..., 0])).sum(1)
-        lost = 0.5 * np.real(result.forces[..., 0] * np.conj(1j * w[:, None, None]
-                                                             * result.deflections[..., 0]))
+        # result.forces is each isolator's force on body_a, -Z_e d (docs/develop.md), so the
+        # power the isolators take in, Re(Z_e d conj(i w d))/2, is minus its work on d
+        lost = -0.5 * np.real(result.forces[..., 0] * np.conj(1j * w[:, None, None]
+                                                              * result.deflections[..., 0]))
         for f, p_in, p_lost in zip(freq, power_in, lost.sum(axis=(1, 2))):
             checks.append(Check(f"{name} at {f:g} Hz", float(p_in), float(p_lost), 1e-9, "W"))
     return checks
@@ -323,7 +326,7 @@ def series_springs():
     foundation = vibiso.Foundation.springs(["I1"], [1e7, 1e7, kf], loss_factor=eta_f)
     freq = np.array([2.0, 9.0, 30.0])
     result = vibiso.foundation_response(system, foundation, freq, "machine.Fz")
-    w = 2 * np.pi * freq
+    w = angular(freq)
     kc, kfc = k * (1 + 1j * eta), kf * (1 + 1j * eta_f)
     series = kc * kfc / (kc + kfc)
     force = series / (series - w**2 * m)
@@ -353,7 +356,7 @@ def engine_order():
     rpm = np.array([300.0, 1500.0, 2700.0])
     order = vibiso.EngineOrder(2, "m", force=[0, 0, 150.0], phase_deg=30)
     got = vibiso.order_response(system, order, rpm).response("order 2").motion("m.z")
-    w = 2 * np.pi * 2 * rpm / 60
+    w = angular(2 * rpm / 60)
     expected = 150 * np.exp(1j * np.pi / 6) / (k - m * w**2)
     checks = []
     for r, e, g in zip(rpm, expected, got):

@@ -12,6 +12,7 @@ import scipy.optimize
 
 import vibiso
 
+from ..model.units import angular, hertz
 from .case import Case, Check
 from .models import hz, mode_in, oscillator
 
@@ -57,7 +58,7 @@ def _car_checks(mass, j, front, rear, kf, kr, length_unit):
     checks = []
     for n, (k, w, node) in enumerate(zip(found, w2, nodes), start=1):
         checks.append(Check(f"omega_{n} (mode {k + 1})", float(np.sqrt(w)),
-                            float(2 * np.pi * modes.frequencies_hz[k]), 1e-10, "rad/s"))
+                            float(angular(modes.frequencies_hz[k])), 1e-10, "rad/s"))
         shape = modes.shape(k, "car")
         checks.append(Check(f"node of mode {n}, x = z / theta_y (+ = towards the front)",
                             float(node), float(shape[2] / shape[4]), 1e-9, length_unit))
@@ -90,7 +91,7 @@ def thomson_two_mass():
     checks = []
     for n, (j, lam) in enumerate(zip(found, [(3 - np.sqrt(3)) / 2, (3 + np.sqrt(3)) / 2]),
                                  start=1):
-        w = 2 * np.pi * modes.frequencies_hz[j]
+        w = angular(modes.frequencies_hz[j])
         checks.append(Check(f"omega_{n}^2 m / k", float(lam), float(w**2 * m / k), 1e-10))
         # (2 - lam) x1 = x2 from m1's row
         x1, x2 = modes.shape(j, "m1")[2], modes.shape(j, "m2")[2]
@@ -115,7 +116,7 @@ def _absorber(big_m, k1, small_m, k2, c2=0.0):
 
 def den_hartog_undamped_absorber():
     big_m, mu, fn = 1000.0, 0.2, 10.0
-    wn = 2 * np.pi * fn
+    wn = angular(fn)
     k1, small_m = big_m * wn**2, mu * big_m
     k2 = small_m * wn**2                       # tuned: omega_a = omega_n
     system = _absorber(big_m, k1, small_m, k2)
@@ -136,7 +137,7 @@ def den_hartog_undamped_absorber():
 
 def den_hartog_damped_absorber():
     big_m, mu, fn = 1000.0, 0.25, 10.0
-    wn = 2 * np.pi * fn
+    wn = angular(fn)
     k1, small_m = big_m * wn**2, mu * big_m
     f = 1 / (1 + mu)                            # optimum tuning
     k2 = small_m * (f * wn) ** 2
@@ -166,7 +167,7 @@ def viscous_peak():
     for zeta in (0.05, 0.2):
         system = oscillator(m, k, c=2 * zeta * np.sqrt(k * m))
 
-        def amplification(f):
+        def amplification(f, system=system):
             return float(abs(system.frf([f], ["m.Fz"], ["m.z"]).values[0, 0, 0]) * k)
 
         checks.append(Check(f"|x k / F| at r = 1, zeta = {zeta}", 1 / (2 * zeta),
@@ -219,7 +220,7 @@ def base_excitation():
     t = vibiso.acceleration_transmissibility(system, ratios * fn)
     absolute = np.abs(t.motion("m.z", "ground.z", kind="acceleration"))
     # deflection per unit ground acceleration; ground displacement is -a / w^2
-    w = 2 * np.pi * ratios * fn
+    w = angular(ratios * fn)
     relative = np.abs(t.deflection("k", "ground.z")[:, 0]) * w**2
     checks = [Check(f"|X / Y| at r = {r:g}", float(_transmissibility(r, zeta)), float(v), 1e-10)
               for r, v in zip(ratios, absolute)]
@@ -254,7 +255,7 @@ def static_deflection_rule():
     (bounce,) = mode_in(modes, ["m.z"])
     (gravity,) = system.static()
     return [Check("static deflection", delta, float(-gravity.displacements[2]), 1e-10, "m"),
-            Check("bounce frequency", float(np.sqrt(G / delta) / (2 * np.pi)),
+            Check("bounce frequency", float(hertz(np.sqrt(G / delta))),
                   float(modes.frequencies_hz[bounce]), 1e-10, "Hz")]
 
 
@@ -303,7 +304,7 @@ def rocking():
     order = np.argsort(w2)
     found = mode_in(modes, ["m.x", "m.ry"])
     checks = []
-    for n, (j, w, i) in enumerate(zip(found, w2[order], order), start=1):
+    for n, (j, w) in enumerate(zip(found, w2[order]), start=1):
         checks.append(Check(f"coupled x-ry mode {n}", float(hz(np.sqrt(w))),
                             float(modes.frequencies_hz[j]), 1e-10, "Hz"))
         # height above the CoG of the line that does not move along x: x + theta z_c = 0
@@ -323,7 +324,7 @@ def miles():
     result = vibiso.random_response(system, freq, s,
                                     vibiso.BaseMotion(acceleration=[0, 0, 1, 0, 0, 0]))
     a_miles = np.sqrt(np.pi / 2 * fn * q * s)
-    wn = 2 * np.pi * fn
+    wn = angular(fn)
     return [
         Check("RMS acceleration, Miles sqrt(pi/2 f_n Q S)", float(a_miles),
               result.motion_rms("m.z", "acceleration"), 0.01, "m/s^2"),
@@ -351,7 +352,7 @@ def plate_mobility():
     y = 1 / (8 * np.sqrt(bending * rho * h))
     plate = vibiso.Foundation.infinite_plate(["I1"], h, e, rho, nu)
     freq = np.array([10.0, 1000.0])
-    mobility = plate.receptance_at(freq)[:, 2, 2] * 2j * np.pi * freq
+    mobility = plate.receptance_at(freq)[:, 2, 2] * 1j * angular(freq)
     return [Check(f"point mobility at {f:g} Hz (real)", float(y), float(v.real), 1e-12, "m/(N s)")
             for f, v in zip(freq, mobility)] + [
         Check(f"point mobility at {freq[0]:g} Hz, imaginary part", 0.0, float(mobility[0].imag),
@@ -366,7 +367,7 @@ def two_stage_uniaxial():
         loss_factor=eta1, lower_stiffness=[k2, 1e5, 1e5, 1e3, 1e3, 1e3], lower_loss_factor=eta2)
     system = vibiso.System((body, mass), (up, low))
     f = np.array([3.0, 40.0, 400.0])
-    w = 2 * np.pi * f
+    w = angular(f)
     c1, c2 = k1 * (1 + 1j * eta1), k2 * (1 + 1j * eta2)
     expected = np.abs(c1 * c2 / ((c1 - w**2 * m0) * (c1 + c2 - w**2 * m1) - c1**2))
     got = np.abs(system.transmitted_forces(f, "m0.Fz").component("Fz")[:, 0])

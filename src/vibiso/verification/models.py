@@ -8,9 +8,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-
 import vibiso
+
+from ..model.units import hertz
+
 
 def repository_root() -> Path:
     """The clone the manual belongs to: the source tree vibiso runs from, or else the
@@ -49,4 +50,4 @@ def mode_in(modes: vibiso.Modes, labels: list[str]) -> list[int]:
 
 
 def hz(omega: float) -> float:
-    return omega / (2 * np.pi)
+    return hertz(omega)

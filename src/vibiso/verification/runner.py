@@ -13,7 +13,6 @@ from .models import repository_root
 from .report import markdown
 
 
-
 def all_cases() -> list[Case]:
     cases = [*cases_paper.CASES, *cases_published.CASES, *cases_crosscode.CASES]
     ids = [c.id for c in cases]
