@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 import vibiso
-from vibiso.model.frequency_table import FrequencyTable
+from _compat import FrequencyTable
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 #: A rubber mount that stiffens 1.0 -> 2.2 times and grows more lossy from 1 Hz to 10 kHz.
@@ -89,3 +89,52 @@ def p2() -> vibiso.System:
 def p3(lower_mounts: int = 1000) -> vibiso.System:
     """10 machines on 10 two-stage mounts each, a raft on two-stage mounts (6,666 DOF)."""
     return raft_system(10, 10, lower_mounts, 5000.0, 60000.0, two_stage_lower=True)
+
+
+def large_grid(nx: int = 40, ny: int = 25, isolators: int = 100_000,
+               per_link: int = 20) -> vibiso.System:
+    """``nx * ny`` bodies (1,000: 6,000 DOF) on ``isolators`` isolators, no two-stage mounts.
+
+    Blocks of 2 t (1 x 1 x 0.5 m) on a 1.2 m grid; each is joined to its
+    right and upper neighbours by ``per_link`` isolators spread along their
+    shared edge, and to the ground by the rest, spread under it, so that the
+    model has exactly ``isolators`` isolators (each body about 10 Hz
+    vertically). Every isolator is built directly as a ``vibiso.Isolator``
+    with a diagonal stiffness and loss factor 0.05.
+    """
+    pitch, mass = 1.2, 2000.0
+    bodies = []
+    for i in range(nx):
+        for j in range(ny):
+            bodies.append(vibiso.RigidBody(f"B{i}_{j}", mass, _block(mass, 1.0, 1.0, 0.5),
+                                           [i * pitch, j * pitch, 0.0]))
+    links = [((i, j), (i + 1, j)) for i in range(nx - 1) for j in range(ny)] + \
+        [((i, j), (i, j + 1)) for i in range(nx) for j in range(ny - 1)]
+    n_links = per_link * len(links)
+    n_ground = isolators - n_links
+    if n_ground < len(bodies):
+        raise ValueError("too few isolators for one to the ground under every body")
+    k_vertical = mass * (2 * np.pi * 10.0) ** 2
+    out = []
+    t = np.linspace(-0.45, 0.45, per_link)
+    k_link = [k_vertical / per_link, k_vertical / per_link / 3, k_vertical / per_link / 3,
+              1e3, 1e3, 1e3]
+    for n, ((i, j), (a, b)) in enumerate(links):
+        centre = np.array([(i + a) / 2 * pitch, (j + b) / 2 * pitch, 0.0])
+        along = np.array([0.0, 1.0, 0.0]) if a != i else np.array([1.0, 0.0, 0.0])
+        for m in range(per_link):
+            out.append(vibiso.Isolator(f"C{n}.{m}", f"B{i}_{j}", centre + t[m] * along, k_link,
+                                       body_b=f"B{a}_{b}", loss_factor=0.05))
+    counts = np.full(len(bodies), n_ground // len(bodies))
+    counts[:n_ground % len(bodies)] += 1
+    for body, count in zip(bodies, counts):
+        side = int(np.ceil(np.sqrt(count)))
+        offsets = _grid(side, side, 0.9, 0.9)[:count]
+        k = k_vertical / count
+        stiffness = [k, k / 3, k / 3, 1e3, 1e3, 1e3]
+        for m, (x, y) in enumerate(offsets):
+            point = body.cog + np.array([x, y, -0.25])
+            out.append(vibiso.Isolator(f"{body.name}.G{m}", body.name, point, stiffness,
+                                       loss_factor=0.05))
+    return vibiso.System(bodies=tuple(bodies), isolators=tuple(out),
+                         name=f"{len(bodies)} bodies on {len(out)} isolators")

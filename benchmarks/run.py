@@ -1,20 +1,26 @@
-"""vibiso's benchmarks: `python benchmarks/run.py` writes docs/performance.md.
+"""vibiso's benchmarks: `python benchmarks/run.py` measures issue 8's targets and rewrites
+docs/performance.md; `--quick` runs a subset in a few minutes and writes nothing unless
+`--write` is given.
 
-Every timing is reported next to the straightforward baseline (baseline.py:
-the full dynamic stiffness and a dense solve at each frequency) measured in
-the same run, as a ratio. Each case runs in its own process so that its peak
-memory (ru_maxrss) is its own. Where the baseline would take too long it is
-timed on fewer frequencies and scaled to the full count (the table says so).
+Every ratio is measured in the same run: vibiso against the hand-written numpy floor
+(floor.py), the straightforward dense solve (baseline.py), its own `frf`, Exudyn and a
+bare `import numpy, scipy.linalg`. Each case runs in its own process, so that its peak
+memory (ru_maxrss) is its own and a step that runs too long is stopped at its time
+bound (recorded as "> N s") instead of hanging the run. Only vibiso's public API and
+`method=` arguments are used; the few internals are looked up in _compat.py.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import resource
+import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -22,70 +28,374 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-DOCS = HERE.parent / "docs"
-
-# name: (model, what, frequencies for vibiso, frequencies for the baseline)
-CASES = {
-    "P1": ("p1()", "forces", 10_000, 10_000),
-    "P2": ("p2()", "forces", 10_000, 200),
-    "P3 modes": ("p3()", "modes", 60, 0),
-    "P3": ("p3()", "summed", 2_000, 2),
-}
-SCALING = [10, 30, 100, 300, 1000, 3000, 10000]
+ROOT = HERE.parent
+DOCS = ROOT / "docs"
+EXAMPLES = ROOT / "examples"
+PAPER = ("single_stage", "two_stage", "rafted")
+SCALING = [10, 30, 100, 300, 1000, 3000]
+LARGE_PICKLE = Path(tempfile.gettempdir()) / f"vibiso-bench-large-{os.getpid()}.pickle"
 
 
 def _peak_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
-def run_case(model: str, what: str, count: int, baseline_count: int) -> dict:
-    import models
+def _emit(**record) -> None:
+    """One JSON line to the parent, at once (a killed worker keeps what it printed)."""
+    print(json.dumps(record), flush=True)
+
+
+def _timed(call, repeat: int = 1):
+    """``(median seconds, last result)`` of ``repeat`` calls."""
+    times, result = [], None
+    for _ in range(repeat):
+        start = time.perf_counter()
+        result = call()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), result
+
+
+def _relative(a, b) -> float:
+    return float(np.abs(np.asarray(a) - np.asarray(b)).max() / np.abs(np.asarray(b)).max())
+
+
+# --------------------------------------------------------------------------- workers
+
+def work_p1(quick: bool) -> None:
+    """P1: vibiso's forces on the foundation against the floor and the dense solve."""
     import baseline
+    import floor
+    import models
 
-    system = eval(model, vars(models))  # noqa: S307 - our own generator names
-    load = f"{system.bodies[0].name}.Fz"
-    out = {"ndof": system.ndof, "isolators": len(system.isolators)}
-    if what == "modes":
-        start = time.perf_counter()
-        modes = system.modes(n=count)
-        out.update(seconds=time.perf_counter() - start, method="sparse shift-invert",
-                   lowest_hz=float(modes.frequencies_hz[0]), peak_mb=_peak_mb())
-        return out
-    freq = np.geomspace(1.0, 1000.0, count)
+    system = models.p1()
+    load = "machine.Fz"
+    freq = np.geomspace(1.0, 1000.0, 10_000)
     start = time.perf_counter()
-    result = system.transmitted_forces(freq, load)
-    if what == "summed":
-        result.summed_magnitude("Fz")
-    out.update(seconds=time.perf_counter() - start, method=result.method, peak_mb=_peak_mb())
-    if baseline_count:
-        sample = np.geomspace(1.0, 1000.0, baseline_count)
+    first = system.transmitted_forces(freq, load)
+    cold = time.perf_counter() - start
+    start = time.perf_counter()
+    floor_model = floor.P1Floor(system, load)
+    floor_setup = time.perf_counter() - start
+    vib, flo = [], []
+    for _ in range(7):          # interleaved, so that drift hits both alike
+        t, result = _timed(lambda: system.transmitted_forces(freq, load))
+        vib.append(t)
+        t, values = _timed(lambda: floor_model(freq))
+        flo.append(t)
+    count = 1_000 if quick else 10_000
+    t, reference = _timed(lambda: baseline.transmitted_forces(system, freq[:count], load))
+    near = vib + [_timed(lambda: system.transmitted_forces(freq, load))[0] for _ in range(3)]
+    _emit(case="P1", seconds_near_baseline=statistics.median(near), ndof=system.ndof,
+          isolators=len(system.isolators), method=result.method,
+          seconds=statistics.median(vib), cold_seconds=cold, floor_seconds=statistics.median(flo),
+          floor_setup_seconds=floor_setup, baseline_seconds=t * len(freq) / count,
+          baseline_frequencies=count, frequencies=len(freq),
+          floor_difference=_relative(values, result.values),
+          max_relative_difference=_relative(first.values[:count], reference), peak_mb=_peak_mb())
+
+
+def _p2_analyses(system, freq):
+    import vibiso
+
+    cog = system.body("M1").cog
+    point = vibiso.PointLoad("M1", cog, [0.0, 0.0, 1.0])
+    grounded = [iso.name for iso in system.isolators if iso.grounded]
+    foundation = vibiso.Foundation.springs(grounded, [1e9, 1e9, 1e9], loss_factor=0.02)
+    outputs = list(system.dof_labels)
+    return {
+        "frf": lambda: system.frf(freq, inputs=["M1.Fz"], outputs=outputs),
+        "transmitted_forces": lambda: system.transmitted_forces(freq, "M1.Fz"),
+        "load_response": lambda: vibiso.load_response(system, freq, point),
+        "unbalance_response": lambda: vibiso.unbalance_response(
+            system, vibiso.Unbalance("M1", cog, [1.0, 0.0, 0.0], 0.01), freq * 60),
+        "order_response": lambda: vibiso.order_response(
+            system, vibiso.EngineOrder(1.0, "M1", force=[0.0, 0.0, 1e3]), freq * 60),
+        "base_motion_response": lambda: vibiso.base_motion_response(
+            system, freq, vibiso.BaseMotion(acceleration=[0, 0, 1, 0, 0, 0])),
+        "random_response": lambda: vibiso.random_response(system, freq, 1.0, point),
+        "foundation_response": lambda: vibiso.foundation_response(system, foundation, freq,
+                                                                  "M1.Fz"),
+    }
+
+
+def work_p2(quick: bool) -> None:
+    """P2: every frequency-domain analysis against frf on the same 200 frequencies."""
+    import models
+    from _compat import method_of
+
+    system = models.p2()
+    freq = np.geomspace(1.0, 1000.0, 200)
+    calls = _p2_analyses(system, freq)
+    frf = calls.pop("frf")
+    frf()  # assembles and caches the matrices, not timed
+    # frf is timed next to each analysis (three before, and after if it is fast), so that
+    # each ratio holds when the shared machine's speed drifts
+    times = [_timed(frf)[0] for _ in range(3)]
+    _emit(case="P2 frf", seconds=statistics.median(times), method=frf().method,
+          ndof=system.ndof)
+    for name, call in calls.items():
+        near = [_timed(frf)[0] for _ in range(3)]
+        t, result = _timed(call)
+        if t < 1.0:  # fast ones: the median of three, with frf between them
+            runs = [t]
+            for _ in range(2):
+                near.append(_timed(frf)[0])
+                runs.append(_timed(call)[0])
+            t = statistics.median(runs)
+        _emit(case="P2 " + name, seconds=t, method=method_of(result), ndof=system.ndof,
+              frf_seconds=statistics.median(near))
+
+
+def work_p2_forces(quick: bool) -> None:
+    """The old P2 row: 10,000 frequencies of forces on the foundation, and the dense solve."""
+    import baseline
+    import models
+
+    system = models.p2()
+    freq = np.geomspace(1.0, 1000.0, 10_000)
+    t, result = _timed(lambda: system.transmitted_forces(freq, "M1.Fz"))
+    peak = _peak_mb()
+    count = 50 if quick else 200
+    sample = np.geomspace(1.0, 1000.0, count)
+    tb, reference = _timed(lambda: baseline.transmitted_forces(system, sample, "M1.Fz"))
+    check = system.transmitted_forces(sample, "M1.Fz").values
+    _emit(case="P2 forces", ndof=system.ndof, method=result.method, seconds=t, peak_mb=peak,
+          baseline_seconds=tb * len(freq) / count, baseline_frequencies=count,
+          frequencies=len(freq), max_relative_difference=_relative(check, reference))
+
+
+def work_p3_modes(quick: bool) -> None:
+    import models
+
+    system = models.p3()
+    t, modes = _timed(lambda: system.modes(n=60))
+    _emit(case="P3 modes", ndof=system.ndof, seconds=t, method=getattr(modes, "method", "-"),
+          lowest_hz=float(modes.frequencies_hz[0]), peak_mb=_peak_mb())
+
+
+def work_p3(quick: bool, how: str = "summary") -> None:
+    """P3: 2,000 frequencies, summed vertical ground force; time and peak memory."""
+    import baseline
+    import models
+    from _compat import summed_vertical_force
+
+    system = models.p3()
+    freq = np.geomspace(1.0, 1000.0, 2_000)
+    before = _peak_mb()
+    if how == "summary":
+        t, (summed, method) = _timed(lambda: summed_vertical_force(system, freq, "M1.Fz"))
+    else:
+        def call():
+            forces = system.transmitted_forces(freq, "M1.Fz")
+            return forces.summed_magnitude("Fz"), forces.method
+        t, (summed, method) = _timed(call)
+    record = dict(case=f"P3 {how}", ndof=system.ndof, isolators=len(system.isolators),
+                  seconds=t, method=method, peak_mb=_peak_mb(), model_peak_mb=before,
+                  frequencies=len(freq))
+    _emit(**record)
+    if how == "forces" and not quick:  # the dense solve at one frequency, scaled
         start = time.perf_counter()
-        reference = baseline.transmitted_forces(system, sample, load)
-        out["baseline_seconds"] = (time.perf_counter() - start) * count / baseline_count
-        out["baseline_frequencies"] = baseline_count
-        check = system.transmitted_forces(sample, load).values
-        out["max_relative_difference"] = float(np.abs(check - reference).max()
-                                               / np.abs(reference).max())
-    return out
+        reference = baseline.transmitted_forces(system, freq[:1], "M1.Fz")
+        record["baseline_seconds"] = (time.perf_counter() - start) * len(freq)
+        record["baseline_frequencies"] = 1
+        record["max_relative_difference"] = _relative(
+            np.abs(reference[..., 2]).sum(axis=1), summed[:1])
+        _emit(**record)
 
 
-def run_scaling(lower_mounts: int, count: int = 20) -> dict:
+def work_large(quick: bool, step: str) -> None:
+    """1,000 bodies on 10^5 isolators: build (pickled for the other steps), static, frf, modes."""
+    import pickle
+
+    if step == "build":
+        import models
+        start = time.perf_counter()
+        system = models.large_grid()
+        built = time.perf_counter() - start
+        LARGE_PICKLE.write_bytes(pickle.dumps(system, protocol=pickle.HIGHEST_PROTOCOL))
+        _emit(case="large build", seconds=built, ndof=system.ndof,
+              isolators=len(system.isolators), peak_mb=_peak_mb())
+        return
+    system = pickle.loads(LARGE_PICKLE.read_bytes())
+    if step == "static":
+        t, _ = _timed(system.static)
+        _emit(case="large static", seconds=t, peak_mb=_peak_mb())
+    elif step == "frf":
+        f = [5.0, 12.0]
+        start = time.perf_counter()
+        result = system.frf(f[:1], inputs=["B0_0.Fz"], outputs=["B0_0.z"])
+        first = time.perf_counter() - start
+        _emit(case="large frf", seconds=first, frequencies=1, method=result.method,
+              peak_mb=_peak_mb())
+        start = time.perf_counter()
+        result = system.frf(f, inputs=["B0_0.Fz"], outputs=["B0_0.z"])
+        _emit(case="large frf", seconds=first, frequencies=1, method=result.method,
+              second_call_per_frequency=(time.perf_counter() - start) / len(f),
+              peak_mb=_peak_mb())
+    elif step == "modes":
+        t, modes = _timed(lambda: system.modes(n=30))
+        _emit(case="large modes", seconds=t, lowest_hz=float(modes.frequencies_hz[0]),
+              method=getattr(modes, "method", "-"), peak_mb=_peak_mb())
+
+
+def work_exudyn(quick: bool) -> None:
+    """`load` + `modes()` of the paper's examples against Exudyn's build + eigen-solution."""
+    import exudyn_models
+    import vibiso
+
+    try:
+        exudyn_models.version()
+    except ImportError as err:
+        for name in PAPER:
+            _emit(case=f"exudyn {name}", error=f"Exudyn is not installed ({err})")
+        return
+    repeat = 5 if quick else 9
+    for name in PAPER:
+        path = EXAMPLES / f"paper_{name}.toml"
+        system = vibiso.load(path)
+        ours, theirs = [], []
+        for _ in range(repeat):
+            start = time.perf_counter()
+            modes = vibiso.load(path).modes()
+            ours.append(time.perf_counter() - start)
+            start = time.perf_counter()
+            frequencies = exudyn_models.eigenfrequencies_hz(system)
+            theirs.append(time.perf_counter() - start)
+        record = dict(case=f"exudyn {name}", seconds=statistics.median(ours),
+                      exudyn_seconds=statistics.median(theirs), exudyn=exudyn_models.version(),
+                      agreement=_relative(frequencies, modes.frequencies_hz),
+                      ndof=system.ndof)
+        if exudyn_models.differs(system):
+            same = exudyn_models.coincident(system)
+            record["coincident_agreement"] = _relative(exudyn_models.eigenfrequencies_hz(same),
+                                                       same.modes().frequencies_hz)
+        _emit(**record)
+
+
+def work_scaling(quick: bool, lower_mounts: int) -> None:
     import models
 
     system = models.raft_system(10, 10, lower_mounts, 5000.0, 60000.0, two_stage_lower=True)
-    freq = np.geomspace(1.0, 1000.0, count)
+    freq = np.geomspace(1.0, 1000.0, 20)
     system.transmitted_forces(freq[:1], "M1.Fz")  # plans and caches, not timed
-    start = time.perf_counter()
-    result = system.transmitted_forces(freq, "M1.Fz")
-    return {"ndof": system.ndof, "lower_mounts": lower_mounts, "method": result.method,
-            "seconds_per_frequency": (time.perf_counter() - start) / count,
-            "peak_mb": _peak_mb()}
+    t, result = _timed(lambda: system.transmitted_forces(freq, "M1.Fz"))
+    _emit(case=f"scaling {lower_mounts}", ndof=system.ndof, lower_mounts=lower_mounts,
+          method=result.method, seconds_per_frequency=t / len(freq), peak_mb=_peak_mb())
 
 
-def _in_process(args: list[str]) -> dict:
-    done = subprocess.run([sys.executable, __file__, *args], capture_output=True, text=True,
-                          check=True)
-    return json.loads(done.stdout.strip().splitlines()[-1])
+WORKERS = {
+    "p1": work_p1, "p2": work_p2, "p2_forces": work_p2_forces, "p3_modes": work_p3_modes,
+    "p3_summary": lambda q: work_p3(q, "summary"), "p3_forces": lambda q: work_p3(q, "forces"),
+    "large_build": lambda q: work_large(q, "build"),
+    "large_static": lambda q: work_large(q, "static"),
+    "large_frf": lambda q: work_large(q, "frf"), "large_modes": lambda q: work_large(q, "modes"),
+    "exudyn": work_exudyn,
+}
+
+
+# --------------------------------------------------------------------------- the parent
+
+def run_worker(name: str, timeout: float, quick: bool, *extra: str) -> list[dict]:
+    """Run one worker in its own process; on its time bound, kill it and keep what it printed."""
+    args = [sys.executable, __file__, "--worker", name, *extra] + (["--quick"] if quick else [])
+    env = dict(os.environ, VIBISO_BENCH_PICKLE=str(LARGE_PICKLE))
+    with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
+        start = time.perf_counter()
+        proc = subprocess.Popen(args, stdout=out, stderr=err, text=True, env=env)
+        try:
+            proc.wait(timeout=timeout)
+            timed_out = False
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+            timed_out = True
+        elapsed = time.perf_counter() - start
+        out.seek(0)
+        err.seek(0)
+        records = [json.loads(line) for line in out.read().splitlines()
+                   if line.startswith("{")]
+        error = err.read().strip().splitlines()
+    if timed_out:
+        records.append({"case": name, "timed_out": timeout, "elapsed": elapsed})
+    elif proc.returncode:
+        records.append({"case": name, "error": error[-1] if error else f"exit {proc.returncode}"})
+    load = os.getloadavg()[0]
+    for record in records:
+        record.setdefault("load", load)
+        print(json.dumps(record), flush=True)
+    return records
+
+
+def _median_wall(command: list[str], runs: int, env: dict) -> tuple[float, list[float]]:
+    times = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                       check=True, env=env, cwd=ROOT)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), times
+
+
+def measure_startup(runs: int) -> dict:
+    """Whole-process wall time of `vibiso modes` and of a bare numpy + scipy.linalg import,
+    alternated run by run after one warm-up each; medians."""
+    env = dict(os.environ)
+    cli = [sys.executable, "-m", "vibiso", "modes", str(EXAMPLES / "paper_two_stage.toml")]
+    bare = [sys.executable, "-c", "import numpy, scipy.linalg"]
+    _median_wall(cli, 1, env)
+    _median_wall(bare, 1, env)
+    ours, theirs = [], []
+    for _ in range(runs):
+        ours += _median_wall(cli, 1, env)[1]
+        theirs += _median_wall(bare, 1, env)[1]
+    record = dict(case="startup", seconds=statistics.median(ours),
+                  bare_seconds=statistics.median(theirs), runs=runs,
+                  spread=[min(ours), max(ours)])
+    record["importtime"] = import_profile(cli, env)
+    record["load"] = os.getloadavg()[0]
+    print(json.dumps(record), flush=True)
+    return record
+
+
+def import_profile(cli: list[str], env: dict, top: int = 12) -> dict:
+    """`python -X importtime`: per package, the time of its imports where another package
+    first enters it (cumulative, so with what it imports in turn; "from" names the
+    importing module) and its modules' own time (self, summed)."""
+    done = subprocess.run([cli[0], "-X", "importtime", *cli[1:]], capture_output=True,
+                          text=True, env=env, cwd=ROOT)
+    rows = []
+    for line in done.stderr.splitlines():
+        if not line.startswith("import time:") or "self [us]" in line:
+            continue
+        self_us, cumulative, name = line.split(":", 1)[1].split("|")
+        depth = (len(name) - len(name.lstrip()) - 1) // 2
+        rows.append((name.strip(), int(self_us), int(cumulative), depth))
+    # importtime prints a module after what it imports, one level deeper: walk it backwards
+    # to find each module's importer.
+    entries: dict[str, list] = {}
+    from_vibiso: list[tuple[str, float, str]] = []
+    stack: list[tuple[int, str]] = []
+    for name, _, cumulative, depth in reversed(rows):
+        while stack and stack[-1][0] >= depth:
+            stack.pop()
+        parent = stack[-1][1] if stack else ""
+        stack.append((depth, name))
+        root = name.split(".")[0]
+        if parent.split(".")[0] == "vibiso" and root != "vibiso":
+            from_vibiso.append((name, cumulative / 1e3, parent))
+        if root != parent.split(".")[0]:
+            entry = entries.setdefault(root, [0, set()])
+            entry[0] += cumulative
+            entry[1].add(parent or "-")
+    packages: dict[str, int] = {}
+    for name, self_us, _, _ in rows:
+        packages[name.split(".")[0]] = packages.get(name.split(".")[0], 0) + self_us
+    ranked = sorted(entries.items(), key=lambda item: -item[1][0])
+    return {"total_ms": sum(r[1] for r in rows) / 1e3,
+            "entered_ms": [(n, c / 1e3, sorted(p)[:3]) for n, (c, p) in ranked[:top]],
+            "from_vibiso_ms": sorted(from_vibiso, key=lambda r: -r[1])[:top],
+            "package_self_ms": sorted(((n, s / 1e3) for n, s in packages.items()),
+                                      key=lambda r: -r[1])[:top]}
 
 
 def _machine() -> str:
@@ -102,101 +412,68 @@ def _machine() -> str:
                 break
     except OSError:
         pass
-    import os
-    return (f"{cpu}, {os.cpu_count()} cores; Python {platform.python_version()}, "
-            f"numpy {numpy.__version__}, scipy {scipy.__version__}, vibiso {vibiso.__version__}")
-
-
-def write_report(cases: dict, scaling: list[dict]) -> None:
-    rows = []
-    for name, r in cases.items():
-        base = r.get("baseline_seconds")
-        ratio = f"{base / r['seconds']:.0f}x" if base else "-"
-        note = ("" if not base or r["baseline_frequencies"] == CASES[name][2] else
-                f" (timed on {r['baseline_frequencies']} frequencies, scaled)")
-        diff = f"{r['max_relative_difference']:.1e}" if "max_relative_difference" in r else "-"
-        rows.append(f"| {name} | {r['ndof']} | {r['method']} | {r['seconds']:.3g} s | "
-                    f"{f'{base:.3g} s' if base else '-'}{note} | {ratio} | {r['peak_mb']:.0f} MB "
-                    f"| {diff} |")
-    series = "\n".join(f"| {s['lower_mounts']} | {s['ndof']} | {s['method']} | "
-                       f"{1e3 * s['seconds_per_frequency']:.3g} ms | {s['peak_mb']:.0f} MB |"
-                       for s in scaling)
-    dofs = np.array([s["ndof"] for s in scaling], dtype=float)
-    times = np.array([s["seconds_per_frequency"] for s in scaling])
-    slope = np.polyfit(np.log(dofs[-4:]), np.log(times[-4:]), 1)[0]
-    text = f"""# Performance
-
-Measured by `python benchmarks/run.py` (about ten minutes on the 2-core
-development machine), which rewrites this page. Every vibiso timing stands
-next to the straightforward baseline measured in the same run
-(`benchmarks/baseline.py`: the full dynamic stiffness and a dense solve at each
-frequency); the ratio is baseline time over vibiso time.
-
-Machine: {_machine()}.
-
-| case | DOF | vibiso path | vibiso | baseline | ratio | peak memory | max. difference |
-|---|---|---|---|---|---|---|---|
-{chr(10).join(rows)}
-
-- P1: the paper's two-stage example, loss factor 0.1 on every spring; 10,000
-  log-spaced frequencies from 1 Hz to 1 kHz, one input, the forces in every
-  grounded isolator. Target: at least 100x the baseline.
-- P2: 4 machines of 5 t on 8 two-stage mounts each, a 20 t raft on 24 mounts,
-  every spring with a frequency table; 10,000 frequencies. Target: 20x.
-- P3: 10 machines on 10 two-stage mounts each, a raft on 1,000 two-stage
-  mounts. Targets: the lowest 60 modes in 3 s; 2,000 frequencies with tables,
-  summed vertical ground force, in 10 s within 2 GB.
-- "max. difference" is the largest difference from the baseline over the
-  frequencies the baseline was run at, relative to its largest value.
-
-## Scaling
-
-P3-like rafts (10 machines on 10 two-stage mounts each) on 10 to 10,000
-two-stage lower mounts, 20 frequencies each:
-
-| lower mounts | DOF | path | time per frequency | peak memory |
-|---|---|---|---|---|
-{series}
-
-The time per frequency grows with the number of DOF with a log-log slope of
-{slope:.2f} over the four largest models (1 is linear): the intermediate
-masses are eliminated a 6x6 block at a time.
-
-![time and memory against DOF](performance.png)
-"""
-    (DOCS / "performance.md").write_text(text)
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(6.5, 3.2), layout="constrained")
-    left, right = fig.subplots(1, 2)
-    left.loglog(dofs, times * 1e3, "o-")
-    left.set(xlabel="DOF", ylabel="time per frequency (ms)", title="time")
-    right.loglog(dofs, [s["peak_mb"] for s in scaling], "s-", color="C1")
-    right.set(xlabel="DOF", ylabel="peak memory (MB)", title="memory")
-    fig.savefig(DOCS / "performance.png", dpi=120)
+    blas = os.environ.get("OPENBLAS_CORETYPE")
+    return (f"{cpu}, {os.cpu_count()} cores{f' (OPENBLAS_CORETYPE={blas})' if blas else ''}; "
+            f"Python {platform.python_version()}, numpy {numpy.__version__}, "
+            f"scipy {scipy.__version__}, vibiso {vibiso.__version__}")
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--case", help=argparse.SUPPRESS)
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--quick", action="store_true",
+                        help="a subset (P1, P2, P3, the large model's frf and modes with "
+                             "short bounds, Exudyn, start-up); docs are not written")
+    parser.add_argument("--write", action="store_true", help="with --quick, write the docs anyway")
+    parser.add_argument("--no-write", action="store_true", help="never write the docs")
+    parser.add_argument("--json", type=Path, help="also save every record to this file")
+    parser.add_argument("--report-from", type=Path, metavar="JSON",
+                        help="rewrite the docs from records saved with --json, running nothing")
+    parser.add_argument("--worker", help=argparse.SUPPRESS)
     parser.add_argument("--scaling", type=int, help=argparse.SUPPRESS)
     args = parser.parse_args()
-    if args.case:
-        print(json.dumps(run_case(*CASES[args.case])))
+    if args.worker:
+        if args.worker == "scaling":
+            work_scaling(args.quick, args.scaling)
+        else:
+            WORKERS[args.worker](args.quick)
         return
-    if args.scaling:
-        print(json.dumps(run_scaling(args.scaling)))
+    if args.report_from:
+        import report
+        saved = json.loads(args.report_from.read_text())
+        report.write(saved["records"], saved["machine"], saved["total"], saved["quick"], DOCS)
         return
-    cases = {}
-    for name in CASES:
-        cases[name] = _in_process(["--case", name])
-        print(name, cases[name], flush=True)
-    scaling = []
-    for mounts in SCALING:
-        scaling.append(_in_process(["--scaling", str(mounts)]))
-        print(mounts, scaling[-1], flush=True)
-    write_report(cases, scaling)
+    quick = args.quick
+    started = time.perf_counter()
+    records: list[dict] = []
+    plan = [("p1", 120), ("p2", 240), ("p2_forces", 120), ("p3_modes", 60),
+            ("p3_summary", 120), ("p3_forces", 120 if quick else 180), ("exudyn", 120)]
+    if quick:
+        plan = [p for p in plan if p[0] not in ("p2_forces", "p3_modes", "p3_forces")]
+    for name, bound in plan:
+        records += run_worker(name, bound, quick)
+    large_bound = 30 if quick else 60
+    build = run_worker("large_build", 120, quick)
+    records += build
+    if LARGE_PICKLE.exists():
+        steps = ["frf", "modes"] if quick else ["static", "frf", "modes"]
+        for step in steps:
+            records += run_worker(f"large_{step}", large_bound, quick)
+        LARGE_PICKLE.unlink()
+    records.append(measure_startup(5 if quick else 9))
+    if not quick:
+        for mounts in SCALING:
+            records += run_worker("scaling", 120, quick, "--scaling", str(mounts))
+    total = time.perf_counter() - started
+    print(f"total {total:.0f} s", flush=True)
+    if args.json:
+        args.json.write_text(json.dumps({"records": records, "machine": _machine(),
+                                         "total": total, "quick": quick}, indent=1))
+    if (not quick or args.write) and not args.no_write:
+        import report
+        report.write(records, _machine(), total, quick, DOCS)
 
 
 if __name__ == "__main__":
+    if os.environ.get("VIBISO_BENCH_PICKLE"):
+        LARGE_PICKLE = Path(os.environ["VIBISO_BENCH_PICKLE"])
     main()
