@@ -145,7 +145,9 @@ def target_rows(records: list[dict]) -> list[str]:
         row("`vibiso modes examples/paper_two_stage.toml` start-up",
             '<= `python -c "import numpy, scipy.linalg"` + 150 ms',
             f"{_fmt(start['seconds'])} (median of {start['runs']}); bare import "
-            f"{_fmt(start['bare_seconds'])}, so the limit is {_fmt(limit)}",
+            f"{_fmt(start['bare_seconds'])}, so the limit is {_fmt(limit)}"
+            + (f"; CPU time {_fmt(start['cpu_seconds'])} against "
+               f"{_fmt(start['bare_cpu_seconds'])}" if "cpu_seconds" in start else ""),
             _verdict(start["seconds"] <= limit, _startup_cause(start)))
     return rows
 
@@ -162,6 +164,17 @@ def _startup_cause(start: dict) -> str:
             seen.add(root)
             parts.append(f"`{name}` from `{parent}` {ms:.0f} ms")
     return ("imports beyond numpy and scipy.linalg: " + ", ".join(parts[:4])) if parts else ""
+
+
+def _watched(prof: dict) -> str:
+    watched = prof.get("watched")
+    if not watched:
+        return ""
+    yes = [f"`{n}`" for n, seen in watched.items() if seen]
+    no = [f"`{n}`" for n, seen in watched.items() if not seen]
+    return (f"Of the heavy optional packages, {', '.join(yes) or 'none'} "
+            f"{'is' if len(yes) == 1 else 'are'} imported at start-up; "
+            f"{', '.join(no) or 'none'} {'is' if len(no) == 1 else 'are'} not.\n\n")
 
 
 def _import_section(records: list[dict]) -> str:
@@ -192,7 +205,7 @@ Per package, where another package first enters it (cumulative):
 |---|---|---|
 {entered}
 
-Own time of each package's modules (self, summed):
+{_watched(prof)}Own time of each package's modules (self, summed):
 
 | package | self |
 |---|---|

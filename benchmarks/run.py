@@ -33,6 +33,8 @@ DOCS = ROOT / "docs"
 EXAMPLES = ROOT / "examples"
 PAPER = ("single_stage", "two_stage", "rafted")
 SCALING = [10, 30, 100, 300, 1000, 3000]
+#: Heavy optional packages whose presence at CLI start-up the import profile reports.
+WATCHED_IMPORTS = ("pydantic", "tqdm", "plotly", "matplotlib", "jinja2", "pyuff", "pandas")
 LARGE_PICKLE = Path(tempfile.gettempdir()) / f"vibiso-bench-large-{os.getpid()}.pickle"
 
 
@@ -326,13 +328,23 @@ def run_worker(name: str, timeout: float, quick: bool, *extra: str) -> list[dict
     return records
 
 
-def _median_wall(command: list[str], runs: int, env: dict) -> tuple[float, list[float]]:
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def _median_wall(command: list[str], runs: int, env: dict,
+                 cpu: list[float] | None = None) -> tuple[float, list[float]]:
+    """Median wall time of ``runs`` whole runs of ``command``; each one's CPU time into ``cpu``."""
     times = []
     for _ in range(runs):
+        before = _children_cpu()
         start = time.perf_counter()
         subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                        check=True, env=env, cwd=ROOT)
         times.append(time.perf_counter() - start)
+        if cpu is not None:
+            cpu.append(_children_cpu() - before)
     return statistics.median(times), times
 
 
@@ -344,13 +356,14 @@ def measure_startup(runs: int) -> dict:
     bare = [sys.executable, "-c", "import numpy, scipy.linalg"]
     _median_wall(cli, 1, env)
     _median_wall(bare, 1, env)
-    ours, theirs = [], []
+    ours, theirs, our_cpu, their_cpu = [], [], [], []
     for _ in range(runs):
-        ours += _median_wall(cli, 1, env)[1]
-        theirs += _median_wall(bare, 1, env)[1]
-    record = dict(case="startup", seconds=statistics.median(ours),
-                  bare_seconds=statistics.median(theirs), runs=runs,
-                  spread=[min(ours), max(ours)])
+        ours += _median_wall(cli, 1, env, our_cpu)[1]
+        theirs += _median_wall(bare, 1, env, their_cpu)[1]
+    record = {"case": "startup", "seconds": statistics.median(ours),
+              "bare_seconds": statistics.median(theirs), "runs": runs,
+              "spread": [min(ours), max(ours)], "cpu_seconds": statistics.median(our_cpu),
+              "bare_cpu_seconds": statistics.median(their_cpu)}
     record["importtime"] = import_profile(cli, env)
     record["load"] = os.getloadavg()[0]
     print(json.dumps(record), flush=True)
@@ -391,7 +404,9 @@ def import_profile(cli: list[str], env: dict, top: int = 12) -> dict:
     for name, self_us, _, _ in rows:
         packages[name.split(".")[0]] = packages.get(name.split(".")[0], 0) + self_us
     ranked = sorted(entries.items(), key=lambda item: -item[1][0])
+    imported = {name.split(".")[0] for name, _, _, _ in rows}
     return {"total_ms": sum(r[1] for r in rows) / 1e3,
+            "watched": {name: name in imported for name in WATCHED_IMPORTS},
             "entered_ms": [(n, c / 1e3, sorted(p)[:3]) for n, (c, p) in ranked[:top]],
             "from_vibiso_ms": sorted(from_vibiso, key=lambda r: -r[1])[:top],
             "package_self_ms": sorted(((n, s / 1e3) for n, s in packages.items()),
