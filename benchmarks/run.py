@@ -251,7 +251,7 @@ def work_exudyn(quick: bool) -> None:
         for name in PAPER:
             _emit(case=f"exudyn {name}", error=f"Exudyn is not installed ({err})")
         return
-    repeat = 5 if quick else 9
+    repeat = 11 if quick else 31
     for name in PAPER:
         path = EXAMPLES / f"paper_{name}.toml"
         system = vibiso.load(path)
