@@ -191,8 +191,8 @@ def _import_section(records: list[dict]) -> str:
 ## What `vibiso modes` imports at start-up
 
 `python -X importtime -m vibiso modes examples/paper_two_stage.toml`, one run
-({prof['total_ms']:.0f} ms of imports in all; under load the absolute figures
-vary, the ranking does not). The largest imports made by vibiso's own modules
+({prof['total_ms']:.0f} ms of imports in all; the absolute figures vary from
+run to run on the shared machine). The largest imports made by vibiso's own modules
 (cumulative, with what they import in turn):
 
 | import | imported by | cumulative |
@@ -227,7 +227,7 @@ def _commit() -> str:
     try:
         import vibiso
         src = Path(vibiso.__file__).resolve().parent
-        out = subprocess.run(["git", "-C", str(src), "log", "-1", "--format=%h"],
+        out = subprocess.run(["git", "-C", str(src), "log", "-1", "--format=%h", "--", "."],
                              capture_output=True, text=True, check=True)
         return out.stdout.strip()
     except (OSError, subprocess.CalledProcessError):
@@ -260,7 +260,7 @@ def write(records: list[dict], machine: str, total: float, quick: bool, docs: Pa
     scaling = [r for r in records if str(r.get("case", "")).startswith("scaling ")
                and "seconds_per_frequency" in r]
     build = _find(records, "large build")
-    build_note = (f" Building it (10^5 `vibiso.Isolator` and one `System`) takes "
+    build_note = (f"\n  Building it (10^5 `vibiso.Isolator` and one `System`) takes "
                   f"{_fmt(build['seconds'])}." if build else "")
     text = f"""# Performance
 
@@ -299,8 +299,9 @@ Machine: {machine}; vibiso source at commit {_commit()}.{_load_note(records)}
 - The large model (`models.large_grid`): 1,000 blocks of 2 t on a 40 x 25
   grid, each joined to its neighbours by 20 isolators per shared edge and to
   the ground by about 61 (10^5 isolators, no two-stage mounts, loss factor
-  0.05).{build_note} `static()`, `frf` from `B0_0.Fz` to `B0_0.z` at one
-  frequency (then at two, per frequency), and `modes(n=30)`.
+  0.05): `static()`, `frf` from `B0_0.Fz` to `B0_0.z` at one frequency (then
+  at two, per frequency), and `modes(n=30)`, each in its own process from the
+  pickled model, each with a time bound.{build_note}
 - Exudyn (`benchmarks/exudyn_models.py`, `pip install ".[bench]"`): rigid
   bodies with the same masses, inertia tensors and CoGs, and one
   `RigidBodySpringDamper` per isolator with the same 6x6 stiffness in the same
@@ -312,8 +313,8 @@ Machine: {machine}; vibiso source at commit {_commit()}.{_load_note(records)}
   joint frame turning with its first body) are different elements, so the
   frequencies differ, and the check is made on the same model with
   coincident points instead.
-- Start-up: whole-process wall time, the two commands alternated after one
-  warm-up each; medians.
+- Start-up: whole-process wall time (and the process's CPU time), the two
+  commands alternated after one warm-up each; medians.
 {_import_section(records)}"""
     if old:
         text += f"""
