@@ -254,7 +254,10 @@ def old_rows(records: list[dict]) -> list[str]:
     return rows
 
 
-def write(records: list[dict], machine: str, total: float, quick: bool, docs: Path) -> None:
+def write(records: list[dict], machine: str, total: float, quick: bool, docs: Path,
+          commit: str | None = None) -> None:
+    """Rewrite ``docs/performance.md`` (and the scaling figure) from the run's records."""
+    commit = commit or _commit()
     targets = "\n".join(target_rows(records))
     old = "\n".join(old_rows(records))
     scaling = [r for r in records if str(r.get("case", "")).startswith("scaling ")
@@ -270,7 +273,7 @@ this page. Every ratio is of two things measured in the same run. Each case runs
 in its own process (its peak memory is its own), and a step that runs past its
 time bound is stopped and reported as "> bound".
 
-Machine: {machine}; vibiso source at commit {_commit()}.{_load_note(records)}
+Machine: {machine}; vibiso source at commit {commit}.{_load_note(records)}
 
 ## Targets (issue 8)
 

@@ -455,7 +455,8 @@ def main() -> None:
     if args.report_from:
         import report
         saved = json.loads(args.report_from.read_text())
-        report.write(saved["records"], saved["machine"], saved["total"], saved["quick"], DOCS)
+        report.write(saved["records"], saved["machine"], saved["total"], saved["quick"], DOCS,
+                     saved.get("commit"))
         return
     quick = args.quick
     started = time.perf_counter()
@@ -481,8 +482,10 @@ def main() -> None:
     total = time.perf_counter() - started
     print(f"total {total:.0f} s", flush=True)
     if args.json:
+        import report
         args.json.write_text(json.dumps({"records": records, "machine": _machine(),
-                                         "total": total, "quick": quick}, indent=1))
+                                         "total": total, "quick": quick,
+                                         "commit": report._commit()}, indent=1))
     if (not quick or args.write) and not args.no_write:
         import report
         report.write(records, _machine(), total, quick, DOCS)
