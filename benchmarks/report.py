@@ -223,7 +223,7 @@ def _load_note(records: list[dict]) -> str:
             "side by side.")
 
 
-def _commit() -> str:
+def source_commit() -> str:
     try:
         import vibiso
         src = Path(vibiso.__file__).resolve().parent
@@ -257,7 +257,7 @@ def old_rows(records: list[dict]) -> list[str]:
 def write(records: list[dict], machine: str, total: float, quick: bool, docs: Path,
           commit: str | None = None) -> None:
     """Rewrite ``docs/performance.md`` (and the scaling figure) from the run's records."""
-    commit = commit or _commit()
+    commit = commit or source_commit()
     targets = "\n".join(target_rows(records))
     old = "\n".join(old_rows(records))
     scaling = [r for r in records if str(r.get("case", "")).startswith("scaling ")

@@ -485,7 +485,7 @@ def main() -> None:
         import report
         args.json.write_text(json.dumps({"records": records, "machine": _machine(),
                                          "total": total, "quick": quick,
-                                         "commit": report._commit()}, indent=1))
+                                         "commit": report.source_commit()}, indent=1))
     if (not quick or args.write) and not args.no_write:
         import report
         report.write(records, _machine(), total, quick, DOCS)
