@@ -111,6 +111,8 @@ def target_rows(records: list[dict]) -> list[str]:
                                  "for two")
             if step == "modes" and r.get("method", "-") != "-":
                 measured += f" ({r['method']})"
+            if "peak_mb" in r:
+                measured += f"; peak memory {r['peak_mb']:.0f} MB"
             row(case, target, measured, _verdict(value <= limit, CAUSES[f"large {step}"]))
         elif r and step == "frf":
             row(case, target, f"{_fmt(r['seconds'])} for one frequency ({r['method']}); the "
@@ -163,7 +165,10 @@ def _startup_cause(start: dict) -> str:
         if root not in seen:
             seen.add(root)
             parts.append(f"`{name}` from `{parent}` {ms:.0f} ms")
-    return ("imports beyond numpy and scipy.linalg: " + ", ".join(parts[:4])) if parts else ""
+    own = dict(start.get("importtime", {}).get("package_self_ms", [])).get("vibiso")
+    if own:
+        parts.insert(0, f"vibiso's own modules {own:.0f} ms (self time)")
+    return ("imports beyond numpy and scipy.linalg: " + ", ".join(parts[:5])) if parts else ""
 
 
 def _watched(prof: dict) -> str:
@@ -217,10 +222,12 @@ def _load_note(records: list[dict]) -> str:
     loads = [r["load"] for r in records if "load" in r]
     if not loads:
         return ""
-    return (f" The machine is shared: its 1-minute load average was {min(loads):.1f} to "
-            f"{max(loads):.1f} during the run ({os.cpu_count()} cores), so absolute times "
-            "can be several times those of an idle machine; the ratios are of times taken "
-            "side by side.")
+    text = (f" The machine is shared: its 1-minute load average was {min(loads):.1f} to "
+            f"{max(loads):.1f} during the run ({os.cpu_count()} cores)")
+    if max(loads) > (os.cpu_count() or 1):
+        return text + (", so absolute times can be several times those of an idle machine; "
+                       "the ratios are of times taken side by side.")
+    return text + "."
 
 
 def source_commit() -> str:
