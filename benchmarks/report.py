@@ -19,8 +19,10 @@ CAUSES = {
     "P2": "solves on its own direct path instead of the one solver dispatch (issue 8, item 1)",
     "P3": "transmitted forces loop over the 1,000 grounded isolators in Python (issue 8)",
     "large static": "a full dense eigen-decomposition checks for rigid-body modes (issue 8)",
-    "large frf": "no sparse direct path for models without two-stage mounts: a dense "
-                 "6,000-DOF solve (issue 8)",
+    "large frf": "measured at dd71be3 with a 300 s bound: the first call picks the modal "
+                 "path, whose dense eigen-decomposition of all 6,000 DOF takes 129 s and "
+                 "3.1 GB for one frequency; after it, 0.15 s per frequency. There is no "
+                 "sparse direct path for models without two-stage mounts (issue 8)",
     "large modes": "profiled at dd71be3: the sparse assembly builds each of the 10^5 "
                    "isolators' element map in a Python loop (6.2 of 7.3 s; the "
                    "shift-invert eigen-solution 0.8 s)",
