@@ -29,9 +29,11 @@ def run_all(cases: list[Case] | None = None) -> list[Outcome]:
 
 
 def cross_code_note() -> str:
-    version = cases_crosscode.exudyn_version()
-    return (f"{cases_crosscode.NAME}: {version}." if version else
-            f"{cases_crosscode.NAME}: not installed.")
+    exudyn = cases_crosscode.exudyn_version()
+    mystran = cases_crosscode.mystran.mystran_version() if \
+        cases_crosscode.mystran.mystran_binary() else None
+    return "; ".join([f"Exudyn: {exudyn or 'not installed'}",
+                      f"MYSTRAN: {mystran or 'not installed'}"]) + "."
 
 
 def render(outcomes: list[Outcome]) -> str:
