@@ -109,9 +109,9 @@ def _p2_analyses(system, freq):
         "transmitted_forces": lambda: system.transmitted_forces(freq, "M1.Fz"),
         "load_response": lambda: vibiso.load_response(system, freq, point),
         "unbalance_response": lambda: vibiso.unbalance_response(
-            system, vibiso.Unbalance("M1", cog, [1.0, 0.0, 0.0], 0.01), freq * 60),
+            system, freq * 60, vibiso.Unbalance("M1", cog, [1.0, 0.0, 0.0], 0.01)),
         "order_response": lambda: vibiso.order_response(
-            system, vibiso.EngineOrder(1.0, "M1", force=[0.0, 0.0, 1e3]), freq * 60),
+            system, freq * 60, vibiso.EngineOrder(1.0, "M1", force=[0.0, 0.0, 1e3])),
         "base_motion_response": lambda: vibiso.base_motion_response(
             system, freq, vibiso.BaseMotion(acceleration=[0, 0, 1, 0, 0, 0])),
         "random_response": lambda: vibiso.random_response(system, freq, 1.0, point),

@@ -64,14 +64,14 @@ def _analyses(system, freq):
     yield ("transmitted", lambda m: system.transmitted_forces(
         freq, {labels[0]: 1.0, labels[1]: 0.5j}, method=m), lambda a, b: _close(a.values, b.values))
     yield ("load", lambda m: load_response(system, freq, load, method=m), _same_load_response)
-    yield ("unbalance", lambda m: unbalance_response(system, unbalance, 60 * freq, method=m),
+    yield ("unbalance", lambda m: unbalance_response(system, 60 * freq, unbalance, method=m),
            _same_load_response)
 
     def same_orders(a, b):
         for ra, rb in zip(a.responses, b.responses):
             _same_load_response(ra, rb)
 
-    yield ("orders", lambda m: order_response(system, [order, other], 30 * freq, method=m),
+    yield ("orders", lambda m: order_response(system, 30 * freq, [order, other], method=m),
            same_orders)
     # Base motion: well below the modes the bodies move with the ground, and each element's
     # deflection and force is the small difference of its two sides' large motions (every

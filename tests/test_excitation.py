@@ -102,8 +102,8 @@ def test_unbalance_transmitted_force_against_single_dof_closed_form():
     kz, ky = K_LOCAL[0], K_LOCAL[2]
     fn = hertz(np.sqrt(kz / MASS))
     rpm = 60 * fn * np.geomspace(0.01, 100, 41)
-    result = unbalance_response(system, Unbalance("m", system.body("m").cog, [1, 0, 0], me),
-                                rpm)
+    result = unbalance_response(system, rpm,
+                                Unbalance("m", system.body("m").cog, [1, 0, 0], me))
     w = angular(rpm / 60)
     forces = result.transmitted_forces()
     fz_expected = -1j * me * w**2 * kz / (kz - MASS * w**2)
@@ -122,9 +122,9 @@ def test_unbalance_transmitted_force_against_single_dof_closed_form():
 def test_unbalance_phase_turns_the_force():
     system = _oscillator()
     rpm = [300.0, 900.0]
-    base = unbalance_response(system, Unbalance("m", [0.1, -0.2, 0.4], [0, 0, 2], 0.01), rpm)
-    turned = unbalance_response(system, Unbalance("m", [0.1, -0.2, 0.4], [0, 0, 1], 0.01,
-                                                  phase_deg=90), rpm)
+    base = unbalance_response(system, rpm, Unbalance("m", [0.1, -0.2, 0.4], [0, 0, 2], 0.01))
+    turned = unbalance_response(system, rpm, Unbalance("m", [0.1, -0.2, 0.4], [0, 0, 1], 0.01,
+                                                       phase_deg=90))
     np.testing.assert_allclose(turned.displacements, 1j * base.displacements, rtol=1e-12)
     u, v = Unbalance("m", [0, 0, 0], [0, 0, 1], 0.01).plane
     np.testing.assert_allclose(np.cross(u, v), [0, 0, 1])
@@ -137,7 +137,7 @@ def test_engine_order_against_single_dof_closed_form():
     kz = K_LOCAL[0]
     rpm = np.linspace(200, 3000, 15)
     order = EngineOrder(2, "m", force=[0, 0, 150.0], phase_deg=30)
-    result = order_response(system, order, rpm).response("order 2")
+    result = order_response(system, rpm, order).response("order 2")
     w = angular(2 * rpm / 60)
     expected = 150 * np.exp(1j * np.pi / 6) / (kz - MASS * w**2)
     np.testing.assert_allclose(result.motion("m.z"), expected, rtol=1e-10)
@@ -149,13 +149,13 @@ def test_engine_order_table_interpolates_linearly_in_rpm():
     table = EngineOrder(1.5, "m", force=[[0, 0, 100], [0, 0, 300]],
                         moment=[[10, 0, 0], [30, 0, 0]], speeds_rpm=[1000, 2000])
     constant = EngineOrder(1.5, "m", force=[0, 0, 200], moment=[20, 0, 0])
-    a = order_response(system, table, [1500]).responses[0]
-    b = order_response(system, constant, [1500]).responses[0]
+    a = order_response(system, [1500], table).responses[0]
+    b = order_response(system, [1500], constant).responses[0]
     np.testing.assert_allclose(a.displacements, b.displacements, rtol=1e-12)
     np.testing.assert_allclose(table.amplitudes([1000, 1250, 2000])[:, 2], [100, 150, 300])
     with pytest.raises(AnalysisError, match=r"order 1.5: speed 2500 rpm is outside its "
                                             r"table, 1000 to 2000 rpm"):
-        order_response(system, table, [1500, 2500])
+        order_response(system, [1500, 2500], table)
 
 
 def test_engine_orders_combine_in_power_across_orders_and_as_phasors_within_one():
@@ -163,11 +163,11 @@ def test_engine_orders_combine_in_power_across_orders_and_as_phasors_within_one(
     rpm = np.array([600.0, 1800.0])
     first = EngineOrder(1, "m", force=[0, 0, 50])
     second = EngineOrder(2, "m", force=[0, 0, 80], point=[0.5, 0, 0])
-    result = order_response(system, [first, second], rpm)
+    result = order_response(system, rpm, [first, second])
     x1, x2 = (r.motion("m.z") for r in result.responses)
     np.testing.assert_allclose(result.rms_motion("m.z"), np.sqrt((abs(x1)**2 + abs(x2)**2) / 2))
-    cancel = order_response(system, [first, EngineOrder(1, "m", force=[0, 0, 50],
-                                                        phase_deg=180, name="opposed")], rpm)
+    cancel = order_response(system, rpm, [first, EngineOrder(1, "m", force=[0, 0, 50],
+                                                             phase_deg=180, name="opposed")])
     np.testing.assert_allclose(cancel.rms_transmitted(), 0, atol=1e-9)
 
 
@@ -340,7 +340,7 @@ def test_bad_excitation_is_a_model_error(make, message):
      r"frequencies_hz must be finite and > 0"),
     (lambda s: base_motion_response(s, [1.0], BaseMotion(points={"kk": [0, 0, 1]})),
      r'"kk" is not a grounded isolator \(did you mean "k"\?\)'),
-    (lambda s: unbalance_response(s, Unbalance("m", [0, 0, 0], [1, 0, 0], 0.1), [0, 100]),
+    (lambda s: unbalance_response(s, [0, 100], Unbalance("m", [0, 0, 0], [1, 0, 0], 0.1)),
      r"speeds_rpm must be finite and > 0"),
     (lambda s: random_response(s, [1.0, 2.0, 3.0], [1.0, 1.0], np.eye(6)[2]),
      r"one number or one per frequency \(3\), got shape \(2,\)"),

@@ -144,7 +144,7 @@ loss_factor = 0.02
 frequency_table = {{ file = "tables/mount.csv" }}
 """)
     table = vibiso.load(model).isolators[0].table
-    np.testing.assert_array_equal(table.frequency_hz, [5, 20, 80])
+    np.testing.assert_array_equal(table.frequencies_hz, [5, 20, 80])
     np.testing.assert_allclose(table.ratio[:, 0], [1.0, 1.4, 2.0])
     np.testing.assert_allclose(table.ratio[:, 1], [1.0, 1.5, 2.0])   # 4e6 ... 8e6 over K
     np.testing.assert_array_equal(table.ratio[:, 2:], 1.0)

@@ -10,7 +10,7 @@ from vibiso.engine.modes import effective_mass, strain_energy
 def test_effective_masses_sum_to_total_mass_and_rotary_inertia(paper_system):
     modes = paper_system.modes()
     about = np.array([0.3, -0.2, 0.5])
-    result = effective_mass(paper_system, modes, about)
+    result = effective_mass(paper_system, modes, about=about)
     # independent totals: mass, and the inertia about `about` by the parallel-axis theorem
     inertia = np.zeros((3, 3))
     for body in paper_system.bodies:
@@ -18,16 +18,16 @@ def test_effective_masses_sum_to_total_mass_and_rotary_inertia(paper_system):
         inertia += body.inertia + body.mass * (arm @ arm * np.eye(3) - np.outer(arm, arm))
     expected = [paper_system.total_mass] * 3 + list(np.diag(inertia))
     np.testing.assert_allclose(result.totals, expected, rtol=1e-12)
-    np.testing.assert_allclose(result.values.sum(axis=0), expected, rtol=1e-10)
-    np.testing.assert_allclose(result.fractions.sum(axis=0), 1.0, rtol=1e-10)
+    np.testing.assert_allclose(result.masses.sum(axis=1), expected, rtol=1e-10)
+    np.testing.assert_allclose(result.mass_fractions.sum(axis=1), 1.0, rtol=1e-10)
 
 
 def test_vertical_mode_of_a_symmetric_machine_takes_the_vertical_mass(single_stage):
     """The single-stage z mode is pure z: all the vertical effective mass is in it."""
     modes = single_stage.modes()
     k = modes.descriptions.index("z translation of machine")
-    fractions = effective_mass(single_stage, modes).fractions
-    assert fractions[k, 2] == pytest.approx(1.0, rel=1e-12)
+    fractions = effective_mass(single_stage, modes).mass_fractions
+    assert fractions[2, k] == pytest.approx(1.0, rel=1e-12)
 
 
 def test_strain_energy_shares_sum_to_one_and_to_the_eigenvalue(paper_system):

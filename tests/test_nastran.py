@@ -292,7 +292,7 @@ def test_reals_keep_ten_significant_digits() -> None:
 
 def test_sol_111_cards() -> None:
     base_system = SYSTEMS["rich"]
-    table = FrequencyTable(frequency_hz=[10.0, 100.0, 1000.0], ratio=[1.0, 1.35, 1.9],
+    table = FrequencyTable(frequencies_hz=[10.0, 100.0, 1000.0], ratio=[1.0, 1.35, 1.9],
                            loss_factor=[0.08, 0.11, 0.15])
     isolators = list(base_system.isolators)
     tabled = isolators[6]
@@ -476,7 +476,7 @@ def test_sol_111_deck_as_read_gives_vibiso_frf() -> None:
     """The SOL 111 deck (damping, loss factors, a frequency table held past its
     ends, unit loads) solved directly gives vibiso's receptances."""
     rich = SYSTEMS["rich"]
-    table = FrequencyTable(frequency_hz=[10.0, 100.0, 1000.0],
+    table = FrequencyTable(frequencies_hz=[10.0, 100.0, 1000.0],
                            ratio=[[1.0, 1.1, 1.2, 1.0, 1.0, 1.3], [1.35] * 6, [1.9] * 6],
                            loss_factor=[0.08, 0.11, 0.15])
     g3 = rich.isolators[6]
@@ -525,7 +525,7 @@ def test_coupled_damping_is_refused() -> None:
 
 
 def test_per_axis_loss_table_refused_for_sol_111_only() -> None:
-    table = FrequencyTable(frequency_hz=[10.0, 100.0], ratio=[1.0, 1.2],
+    table = FrequencyTable(frequencies_hz=[10.0, 100.0], ratio=[1.0, 1.2],
                            loss_factor=[[0.1] * 6, [0.1, 0.2, 0.1, 0.1, 0.1, 0.1]])
     body = RigidBody("b", 10.0, [1.0, 1.0, 1.0])
     system = System((body,), (Isolator("T", "b", [0, 0, 0], [1e6] * 6, table=table),))
@@ -688,7 +688,7 @@ def test_doc_example_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> No
 
 
 def test_doc_describes_every_card() -> None:
-    table = FrequencyTable(frequency_hz=[10.0, 100.0], ratio=[1.0, 1.2], loss_factor=[0.1, 0.2])
+    table = FrequencyTable(frequencies_hz=[10.0, 100.0], ratio=[1.0, 1.2], loss_factor=[0.1, 0.2])
     rich = SYSTEMS["rich"]
     tabled = System(rich.bodies, (*rich.isolators[:-1], Isolator(
         "T", "raft", [-0.9, -0.6, -0.1], [1e6] * 6, table=table)))

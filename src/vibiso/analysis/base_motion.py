@@ -103,7 +103,7 @@ class BaseMotion:
 
 
 def base_motion_response(system: System, frequencies_hz: ArrayLike,
-                         motion: BaseMotion | Mapping[str, BaseMotion],
+                         motion: BaseMotion | Mapping[str, BaseMotion], *,
                          method: str = "auto") -> LoadResponse:
     """Response of the bodies to a prescribed harmonic foundation acceleration.
 
@@ -145,7 +145,7 @@ def base_motion_response(system: System, frequencies_hz: ArrayLike,
     return element_response(system, freq, rhs, tuple(named), method, ground=d_ground)
 
 
-def acceleration_transmissibility(system: System, frequencies_hz: ArrayLike,
+def acceleration_transmissibility(system: System, frequencies_hz: ArrayLike, *,
                                   about: ArrayLike = (0.0, 0.0, 0.0),
                                   method: str = "auto") -> LoadResponse:
     """Response to a unit acceleration of the rigid foundation in each of its six directions.
@@ -157,4 +157,4 @@ def acceleration_transmissibility(system: System, frequencies_hz: ArrayLike,
     about = coerce.as_vector(about, "about")
     motions = {label: BaseMotion(acceleration=np.eye(6)[n], about=about)
                for n, label in enumerate(BASE_INPUTS)}
-    return base_motion_response(system, frequencies_hz, motions, method)
+    return base_motion_response(system, frequencies_hz, motions, method=method)

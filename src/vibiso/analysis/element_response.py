@@ -116,11 +116,22 @@ class LoadResponse(HarmonicResponse):
     def transmitted(self) -> NDArray[np.complex128]:
         return self._block(len(self.dof_labels) + 12 * len(self.isolators), len(self.grounded))
 
+    def input_frequencies_hz(self, input: str | None = None) -> NDArray[np.float64]:
+        """``(nfreq,)`` the frequencies at which the column ``input`` is excited.
+
+        :attr:`frequencies_hz` for a response at one frequency per grid point;
+        an :class:`~vibiso.analysis.excitation.OrderResponse` runs each order
+        at its own multiple of the shaft speed.
+        """
+        pick(self.inputs, input, "input")
+        return self.frequencies_hz
+
     def motion(self, output: str, input: str | None = None,
                kind: str = "displacement") -> NDArray[np.complex128]:
         """``(nfreq,)`` one DOF's displacement, velocity or acceleration."""
         row = pick(self.dof_labels, output, "output")
-        factor = (1j * angular(self.frequencies_hz)) ** _motion_power(kind)
+        power = _motion_power(kind)
+        factor = (1j * angular(self.input_frequencies_hz(input))) ** power
         return factor * self.displacements[:, row, pick(self.inputs, input, "input")]
 
     def deflection(self, isolator: str, input: str | None = None) -> NDArray[np.complex128]:
@@ -137,7 +148,7 @@ class LoadResponse(HarmonicResponse):
         """One input's forces on the foundation, as
         :class:`~vibiso.analysis.response.TransmittedForces`."""
         n = pick(self.inputs, input, "input")
-        return TransmittedForces(frequencies_hz=self.frequencies_hz,
+        return TransmittedForces(frequencies_hz=self.input_frequencies_hz(self.inputs[n]),
                                  values=self.transmitted[..., n], isolators=self.grounded,
                                  points=self.points, excitation={self.inputs[n]: 1.0 + 0j},
                                  method=self.method)

@@ -306,7 +306,7 @@ def load_columns(system: System, loads: object) -> NDArray[np.complex128]:
 
 def load_response(system: System, frequencies_hz: ArrayLike,
                   loads: PointLoad | Sequence[PointLoad] | ArrayLike | Mapping[str, object],
-                  method: str = "auto") -> LoadResponse:
+                  *, method: str = "auto") -> LoadResponse:
     """Response of the DOFs and isolators to arbitrary generalised loads.
 
     Parameters
@@ -340,21 +340,27 @@ def load_response(system: System, frequencies_hz: ArrayLike,
     return element_response(system, freq, columns, inputs, method)
 
 
-def _speeds(speeds_rpm: ArrayLike) -> NDArray[np.float64]:
+def _speeds(speeds_rpm: ArrayLike, function: str, what: type) -> NDArray[np.float64]:
+    """The checked speed grid; the old argument order (excitation first) is refused by name."""
+    items = speeds_rpm if isinstance(speeds_rpm, (list, tuple)) else [speeds_rpm]
+    if any(isinstance(item, what) for item in items):
+        raise AnalysisError(f"{function}(system, speeds_rpm, ...): the speeds come before the "
+                            f"{what.__name__} (system, then the grid, then the excitation)")
     return frequency_grid(speeds_rpm, "speeds_rpm", positive=True)
 
 
-def unbalance_response(system: System, unbalance: Unbalance | Sequence[Unbalance],
-                       speeds_rpm: ArrayLike, method: str = "auto") -> LoadResponse:
+def unbalance_response(system: System, speeds_rpm: ArrayLike,
+                       unbalance: Unbalance | Sequence[Unbalance], *,
+                       method: str = "auto") -> LoadResponse:
     """Response and transmitted forces against shaft speed of rotating unbalance.
 
     Parameters
     ----------
     system : System
-    unbalance : Unbalance or sequence of Unbalance
-        Several turn together at the same speed (their loads add).
     speeds_rpm : (nspeed,) array_like
         > 0; the frequency is ``rpm / 60``.
+    unbalance : Unbalance or sequence of Unbalance
+        Several turn together at the same speed (their loads add).
     method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
 
     Returns
@@ -363,10 +369,10 @@ def unbalance_response(system: System, unbalance: Unbalance | Sequence[Unbalance
         Against ``frequencies_hz = speeds_rpm / 60``, with ``speeds_rpm`` set;
         one input, ``"unbalance"``.
     """
+    speeds = _speeds(speeds_rpm, "unbalance_response", Unbalance)
     items = [unbalance] if isinstance(unbalance, Unbalance) else list(unbalance)
     if not items or not all(isinstance(u, Unbalance) for u in items):
         raise AnalysisError("expected an Unbalance or a non-empty sequence of them")
-    speeds = _speeds(speeds_rpm)
     load = np.sum([u.vector(system) for u in items], axis=0)
     freq = speeds / 60
     loads = angular(freq)[:, None, None] ** 2 * load[None, :, None]  # m e w^2
@@ -375,24 +381,48 @@ def unbalance_response(system: System, unbalance: Unbalance | Sequence[Unbalance
 
 
 @dataclass(frozen=True, eq=False)
-class OrderResponse:
-    """Responses against shaft speed, one per engine order.
+class OrderResponse(LoadResponse):
+    """Responses against shaft speed, one input column per engine order.
+
+    A :class:`LoadResponse` on the speed grid: ``values`` is
+    ``(nspeed, noutputs, norders)``, frequency (speed) first, with the outputs
+    of :class:`LoadResponse` and one input per order, labelled by the order's
+    name.  Column ``k`` is excited at ``order_k * rpm / 60`` Hz
+    (:attr:`order_frequencies_hz`); :attr:`frequencies_hz` is the shaft's
+    rotation frequency ``rpm / 60``.  :meth:`motion` and
+    :meth:`~LoadResponse.transmitted_forces` use each order's own frequencies.
 
     Attributes
     ----------
     speeds_rpm : (nspeed,) ndarray
     orders : tuple of EngineOrder
-    responses : tuple of LoadResponse
-        One per order, at that order's frequencies ``order * rpm / 60``.
+    method : str
+        The solver path (:mod:`vibiso.engine.solvers`).
     """
 
-    speeds_rpm: NDArray[np.float64]
-    orders: tuple[EngineOrder, ...]
-    responses: tuple[LoadResponse, ...]
+    orders: tuple[EngineOrder, ...] = ()
+
+    @property
+    def order_frequencies_hz(self) -> NDArray[np.float64]:
+        """``(nspeed, norders)`` the frequency of each order at each speed, Hz."""
+        return self.frequencies_hz[:, None] * np.array([o.order for o in self.orders])
+
+    def input_frequencies_hz(self, input: str | None = None) -> NDArray[np.float64]:
+        """``(nspeed,)`` the frequencies of the order called ``input``."""
+        return self.order_frequencies_hz[:, pick(self.inputs, input, "order")]
+
+    @property
+    def responses(self) -> tuple[LoadResponse, ...]:
+        """One :class:`LoadResponse` per order, at that order's frequencies (views)."""
+        return tuple(LoadResponse(
+            frequencies_hz=self.order_frequencies_hz[:, k], values=self.values[..., k:k + 1],
+            outputs=self.outputs, inputs=(self.inputs[k],), method=self.method,
+            dof_labels=self.dof_labels, isolators=self.isolators, grounded=self.grounded,
+            points=self.points, speeds_rpm=self.speeds_rpm) for k in range(len(self.orders)))
 
     def response(self, name: str) -> LoadResponse:
         """The response to the order called ``name`` (e.g. ``"order 2"``)."""
-        return self.responses[pick([o.name for o in self.orders], name, "order")]
+        return self.responses[pick(self.inputs, name, "order")]
 
     def _rms(self, parts: list[NDArray[np.complex128]]) -> NDArray[np.float64]:
         """Combine peak phasors: coherent within an order number, in power across them."""
@@ -411,11 +441,12 @@ class OrderResponse:
 
     def rms_transmitted(self) -> NDArray[np.float64]:
         """``(nspeed, ngrounded, 6)`` RMS force and moment on the foundation over all orders."""
-        return self._rms([r.transmitted[..., 0] for r in self.responses])
+        return self._rms([self.transmitted[..., k] for k in range(len(self.orders))])
 
 
-def order_response(system: System, orders: EngineOrder | Sequence[EngineOrder],
-                   speeds_rpm: ArrayLike, method: str = "auto") -> OrderResponse:
+def order_response(system: System, speeds_rpm: ArrayLike,
+                   orders: EngineOrder | Sequence[EngineOrder], *,
+                   method: str = "auto") -> OrderResponse:
     """Response and transmitted forces against shaft speed for each engine order.
 
     All orders are solved in one call of the dispatch: each at its own
@@ -424,19 +455,20 @@ def order_response(system: System, orders: EngineOrder | Sequence[EngineOrder],
     Parameters
     ----------
     system : System
-    orders : EngineOrder or sequence of EngineOrder
     speeds_rpm : (nspeed,) array_like
         > 0.
+    orders : EngineOrder or sequence of EngineOrder
     method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
 
     Returns
     -------
     OrderResponse
+        ``values`` is ``(nspeed, noutputs, norders)``.
     """
+    speeds = _speeds(speeds_rpm, "order_response", EngineOrder)
     orders = (orders,) if isinstance(orders, EngineOrder) else tuple(orders)
     if not orders or not all(isinstance(o, EngineOrder) for o in orders):
         raise AnalysisError("expected an EngineOrder or a non-empty sequence of them")
-    speeds = _speeds(speeds_rpm)
     freqs, loads = [], []
     for order in orders:
         body = system.bodies[_body_index(system, order.body)]
@@ -446,10 +478,12 @@ def order_response(system: System, orders: EngineOrder | Sequence[EngineOrder],
         loads.append((_point_loads(system, order.body, point) @ amplitudes.T).T[:, :, None])
     everything = element_response(system, np.concatenate(freqs), np.concatenate(loads),
                                   ("order",), method)
-    responses, n = [], len(speeds)
-    for k, order in enumerate(orders):
-        part = slice(k * n, (k + 1) * n)
-        responses.append(replace(everything, frequencies_hz=freqs[k],
-                                 values=everything.values[part], inputs=(order.name,),
-                                 speeds_rpm=speeds))
-    return OrderResponse(speeds_rpm=speeds, orders=orders, responses=tuple(responses))
+    n, nout = len(speeds), len(everything.outputs)
+    # (norders * nspeed, nout, 1), order-major, to speed first and one column per order
+    values = everything.values.reshape(len(orders), n, nout).transpose(1, 2, 0)
+    return OrderResponse(
+        frequencies_hz=speeds / 60, values=np.ascontiguousarray(values),
+        outputs=everything.outputs, inputs=tuple(o.name for o in orders),
+        method=everything.method, dof_labels=everything.dof_labels,
+        isolators=everything.isolators, grounded=everything.grounded,
+        points=everything.points, speeds_rpm=speeds, orders=orders)

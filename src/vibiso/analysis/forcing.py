@@ -97,6 +97,8 @@ class ForcingCheck:
         ``-20 log10(transmissibility)``: positive when the mounting isolates.
     summed_vertical_force : float
         Sum over grounded isolators of ``|Fz|`` (N), the paper's Figure 9 quantity.
+    method : str
+        The solver path of the transmitted forces (:mod:`vibiso.engine.solvers`).
     """
 
     forcing: Forcing
@@ -106,6 +108,7 @@ class ForcingCheck:
     transmissibility: float
     isolation_db: float
     summed_vertical_force: float
+    method: str
 
     @property
     def warnings(self) -> list[str]:
@@ -165,5 +168,6 @@ def check_forcing(system: System, forcing: Forcing, modes: Modes | None = None) 
     return ForcingCheck(forcing=forcing, nearest=nearest, resonant=resonant,
                         transmitted=transmitted, transmissibility=transmissibility,
                         isolation_db=isolation,
-                        summed_vertical_force=float(result.summed_magnitude("Fz")[0]))
+                        summed_vertical_force=float(result.summed_magnitude("Fz")[0]),
+                        method=result.method)
 

@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import AnalysisError
 from ..model.units import angular
 from .base_motion import BaseMotion, base_motion_response
-from .excitation import PointLoad, load_columns, load_response, pick
+from .excitation import LoadResponse, PointLoad, load_columns, load_response, pick
 from .response import frequency_grid
 
 if TYPE_CHECKING:
@@ -32,44 +32,94 @@ __all__ = ["RandomResponse", "random_response"]
 class RandomResponse:
     """Response PSDs (one-sided, per Hz) to one random input, and their RMS values.
 
+    A thin view of the harmonic response to the input's amplitudes,
+    :attr:`response` (a :class:`~vibiso.analysis.excitation.LoadResponse`):
+    every PSD is ``|H|^2 S`` of its outputs, computed when asked for.  The
+    labels (``frequencies_hz``, ``outputs``, ``inputs``, ``dof_labels``,
+    ``isolators``, ``grounded``) and ``method`` are the response's.
+
     Attributes
     ----------
-    frequencies_hz : (nfreq,) ndarray
+    response : LoadResponse
+        The harmonic response ``H`` to the input, one input column.
     input_psd : (nfreq,) ndarray
         N^2/Hz for a force input, (m/s^2)^2/Hz for base acceleration.
+    values : (nfreq, noutputs, 1) ndarray
+        ``|H|^2 S`` of every output of :attr:`response`.
     displacement_psd, acceleration_psd : (nfreq, ndof) ndarray
         Absolute motion, m^2/Hz (rad^2/Hz) and (m/s^2)^2/Hz.
     deflection_psd, force_psd : (nfreq, nisolators, 6) ndarray
-        Local axes.
+        Local axes; the force is the isolator's force on its body_a.
     transmitted_psd : (nfreq, ngrounded, 6) ndarray
         Global axes, at each grounded isolator's force point (``point_b``, or a
-        bushing's elastic centre).
-    dof_labels, isolators, grounded : tuple of str
+        bushing's elastic centre): the force on the foundation.
     method : str
         The solver path of the harmonic responses (:mod:`vibiso.engine.solvers`).
     """
 
-    frequencies_hz: NDArray[np.float64]
+    response: LoadResponse
     input_psd: NDArray[np.float64]
-    displacement_psd: NDArray[np.float64]
-    acceleration_psd: NDArray[np.float64]
-    deflection_psd: NDArray[np.float64]
-    force_psd: NDArray[np.float64]
-    transmitted_psd: NDArray[np.float64]
-    dof_labels: tuple[str, ...]
-    isolators: tuple[str, ...]
-    grounded: tuple[str, ...]
-    method: str
+
+    @property
+    def frequencies_hz(self) -> NDArray[np.float64]:
+        return self.response.frequencies_hz
+
+    @property
+    def outputs(self) -> tuple[str, ...]:
+        return self.response.outputs
+
+    @property
+    def inputs(self) -> tuple[str, ...]:
+        return self.response.inputs
+
+    @property
+    def method(self) -> str:
+        return self.response.method
+
+    @property
+    def dof_labels(self) -> tuple[str, ...]:
+        return self.response.dof_labels
+
+    @property
+    def isolators(self) -> tuple[str, ...]:
+        return self.response.isolators
+
+    @property
+    def grounded(self) -> tuple[str, ...]:
+        return self.response.grounded
+
+    @property
+    def values(self) -> NDArray[np.float64]:
+        return _power(self.response.values, self.input_psd)[..., None]
+
+    @property
+    def displacement_psd(self) -> NDArray[np.float64]:
+        return _power(self.response.displacements, self.input_psd)
+
+    @property
+    def acceleration_psd(self) -> NDArray[np.float64]:
+        return self.displacement_psd * angular(self.frequencies_hz)[:, None] ** 4
+
+    @property
+    def deflection_psd(self) -> NDArray[np.float64]:
+        return _power(self.response.deflections, self.input_psd)
+
+    @property
+    def force_psd(self) -> NDArray[np.float64]:
+        return _power(self.response.forces, self.input_psd)
+
+    @property
+    def transmitted_psd(self) -> NDArray[np.float64]:
+        return _power(self.response.transmitted, self.input_psd)
 
     def _integrate(self, psd: NDArray[np.float64]) -> NDArray[np.float64]:
         return np.sqrt(scipy.integrate.trapezoid(psd, self.frequencies_hz, axis=0))
 
     def motion_rms(self, output: str, kind: str = "displacement") -> float:
         """RMS displacement or acceleration of one DOF over the grid."""
-        psd = {"displacement": self.displacement_psd,
-               "acceleration": self.acceleration_psd}.get(kind)
-        if psd is None:
+        if kind not in ("displacement", "acceleration"):
             raise AnalysisError(f'unknown kind "{kind}"; use "displacement" or "acceleration"')
+        psd = self.displacement_psd if kind == "displacement" else self.acceleration_psd
         return float(self._integrate(psd[:, pick(self.dof_labels, output, "output")]))
 
     def deflection_rms(self, isolator: str) -> NDArray[np.float64]:
@@ -87,7 +137,7 @@ class RandomResponse:
 
 
 def random_response(system: System, frequencies_hz: ArrayLike, psd: ArrayLike,
-                    excitation: BaseMotion | PointLoad | Sequence[PointLoad] | ArrayLike,
+                    excitation: BaseMotion | PointLoad | Sequence[PointLoad] | ArrayLike, *,
                     method: str = "auto") -> RandomResponse:
     """Response PSDs and RMS values ``|H|^2 S`` for one random input.
 
@@ -127,20 +177,13 @@ def random_response(system: System, frequencies_hz: ArrayLike, psd: ArrayLike,
     if not np.all(np.isfinite(spectrum)) or np.any(spectrum < 0):
         raise AnalysisError("the PSD must be finite and >= 0")
     if isinstance(excitation, BaseMotion):
-        h = base_motion_response(system, freq, excitation, method)
+        h = base_motion_response(system, freq, excitation, method=method)
     else:
         columns = load_columns(system, excitation)
         if columns.shape[1] != 1:
             raise AnalysisError("a random analysis takes one input: give one load column")
-        h = load_response(system, freq, columns, method)
-    omega = angular(freq)
-    displacement = _power(h.displacements, spectrum)
-    return RandomResponse(
-        frequencies_hz=freq, input_psd=spectrum, displacement_psd=displacement,
-        acceleration_psd=displacement * omega[:, None] ** 4,
-        deflection_psd=_power(h.deflections, spectrum), force_psd=_power(h.forces, spectrum),
-        transmitted_psd=_power(h.transmitted, spectrum), dof_labels=h.dof_labels,
-        isolators=h.isolators, grounded=h.grounded, method=h.method)
+        h = load_response(system, freq, columns, method=method)
+    return RandomResponse(response=h, input_psd=spectrum)
 
 
 def _power(values: NDArray[np.complex128], spectrum: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -94,14 +94,18 @@ class TransmittedForces:
     method: str
 
     @property
+    def inputs(self) -> tuple[str, ...]:
+        """The one input's label: the load label, or ``"load case"`` for a combination."""
+        return tuple(self.excitation) if len(self.excitation) == 1 else ("load case",)
+
+    @property
     def response(self) -> HarmonicResponse:
         """The same numbers as a :class:`~vibiso.analysis.harmonic.HarmonicResponse`."""
-        inputs = tuple(self.excitation) if len(self.excitation) == 1 else ("load case",)
         return HarmonicResponse(
             frequencies_hz=self.frequencies_hz,
             values=self.values.reshape(len(self.frequencies_hz), -1, 1),
             outputs=tuple(f"{name}.{c}" for name in self.isolators for c in LOAD_NAMES),
-            inputs=inputs, method=self.method)
+            inputs=self.inputs, method=self.method)
 
     components = LOAD_NAMES
 
@@ -190,7 +194,7 @@ def frequency_grid(values: ArrayLike, key: str = "frequencies_hz", *,
 
 
 def frf(system: System, frequencies_hz: ArrayLike, inputs: Sequence[str],
-        outputs: Sequence[str], kind: str = "receptance",
+        outputs: Sequence[str], *, kind: str = "receptance",
         method: str = "auto") -> FrequencyResponse:
     """Frequency response functions between unit loads at CoGs and DOFs.
 
@@ -243,8 +247,8 @@ def _labels(labels: Sequence[str] | str, what: str) -> tuple[str, ...]:
 
 
 def transmitted_forces(system: System, frequencies_hz: ArrayLike,
-                       input: str | Mapping[str, complex],
-                       isolators: Sequence[str] | None = None,
+                       inputs: str | Mapping[str, complex],
+                       isolators: Sequence[str] | None = None, *,
                        method: str = "auto") -> TransmittedForces:
     """Forces and moments that each grounded isolator applies to the foundation.
 
@@ -252,9 +256,10 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
     ----------
     system : System
     frequencies_hz : (nfreq,) array_like
-    input : str or mapping of str to complex
+    inputs : str or mapping of str to complex
         A unit load label (``"machine.Fz"``), or a load case: labels with
-        complex amplitudes, e.g. ``{"machine.Fz": 1.0, "machine.Mx": 0.5j}``.
+        complex amplitudes, e.g. ``{"machine.Fz": 1.0, "machine.Mx": 0.5j}``
+        (one input column, the sum).
     isolators : sequence of str, optional
         Only these grounded isolators (memory and time grow with their
         number); default all of them.
@@ -266,10 +271,11 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
     TransmittedForces
         For each isolator whose ``body_b`` is the ground: ``Z_e(w) d``, its
         complex stiffness ``K (1 + i eta sign(w)) + i w C`` (or its frequency
-        table's) times its deflection, the force on the ground.
+        table's) times its deflection, the force on the ground: the opposite
+        of the isolator's force on its body_a, ``-Z_e(w) d``.
     """
     _check_method(method)
-    excitation = _excitation(input)
+    excitation = _excitation(inputs)
     load = sum(amp * load_vector(system, label) for label, amp in excitation.items())
     grounded = [iso for iso in system.isolators if iso.grounded]
     if not grounded:
@@ -289,15 +295,15 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
                              excitation=excitation, method=used)
 
 
-def _excitation(input: str | Mapping[str, complex]) -> dict[str, complex]:
+def _excitation(inputs: str | Mapping[str, complex]) -> dict[str, complex]:
     """A load case as label to complex amplitude, every amplitude finite."""
-    if isinstance(input, str):
-        return {input: 1.0 + 0j}
-    if not isinstance(input, Mapping) or not input:
+    if isinstance(inputs, str):
+        return {inputs: 1.0 + 0j}
+    if not isinstance(inputs, Mapping) or not inputs:
         raise AnalysisError("give at least one input: a load label or a mapping of labels "
                             "to complex amplitudes")
     out = {}
-    for label, amp in input.items():
+    for label, amp in inputs.items():
         try:
             value = complex(amp)
         except (TypeError, ValueError):
@@ -348,8 +354,8 @@ class TransmittedSummary:
 
 
 def transmitted_summary(system: System, frequencies_hz: ArrayLike,
-                        input: str | Mapping[str, complex],
-                        isolators: Sequence[str] | None = None,
+                        inputs: str | Mapping[str, complex],
+                        isolators: Sequence[str] | None = None, *,
                         about: ArrayLike = (0.0, 0.0, 0.0), method: str = "auto",
                         chunk: int = 500) -> TransmittedSummary:
     """Summed and resultant forces on the foundation, computed ``chunk`` frequencies at
@@ -368,7 +374,7 @@ def transmitted_summary(system: System, frequencies_hz: ArrayLike,
         part = slice(start, start + chunk)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", FrequencyTableWarning)
-            forces = transmitted_forces(system, freq[part], input, isolators, method)
+            forces = transmitted_forces(system, freq[part], inputs, isolators, method=method)
         summed[part] = np.abs(forces.values).sum(axis=1)
         resultant[part] = forces.resultant(about)
     return TransmittedSummary(frequencies_hz=freq, summed_magnitude=summed, resultant=resultant,

@@ -121,6 +121,9 @@ class StaticResult:
         to the foundation; it balances the applied loads.
     applied : (6,) ndarray
         Total applied force and moment about the global origin.
+    method : str
+        How ``K u = f`` was solved (``"dense symmetric"``: one LAPACK
+        symmetric-indefinite solve for all load cases).
     """
 
     case: str
@@ -129,6 +132,7 @@ class StaticResult:
     isolators: tuple[IsolatorLoads, ...]
     ground_reaction: NDArray[np.float64]
     applied: NDArray[np.float64]
+    method: str
 
     @property
     def flagged(self) -> tuple[IsolatorLoads, ...]:
@@ -182,6 +186,7 @@ def solve_static(system: System, gravity: ArrayLike = (0.0, 0.0, -GRAVITY),
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", scipy.linalg.LinAlgWarning)
         displacements = scipy.linalg.solve(mats.stiffness, rhs, assume_a="sym")
+    method = "dense symmetric"
     if any(issubclass(w.category, scipy.linalg.LinAlgWarning) for w in caught):
         warnings.warn(
             "the stiffness matrix is ill-conditioned (its stiffnesses, or their lever arms, "
@@ -206,7 +211,7 @@ def solve_static(system: System, gravity: ArrayLike = (0.0, 0.0, -GRAVITY),
         applied = load_resultant(system, rhs[:, n])
         results.append(StaticResult(case=name, displacements=u, dof_labels=system.dof_labels,
                                     isolators=tuple(per_isolator), ground_reaction=reaction,
-                                    applied=applied))
+                                    applied=applied, method=method))
     return tuple(results)
 
 

@@ -227,7 +227,7 @@ def warn_outside_tables(isolators: tuple[Isolator, ...] | list[Isolator],
         if iso.table is None:
             continue
         if id(iso.table) not in counts:
-            table = iso.table.frequency_hz
+            table = iso.table.frequencies_hz
             counts[id(iso.table)] = int(((f > 0) & ((f < table[0]) | (f > table[-1]))).sum())
         if counts[id(iso.table)]:
             names.append(iso.name)
@@ -235,7 +235,7 @@ def warn_outside_tables(isolators: tuple[Isolator, ...] | list[Isolator],
     if names:
         shown = ", ".join(names[:5]) + (f" and {len(names) - 5} more" if len(names) > 5 else "")
         outside = sorted({counts[key] for key in tables})
-        ranges = "; ".join(f"{t.frequency_hz[0]:g} to {t.frequency_hz[-1]:g} Hz"
+        ranges = "; ".join(f"{t.frequencies_hz[0]:g} to {t.frequencies_hz[-1]:g} Hz"
                            f"{', ' + t.source if t.source else ''}" for t in tables.values())
         warnings.warn(f"{shown}: {'/'.join(map(str, outside))} of {len(f)} frequencies are "
                       f"outside {'its' if len(names) == 1 else 'their'} frequency table "

@@ -181,7 +181,7 @@ def _check_frequency(value: object, key: str) -> float | None:
     return number
 
 
-def solve_modes(system: System, reference_hz: float | None = None, n: int | None = None,
+def solve_modes(system: System, *, reference_hz: float | None = None, n: int | None = None,
                 fmax: float | None = None) -> Modes:
     """Natural frequencies and mass-normalised mode shapes of ``system``.
 
@@ -369,29 +369,35 @@ def _modes(system: System, eigenvalues, shapes, mass, method: str, nrigid: int) 
 class EffectiveMass:
     """Effective modal masses for base motion along and about the global axes.
 
+    Mode last, as :attr:`Modes.shapes` (``(ndof, nmodes)``): row ``j`` is the
+    direction x, y, z, rx, ry, rz and column ``k`` the mode.
+
     Attributes
     ----------
-    values : (nmodes, 6) ndarray
+    masses : (6, nmodes) ndarray
         kg for x, y, z; kg m^2 for rx, ry, rz about :attr:`about`.
     totals : (6,) ndarray
-        What each column sums to over all modes of a model without
+        What each row sums to over all modes of a model without
         rigid-body modes: the total mass, and the total rotary inertia about
         :attr:`about` (bodies' own inertias plus their parallel-axis terms).
     about : (3,) ndarray
         The reference point of the rotations.
+    method : str
+        The eigen-solver path of the modes it was computed from (``Modes.method``).
     """
 
-    values: NDArray[np.float64]
+    masses: NDArray[np.float64]
     totals: NDArray[np.float64]
     about: NDArray[np.float64]
+    method: str
 
     @property
-    def fractions(self) -> NDArray[np.float64]:
-        """``(nmodes, 6)`` each mode's effective mass as a fraction of the total."""
-        return self.values / self.totals
+    def mass_fractions(self) -> NDArray[np.float64]:
+        """``(6, nmodes)`` each mode's effective mass as a fraction of the total."""
+        return self.masses / self.totals[:, None]
 
 
-def effective_mass(system: System, modes: Modes,
+def effective_mass(system: System, modes: Modes, *,
                    about: NDArray[np.float64] | None = None) -> EffectiveMass:
     """Effective modal masses of ``modes`` for base motion in the six directions.
 
@@ -416,7 +422,8 @@ def effective_mass(system: System, modes: Modes,
     influence = np.vstack([point_transfer(b.cog - about) for b in bodies])
     participation = modes.shapes.T @ mats.mass @ influence
     totals = np.diag(influence.T @ mats.mass @ influence).copy()
-    return EffectiveMass(values=participation**2, totals=totals, about=about)
+    return EffectiveMass(masses=(participation**2).T, totals=totals, about=about,
+                         method=modes.method)
 
 
 def strain_energy(system: System, modes: Modes) -> NDArray[np.float64]:

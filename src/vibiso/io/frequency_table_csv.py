@@ -80,7 +80,7 @@ def _read(path: Path, static_stiffness: NDArray[np.float64],
         if f"loss_factor_{axis}" in column:
             loss[:, a] = column[f"loss_factor_{axis}"]
     try:
-        return FrequencyTable(frequency_hz=column["frequency_hz"], ratio=ratio, loss_factor=loss,
+        return FrequencyTable(frequencies_hz=column["frequency_hz"], ratio=ratio, loss_factor=loss,
                               source=str(path))
     except ModelError as err:
         raise ModelError(err.message, file=str(path)) from None

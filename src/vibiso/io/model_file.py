@@ -393,7 +393,7 @@ def _table(entry: FrequencyTableEntry | None, stiffness: Any, loss_factor: float
                                  "axis to divide by; give stiffness_ratio", key="stiffness")
             ratio = absolute / diagonal
         loss = np.full(n, loss_factor) if entry.loss_factor is None else entry.loss_factor
-        return FrequencyTable(frequency_hz=entry.frequency_hz, ratio=ratio, loss_factor=loss)
+        return FrequencyTable(frequencies_hz=entry.frequency_hz, ratio=ratio, loss_factor=loss)
     except ModelError as err:
         raise ModelError(err.message, key=f"{key}.{err.key}" if err.key else key) from None
 

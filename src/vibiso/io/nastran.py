@@ -438,7 +438,7 @@ def _write_table(deck: _Deck, p: dict, base: int, freq: np.ndarray) -> None:
     values out to the SOL 111 frequencies, as vibiso holds them."""
     iso, j = p["iso"], p["j"]
     table = iso.table
-    f = np.asarray(table.frequency_hz, dtype=float)
+    f = np.asarray(table.frequencies_hz, dtype=float)
     ratio = np.asarray(table.ratio, dtype=float)
     loss = np.asarray(table.loss_factor, dtype=float)[:, 0]
     lo, hi = min(freq.min(), f[0]), max(freq.max(), f[-1])

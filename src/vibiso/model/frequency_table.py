@@ -44,8 +44,9 @@ class FrequencyTable:
 
     Parameters
     ----------
-    frequency_hz : (n,) array_like
-        Strictly increasing, > 0.
+    frequencies_hz : (n,) array_like
+        Strictly increasing, > 0.  (The model file's key is ``frequency_hz``;
+        its error messages name that key.)
     ratio : (n,) or (n, 6) array_like
         Dynamic over static stiffness along p, q, r and about p, q, r
         (one column for all axes, or six), > 0.
@@ -55,13 +56,13 @@ class FrequencyTable:
         Where the table came from, for messages.
     """
 
-    frequency_hz: NDArray[np.float64]
+    frequencies_hz: NDArray[np.float64]
     ratio: NDArray[np.float64]
     loss_factor: NDArray[np.float64]
     source: str = ""
 
     def __post_init__(self) -> None:
-        freq = coerce.as_float_array(self.frequency_hz, "frequency_hz")
+        freq = coerce.as_float_array(self.frequencies_hz, "frequency_hz")
         if freq.ndim != 1 or freq.size == 0:
             raise ModelError("expected a list of frequencies", key="frequency_hz")
         if freq[0] <= 0 or np.any(np.diff(freq) <= 0):
@@ -73,14 +74,14 @@ class FrequencyTable:
         loss = _per_axis(self.loss_factor, "loss_factor", len(freq))
         if np.any(loss < 0):
             raise ModelError("loss factors must be >= 0", key="loss_factor")
-        object.__setattr__(self, "frequency_hz", freq)
+        object.__setattr__(self, "frequencies_hz", freq)
         object.__setattr__(self, "ratio", ratio)
         object.__setattr__(self, "loss_factor", loss)
 
     @classmethod
     def constant(cls, loss_factor: float = 0.0) -> FrequencyTable:
         """A table that changes nothing: ratio 1 and a constant loss factor."""
-        return cls(frequency_hz=[1.0], ratio=[1.0], loss_factor=[loss_factor])
+        return cls(frequencies_hz=[1.0], ratio=[1.0], loss_factor=[loss_factor])
 
     def at(self, frequencies_hz: ArrayLike, name: str = "",
            warn: bool = True) -> tuple[NDArray, NDArray]:
@@ -92,7 +93,7 @@ class FrequencyTable:
         isolators: :func:`vibiso.engine.elements.warn_outside_tables`).
         """
         f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
-        table = self.frequency_hz
+        table = self.frequencies_hz
         outside = (f > 0) & ((f < table[0]) | (f > table[-1]))
         if warn and outside.any():
             warnings.warn(

@@ -367,7 +367,7 @@ class System:
     def total_mass(self) -> float:
         return float(sum(b.mass for b in self.bodies))
 
-    def modes(self, reference_hz: float | None = None, n: int | None = None,
+    def modes(self, *, reference_hz: float | None = None, n: int | None = None,
               fmax: float | None = None) -> Modes:
         """Undamped natural frequencies and mass-normalised mode shapes.
 
@@ -377,14 +377,14 @@ class System:
         see :func:`vibiso.engine.modes.solve_modes`.
         """
         from ..engine.modes import solve_modes
-        return solve_modes(self, reference_hz, n, fmax)
+        return solve_modes(self, reference_hz=reference_hz, n=n, fmax=fmax)
 
     def frf(self, frequencies_hz: ArrayLike, inputs: Sequence[str], outputs: Sequence[str],
-            kind: str = "receptance", method: str = "auto") -> FrequencyResponse:
+            *, kind: str = "receptance", method: str = "auto") -> FrequencyResponse:
         """Frequency response between unit loads and DOFs; see
         :func:`vibiso.analysis.response.frf`."""
         from ..analysis.response import frf
-        return frf(self, frequencies_hz, inputs, outputs, kind, method)
+        return frf(self, frequencies_hz, inputs, outputs, kind=kind, method=method)
 
     def static(self) -> tuple[StaticResult, ...]:
         """Static equilibrium under gravity, then each load case; see
@@ -400,12 +400,12 @@ class System:
         return [check_forcing(self, forcing, modes) for forcing in self.forcing]
 
     def transmitted_forces(self, frequencies_hz: ArrayLike,
-                           input: str | Mapping[str, complex],
-                           isolators: Sequence[str] | None = None,
+                           inputs: str | Mapping[str, complex],
+                           isolators: Sequence[str] | None = None, *,
                            method: str = "auto") -> TransmittedForces:
         """Forces on the foundation; see :func:`vibiso.analysis.response.transmitted_forces`."""
         from ..analysis.response import transmitted_forces
-        return transmitted_forces(self, frequencies_hz, input, isolators, method)
+        return transmitted_forces(self, frequencies_hz, inputs, isolators, method=method)
 
     def _repr_html_(self) -> str:
         """Bodies and isolators as HTML tables, for Jupyter."""

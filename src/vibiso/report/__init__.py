@@ -84,7 +84,7 @@ def render_report(data: ReportData) -> str:
             figs[transmitted_ids[-1]] = figures.transmitted_figure(data, body)
         frf_ids.append(f"fig-frf-{n}")
         figs[frf_ids[-1]] = figures.frf_figure(data, body)
-    fractions = data.effective_mass.fractions
+    fractions = data.effective_mass.mass_fractions
     context = {
         "title": system.name or data.source_name,
         "version": data.version, "source_name": data.source_name,
@@ -108,7 +108,7 @@ def render_report(data: ReportData) -> str:
                        "description": modes.descriptions[k],
                        "dominant": ", ".join(f"{label} {100 * share:.0f}%" for label, share
                                              in modes.dominant_dofs(k)[:4]),
-                       "effective": fractions[k]} for k in range(len(modes))],
+                       "effective": fractions[:, k]} for k in range(len(modes))],
         "about": _vector(data.effective_mass.about),
         "forcing": [{"name": c.forcing.name, "frequency": c.forcing.frequency_hz,
                      "nearest": "; ".join(f"mode {k + 1} at {f:.4g} Hz ({r:.3f})"

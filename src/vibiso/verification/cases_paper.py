@@ -355,7 +355,7 @@ def engine_order():
                                                      [k, 8e5, 1.2e6, 3e4, 4e4, 5e4]),))
     rpm = np.array([300.0, 1500.0, 2700.0])
     order = vibiso.EngineOrder(2, "m", force=[0, 0, 150.0], phase_deg=30)
-    got = vibiso.order_response(system, order, rpm).response("order 2").motion("m.z")
+    got = vibiso.order_response(system, rpm, order).response("order 2").motion("m.z")
     w = angular(2 * rpm / 60)
     expected = 150 * np.exp(1j * np.pi / 6) / (k - m * w**2)
     checks = []

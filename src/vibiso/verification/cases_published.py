@@ -236,7 +236,7 @@ def rotating_unbalance():
     system = oscillator(m, k, c=2 * zeta * np.sqrt(k * m))
     ratios = np.array([0.5, 1.0, 3.0])
     result = vibiso.unbalance_response(
-        system, vibiso.Unbalance("m", [0, 0, 0], [1, 0, 0], me), 60 * fn * ratios)
+        system, 60 * fn * ratios, vibiso.Unbalance("m", [0, 0, 0], [1, 0, 0], me))
     z = np.abs(result.motion("m.z"))
     return [Check(f"M X / (m e) at r = {r:g}",
                   float(r * r / np.sqrt((1 - r * r) ** 2 + (2 * zeta * r) ** 2)),

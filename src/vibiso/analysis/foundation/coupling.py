@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -26,6 +26,7 @@ from ...engine.solvers import CHUNK_ENTRIES, solve
 from ...errors import AnalysisError, FrequencyTableWarning, did_you_mean
 from ...model.labels import LOAD_NAMES
 from ...model.units import angular
+from ..harmonic import HarmonicResponse
 from ..response import check_static, frequency_grid
 from .base import POINT_DOFS, Foundation
 from .interface import attachments, combined_load, excitation_of, input_power
@@ -37,8 +38,19 @@ __all__ = ["FoundationResponse", "foundation_response", "interface_maps"]
 
 
 @dataclass(frozen=True, eq=False)
-class FoundationResponse:
+class FoundationResponse(HarmonicResponse):
     """A system's response on a flexible foundation, per unit of the excitation.
+
+    A :class:`~vibiso.analysis.harmonic.HarmonicResponse` with one input, the
+    load case (its label, or ``"load case"`` for a combination), so that
+    ``values`` is ``(nfreq, noutputs, 1)``.  Its outputs are, in order,
+    ``"<point>.Fx"`` ... (the force on the foundation at each point, as many
+    components as :attr:`point_dofs`), ``"<point>.x"`` ... (the foundation's
+    motion at each point), then :attr:`dof_labels` (the bodies' CoG motion).
+    The array attributes below are views of ``values`` at that one input.
+
+    Sign convention: ``forces`` are what the machine's side applies *to the
+    foundation* (the opposite of the isolators' forces on their body_a).
 
     Attributes
     ----------
@@ -59,21 +71,65 @@ class FoundationResponse:
     input_power : (nfreq,) ndarray
         ``1/2 Re(F . v*)`` of the excitation, W.
     excitation : dict of str to complex
+    inputs : tuple of str
+        One label: the load case.
     method : str
         The solver path that solved the machine (see :func:`vibiso.engine.solvers.solve`).
     """
 
-    frequencies_hz: NDArray[np.float64]
-    points: tuple[str, ...]
-    positions: NDArray[np.float64]
-    point_dofs: tuple[str, ...]
-    forces: NDArray[np.complex128]
-    displacements_at_points: NDArray[np.complex128]
-    dof_labels: tuple[str, ...]
-    displacements: NDArray[np.complex128]
-    input_power: NDArray[np.float64]
-    excitation: dict[str, complex]
-    method: str
+    points: tuple[str, ...] = ()
+    positions: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 3)))
+    point_dofs: tuple[str, ...] = ()
+    dof_labels: tuple[str, ...] = ()
+    input_power: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    excitation: dict[str, complex] = field(default_factory=dict)
+
+    @classmethod
+    def from_parts(cls, *, frequencies_hz: NDArray[np.float64], points: tuple[str, ...],
+                   positions: NDArray[np.float64], point_dofs: tuple[str, ...],
+                   forces: NDArray[np.complex128],
+                   displacements_at_points: NDArray[np.complex128],
+                   dof_labels: tuple[str, ...], displacements: NDArray[np.complex128],
+                   input_power: NDArray[np.float64], excitation: dict[str, complex],
+                   method: str) -> FoundationResponse:
+        """The response from its parts, each without the input axis.
+
+        Parameters
+        ----------
+        forces, displacements_at_points : (nfreq, npoints, ndofs) complex ndarray
+        displacements : (nfreq, nlabels) complex ndarray
+        """
+        nf = len(frequencies_hz)
+        values = np.concatenate([forces.reshape(nf, -1), displacements_at_points.reshape(nf, -1),
+                                 displacements.reshape(nf, -1)], axis=1)[..., None]
+        components = LOAD_NAMES[:len(point_dofs)]
+        outputs = (*(f"{p}.{c}" for p in points for c in components),
+                   *(f"{p}.{d}" for p in points for d in point_dofs), *dof_labels)
+        inputs = tuple(excitation) if len(excitation) == 1 else ("load case",)
+        return cls(frequencies_hz=frequencies_hz, values=values, outputs=outputs,
+                   inputs=inputs, method=method, points=tuple(points), positions=positions,
+                   point_dofs=tuple(point_dofs), dof_labels=tuple(dof_labels),
+                   input_power=input_power, excitation=excitation)
+
+    def _at_points(self, block: int) -> NDArray[np.complex128]:
+        count = len(self.points) * len(self.point_dofs)
+        part = self.values[:, block * count:(block + 1) * count, 0]
+        return part.reshape(len(self.frequencies_hz), len(self.points), len(self.point_dofs))
+
+    @property
+    def forces(self) -> NDArray[np.complex128]:
+        """``(nfreq, npoints, ndofs)`` force (and moment) on the foundation at the points."""
+        return self._at_points(0)
+
+    @property
+    def displacements_at_points(self) -> NDArray[np.complex128]:
+        """``(nfreq, npoints, ndofs)`` the foundation's motion at the points."""
+        return self._at_points(1)
+
+    @property
+    def displacements(self) -> NDArray[np.complex128]:
+        """``(nfreq, nlabels)`` the bodies' CoG motion."""
+        return self.values[:, 2 * len(self.points) * len(self.point_dofs):, 0]
 
     @property
     def velocities(self) -> NDArray[np.complex128]:
@@ -122,7 +178,7 @@ def interface_maps(system: System, foundation: Foundation):
 
 
 def foundation_response(system: System, foundation: Foundation, frequencies_hz: ArrayLike,
-                        input: str | Mapping[str, complex],
+                        inputs: str | Mapping[str, complex], *,
                         method: str = "auto") -> FoundationResponse:
     """The system on the flexible foundation: forces, velocities and power into it.
 
@@ -147,7 +203,7 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     system : System
     foundation : Foundation
     frequencies_hz : (nfreq,) array_like
-    input : str or mapping of str to complex
+    inputs : str or mapping of str to complex
         A unit load label (``"machine.Fz"``) or a load case, as for
         :func:`vibiso.analysis.response.transmitted_forces`.
     method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
@@ -157,7 +213,7 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     -------
     FoundationResponse
     """
-    excitation = excitation_of(input)
+    excitation = excitation_of(inputs)
     load = combined_load(system, excitation)
     att = attachments(system, foundation)
     freq = frequency_grid(frequencies_hz)
@@ -211,7 +267,7 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     q = motion[..., 0]
     u = np.einsum("fab,fb->fa", recept, f)
     shape = (len(freq), len(foundation.points), foundation.dofs)
-    return FoundationResponse(
+    return FoundationResponse.from_parts(
         frequencies_hz=freq, points=foundation.points, positions=att.positions,
         point_dofs=POINT_DOFS[foundation.dofs], forces=f.reshape(shape),
         displacements_at_points=u.reshape(shape), dof_labels=system.dof_labels,

@@ -51,6 +51,8 @@ class InsertionLoss:
         What is compared (see :func:`insertion_loss`, :func:`rigid_insertion_loss`).
     reference, isolated : (nfreq,) ndarray
         The measure without and with the mounting (W, or squared magnitudes).
+    method : str
+        The solver path of the mounted machine (:mod:`vibiso.engine.solvers`).
     """
 
     frequencies_hz: NDArray[np.float64]
@@ -58,6 +60,7 @@ class InsertionLoss:
     measure: str
     reference: NDArray[np.float64]
     isolated: NDArray[np.float64]
+    method: str
 
 
 def _loaded_body(system: System, excitation: dict[str, complex], body: str | None) -> str:
@@ -110,7 +113,7 @@ _SINGULAR = ("the bolted machine's equations are singular: its motion meets no s
 
 
 def bolted_response(system: System, foundation: Foundation, frequencies_hz: ArrayLike,
-                    input: str | Mapping[str, complex], body: str | None = None,
+                    inputs: str | Mapping[str, complex], *, body: str | None = None,
                     method: str = "auto") -> FoundationResponse:
     """The machine bolted directly to the foundation, without the mounting.
 
@@ -139,7 +142,7 @@ def bolted_response(system: System, foundation: Foundation, frequencies_hz: Arra
     FoundationResponse
         Its ``dof_labels`` are the bolted body's only.
     """
-    excitation = excitation_of(input)
+    excitation = excitation_of(inputs)
     load = combined_load(system, excitation)
     name = _loaded_body(system, excitation, body)
     positions = attachments(system, foundation).positions
@@ -177,7 +180,7 @@ def bolted_response(system: System, foundation: Foundation, frequencies_hz: Arra
         # the points fix the machine's motion, u = T q: exactly still where they are
         q = u @ np.linalg.pinv(transfer).T
     shape = (len(freq), len(foundation.points), k)
-    return FoundationResponse(
+    return FoundationResponse.from_parts(
         frequencies_hz=freq, points=foundation.points, positions=positions,
         point_dofs=POINT_DOFS[k], forces=f.reshape(shape),
         displacements_at_points=u.reshape(shape),
@@ -201,7 +204,7 @@ def _measure(response: FoundationResponse, measure: str) -> NDArray[np.float64]:
 
 
 def insertion_loss(system: System, foundation: Foundation, frequencies_hz: ArrayLike,
-                   input: str | Mapping[str, complex], measure: str = "power",
+                   inputs: str | Mapping[str, complex], *, measure: str = "power",
                    body: str | None = None, method: str = "auto") -> InsertionLoss:
     """Insertion loss of the mounting on a flexible foundation, dB.
 
@@ -210,7 +213,7 @@ def insertion_loss(system: System, foundation: Foundation, frequencies_hz: Array
 
     Parameters
     ----------
-    system, foundation, frequencies_hz, input
+    system, foundation, frequencies_hz, inputs
         As for :func:`foundation_response`.
     measure : {"power", "velocity", "force"}
         ``"power"``: ``10 log10(P_bolted / P_isolated)`` of the total power
@@ -224,18 +227,19 @@ def insertion_loss(system: System, foundation: Foundation, frequencies_hz: Array
     if measure not in _MEASURES:
         raise AnalysisError(f'unknown measure "{measure}"{did_you_mean(measure, _MEASURES)}; '
                             f"use one of {', '.join(_MEASURES)}")
-    isolated = _measure(foundation_response(system, foundation, frequencies_hz, input, method),
-                        measure)
-    reference = _measure(bolted_response(system, foundation, frequencies_hz, input, body),
+    mounted = foundation_response(system, foundation, frequencies_hz, inputs, method=method)
+    isolated = _measure(mounted, measure)
+    reference = _measure(bolted_response(system, foundation, frequencies_hz, inputs, body=body),
                          measure)
     return InsertionLoss(frequencies_hz=frequency_grid(frequencies_hz),
                          values_db=10 * np.log10(reference / isolated), measure=measure,
-                         reference=reference, isolated=isolated)
+                         reference=reference, isolated=isolated, method=mounted.method)
 
 
 def rigid_insertion_loss(system: System, frequencies_hz: ArrayLike,
-                         input: str | Mapping[str, complex], measure: str = "force",
-                         about: ArrayLike = (0.0, 0.0, 0.0)) -> InsertionLoss:
+                         inputs: str | Mapping[str, complex], *, measure: str = "force",
+                         about: ArrayLike = (0.0, 0.0, 0.0),
+                         method: str = "auto") -> InsertionLoss:
     """Insertion loss of the mounting on a rigid foundation, in terms of force, dB.
 
     On a rigid foundation nothing moves and no power flows into it.  A
@@ -246,19 +250,21 @@ def rigid_insertion_loss(system: System, frequencies_hz: ArrayLike,
 
     Parameters
     ----------
-    system, frequencies_hz, input
+    system, frequencies_hz, inputs
         As for :func:`vibiso.analysis.response.transmitted_forces`.
     measure : {"force", "moment"} or a component ``"Fx"`` ... ``"Mz"``
         ``"force"``: the magnitude of the resultant force vector;
         ``"moment"``: of the resultant moment about ``about``.
     about : (3,) array_like
         The reference point of the moments.
+    method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
+        The solver path of the transmitted forces.
     """
     choices = ("force", "moment", *LOAD_NAMES)
     if measure not in choices:
         raise AnalysisError(f'unknown measure "{measure}"{did_you_mean(measure, choices)}; '
                             f"use one of {', '.join(choices)}")
-    excitation = excitation_of(input)
+    excitation = excitation_of(inputs)
     if measure in ("force", "moment"):
         rows = slice(0, 3) if measure == "force" else slice(3, 6)
     else:
@@ -268,10 +274,12 @@ def rigid_insertion_loss(system: System, frequencies_hz: ArrayLike,
     if reference_value == 0:
         raise AnalysisError(f'the load has no resultant {measure}: a machine bolted down passes '
                             f"none, and the insertion loss of that {measure} is undefined")
-    isolated = transmitted_forces(system, frequencies_hz, excitation).resultant(about)[:, rows]
+    forces = transmitted_forces(system, frequencies_hz, excitation, method=method)
+    isolated = forces.resultant(about)[:, rows]
     isolated_value = (np.abs(isolated) ** 2).sum(axis=1)
     reference = np.full(isolated_value.shape, reference_value)
     with np.errstate(divide="ignore"):
         values = 10 * np.log10(reference / isolated_value)
     return InsertionLoss(frequencies_hz=frequency_grid(frequencies_hz), values_db=values,
-                         measure=measure, reference=reference, isolated=isolated_value)
+                         measure=measure, reference=reference, isolated=isolated_value,
+                         method=forces.method)
