@@ -8,7 +8,9 @@ lived, and a missing name degrades to ``None`` instead of an ImportError.
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
+import inspect
 
 import vibiso
 
@@ -47,3 +49,19 @@ def method_of(result) -> str:
     if method is None and getattr(result, "responses", None):  # OrderResponse
         method = getattr(result.responses[0], "method", None)
     return str(method) if method is not None else "-"
+
+
+def frequency_table(frequencies_hz, ratio, loss_factor):
+    """A ``FrequencyTable`` whichever name its grid has (``frequency_hz`` before issue 8)."""
+    names = {f.name for f in dataclasses.fields(FrequencyTable)}
+    key = "frequencies_hz" if "frequencies_hz" in names else "frequency_hz"
+    return FrequencyTable(**{key: frequencies_hz}, ratio=ratio, loss_factor=loss_factor)
+
+
+def against_speed(function, system, speeds_rpm, excitation, **options):
+    """``unbalance_response`` or ``order_response`` in either argument order: the speeds
+    before the excitation since issue 8, after it before."""
+    first = list(inspect.signature(function).parameters)[1]
+    if first == "speeds_rpm":
+        return function(system, speeds_rpm, excitation, **options)
+    return function(system, excitation, speeds_rpm, **options)

@@ -98,6 +98,7 @@ def work_p1(quick: bool) -> None:
 
 def _p2_analyses(system, freq):
     import vibiso
+    from _compat import against_speed
 
     cog = system.body("M1").cog
     point = vibiso.PointLoad("M1", cog, [0.0, 0.0, 1.0])
@@ -108,10 +109,12 @@ def _p2_analyses(system, freq):
         "frf": lambda: system.frf(freq, inputs=["M1.Fz"], outputs=outputs),
         "transmitted_forces": lambda: system.transmitted_forces(freq, "M1.Fz"),
         "load_response": lambda: vibiso.load_response(system, freq, point),
-        "unbalance_response": lambda: vibiso.unbalance_response(
-            system, freq * 60, vibiso.Unbalance("M1", cog, [1.0, 0.0, 0.0], 0.01)),
-        "order_response": lambda: vibiso.order_response(
-            system, freq * 60, vibiso.EngineOrder(1.0, "M1", force=[0.0, 0.0, 1e3])),
+        "unbalance_response": lambda: against_speed(
+            vibiso.unbalance_response, system, freq * 60,
+            vibiso.Unbalance("M1", cog, [1.0, 0.0, 0.0], 0.01)),
+        "order_response": lambda: against_speed(
+            vibiso.order_response, system, freq * 60,
+            vibiso.EngineOrder(1.0, "M1", force=[0.0, 0.0, 1e3])),
         "base_motion_response": lambda: vibiso.base_motion_response(
             system, freq, vibiso.BaseMotion(acceleration=[0, 0, 1, 0, 0, 0])),
         "random_response": lambda: vibiso.random_response(system, freq, 1.0, point),
