@@ -214,3 +214,27 @@ def test_frequency_table_names_its_grid_frequencies_hz(tmp_path):
                                   loss_factor=[0.1, 0.2])
     np.testing.assert_array_equal(table.frequencies_hz, [10.0, 100.0])
     assert not hasattr(table, "frequency_hz")
+
+
+# --- one sign convention for isolator forces, static and dynamic ---------------------
+
+def test_isolator_forces_act_on_body_a_and_transmitted_forces_on_the_foundation():
+    """Under its weight a mount is compressed (d_p < 0) and pushes body_a up (+p); the
+    0 Hz dynamic force is the static one, and the foundation is pushed down."""
+    system = _oscillator()
+    weight = 100.0 * 9.81
+    static = vibiso.solve_static(system, gravity=(0.0, 0.0, -9.81))[0].isolator("k")
+    assert static.deflection[0] < 0 < static.forces[0]
+    assert static.forces[0] == pytest.approx(weight, rel=1e-12)
+    load = np.zeros(6)
+    load[2] = -weight
+    dynamic = vibiso.load_response(system, [0.0], load, method="direct")
+    np.testing.assert_allclose(dynamic.isolator_force("k")[0].real, static.forces,
+                               atol=1e-9 * weight)
+    np.testing.assert_allclose(dynamic.deflection("k")[0].real, static.deflection,
+                               atol=1e-12)
+    on_foundation = dynamic.transmitted_forces().values[0, 0]
+    assert on_foundation[2].real == pytest.approx(-weight, rel=1e-9)
+    np.testing.assert_allclose(
+        on_foundation, vibiso.transmitted_forces(system, [0.0], {"m.Fz": -weight}).values[0, 0],
+        rtol=1e-12)

@@ -1,13 +1,19 @@
 """The one harmonic result: labelled, frequency first, with the solver path that made it.
 
 :class:`HarmonicResponse` holds ``values (nfreq, noutputs, ninputs)`` with
-the frequency grid and the output and input labels; FRFs
-(:class:`~vibiso.analysis.response.FrequencyResponse`), forces on the
-foundation (:class:`~vibiso.analysis.response.TransmittedForces`) and the
-response of every DOF and isolator to loads or base motion
-(:class:`~vibiso.analysis.excitation.LoadResponse`) are this type or thin
-views of it.  Amplitudes are complex peak values with time dependence
-``exp(i w t)``.
+the frequency grid and the output and input labels.  Every harmonic
+result is this type or a thin view of it: FRFs
+(:class:`~vibiso.analysis.response.FrequencyResponse`); the response of every
+DOF and isolator to loads, unbalance or base motion
+(:class:`~vibiso.analysis.excitation.LoadResponse`); engine orders, speed
+first with one input per order (:class:`~vibiso.analysis.excitation.OrderResponse`);
+a flexible foundation, one input for the load case
+(:class:`~vibiso.analysis.foundation.coupling.FoundationResponse`); forces on
+the foundation (:class:`~vibiso.analysis.response.TransmittedForces`, whose
+``response`` is one); and random vibration
+(:class:`~vibiso.analysis.random_vibration.RandomResponse`, PSDs ``|H|^2 S``
+of its ``response``).  Amplitudes are complex peak values with time
+dependence ``exp(i w t)``.
 """
 
 from __future__ import annotations
