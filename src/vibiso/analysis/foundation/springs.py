@@ -7,8 +7,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ...engine.elements import complex_stiffness
 from ...errors import ModelError
 from ...model import coerce
+from ...model.units import angular
 
 __all__ = ["Springs"]
 
@@ -52,8 +54,9 @@ class Springs:
     def receptance_at(self, frequencies_hz: ArrayLike) -> NDArray[np.complex128]:
         """``(nfreq, n, n)`` diagonal: ``1 / (k (1 + i eta sign(f)))``."""
         f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
-        k = self.stiffness.ravel() * (1 + 1j * self.loss_factor * np.sign(f))[:, None]
-        out = np.zeros((len(f), k.shape[1], k.shape[1]), dtype=complex)
-        idx = np.arange(k.shape[1])
-        out[:, idx, idx] = 1 / k
+        k = np.diag(self.stiffness.ravel())
+        z = complex_stiffness(k, self.loss_factor * k, np.zeros_like(k), angular(f))
+        out = np.zeros_like(z)
+        idx = np.arange(len(k))
+        out[:, idx, idx] = 1 / z[:, idx, idx]
         return out
