@@ -10,41 +10,10 @@ location, orientation, stiffness and damping.
 array([3.46, 4.93, 7.55])
 """
 
-from importlib.metadata import PackageNotFoundError, version
+from __future__ import annotations
 
-from .analysis.base_motion import BaseMotion, acceleration_transmissibility, base_motion_response
-from .analysis.excitation import (
-    EngineOrder,
-    LoadResponse,
-    OrderResponse,
-    PointLoad,
-    Unbalance,
-    load_response,
-    order_response,
-    unbalance_response,
-)
-from .analysis.forcing import Forcing, ForcingCheck, check_forcing
-from .analysis.foundation import (
-    Foundation,
-    FoundationModel,
-    FoundationResponse,
-    foundation_response,
-)
-from .analysis.foundation.insertion import InsertionLoss, insertion_loss, rigid_insertion_loss
-from .analysis.harmonic import HarmonicResponse
-from .analysis.random_vibration import RandomResponse, random_response
-from .analysis.response import (
-    FrequencyResponse,
-    TransmittedForces,
-    TransmittedSummary,
-    frf,
-    transmitted_forces,
-    transmitted_summary,
-)
-from .analysis.static import IsolatorLoads, LoadCase, StaticResult, solve_static
-from .engine.assembly import Matrices, assemble
-from .engine.elements import ElementMap
-from .engine.modes import EffectiveMass, Modes, effective_mass, solve_modes
+from typing import TYPE_CHECKING
+
 from .errors import (
     AnalysisError,
     FrequencyTableWarning,
@@ -54,15 +23,144 @@ from .errors import (
     VibisoError,
     VibisoWarning,
 )
-from .io import load
-from .model.builders import rafted, single_stage, two_stage, two_stage_isolator
-from .model.frequency_table import FrequencyTable
-from .model.system import GROUND, Isolator, RigidBody, System, isolator_axes
 
-try:
-    __version__ = version("vibiso")
-except PackageNotFoundError:  # running from a source tree without installing
-    __version__ = "0+unknown"
+if TYPE_CHECKING:  # the same names, imported on first use by __getattr__ below
+    from .analysis.base_motion import (
+        BaseMotion,
+        acceleration_transmissibility,
+        base_motion_response,
+    )
+    from .analysis.excitation import (
+        EngineOrder,
+        LoadResponse,
+        OrderResponse,
+        PointLoad,
+        Unbalance,
+        load_response,
+        order_response,
+        unbalance_response,
+    )
+    from .analysis.forcing import Forcing, ForcingCheck, check_forcing
+    from .analysis.foundation import (
+        Foundation,
+        FoundationModel,
+        FoundationResponse,
+        foundation_response,
+    )
+    from .analysis.foundation.insertion import InsertionLoss, insertion_loss, rigid_insertion_loss
+    from .analysis.harmonic import HarmonicResponse
+    from .analysis.random_vibration import RandomResponse, random_response
+    from .analysis.response import (
+        FrequencyResponse,
+        TransmittedForces,
+        TransmittedSummary,
+        frf,
+        transmitted_forces,
+        transmitted_summary,
+    )
+    from .analysis.static import IsolatorLoads, LoadCase, StaticResult, solve_static
+    from .engine.assembly import Matrices, assemble
+    from .engine.elements import ElementMap
+    from .engine.modes import EffectiveMass, Modes, effective_mass, solve_modes
+    from .io.model_file import load
+    from .model.builders import rafted, single_stage, two_stage, two_stage_isolator
+    from .model.frequency_table import FrequencyTable
+    from .model.system import GROUND, Isolator, RigidBody, System, isolator_axes
+
+#: Where each public name lives.  ``import vibiso`` imports none of these modules:
+#: a name's module is imported on its first use (``vibiso.System``, ``from vibiso
+#: import frf``), so the command line and a script pay only for what they use.
+_LAZY = {
+    "load": ".io.model_file",
+    "System": ".model.system",
+    "RigidBody": ".model.system",
+    "Isolator": ".model.system",
+    "GROUND": ".model.system",
+    "isolator_axes": ".model.system",
+    "FrequencyTable": ".model.frequency_table",
+    "single_stage": ".model.builders",
+    "two_stage": ".model.builders",
+    "two_stage_isolator": ".model.builders",
+    "rafted": ".model.builders",
+    "Matrices": ".engine.assembly",
+    "ElementMap": ".engine.elements",
+    "assemble": ".engine.assembly",
+    "Modes": ".engine.modes",
+    "EffectiveMass": ".engine.modes",
+    "solve_modes": ".engine.modes",
+    "effective_mass": ".engine.modes",
+    "LoadCase": ".analysis.static",
+    "StaticResult": ".analysis.static",
+    "IsolatorLoads": ".analysis.static",
+    "solve_static": ".analysis.static",
+    "Forcing": ".analysis.forcing",
+    "ForcingCheck": ".analysis.forcing",
+    "check_forcing": ".analysis.forcing",
+    "HarmonicResponse": ".analysis.harmonic",
+    "FrequencyResponse": ".analysis.response",
+    "TransmittedForces": ".analysis.response",
+    "TransmittedSummary": ".analysis.response",
+    "frf": ".analysis.response",
+    "transmitted_forces": ".analysis.response",
+    "transmitted_summary": ".analysis.response",
+    "PointLoad": ".analysis.excitation",
+    "Unbalance": ".analysis.excitation",
+    "EngineOrder": ".analysis.excitation",
+    "BaseMotion": ".analysis.base_motion",
+    "LoadResponse": ".analysis.excitation",
+    "OrderResponse": ".analysis.excitation",
+    "RandomResponse": ".analysis.random_vibration",
+    "load_response": ".analysis.excitation",
+    "unbalance_response": ".analysis.excitation",
+    "order_response": ".analysis.excitation",
+    "base_motion_response": ".analysis.base_motion",
+    "acceleration_transmissibility": ".analysis.base_motion",
+    "random_response": ".analysis.random_vibration",
+    "Foundation": ".analysis.foundation",
+    "FoundationModel": ".analysis.foundation",
+    "FoundationResponse": ".analysis.foundation",
+    "foundation_response": ".analysis.foundation",
+    "InsertionLoss": ".analysis.foundation.insertion",
+    "insertion_loss": ".analysis.foundation.insertion",
+    "rigid_insertion_loss": ".analysis.foundation.insertion",
+}
+#: The subpackages that ``import vibiso`` made attributes of it by importing them.
+_SUBPACKAGES = ("analysis", "engine", "io", "model")
+
+
+def __getattr__(name: str) -> object:
+    """A public name on first use: import its module and keep the name here."""
+    from importlib import import_module
+
+    if name == "__version__":
+        value: object = _version()
+    elif name in _LAZY:
+        value = getattr(import_module(_LAZY[name], __name__), name)
+    elif name in _SUBPACKAGES:
+        # ``vibiso.analysis.response`` after a bare ``import vibiso``, as when this
+        # module imported every analysis: import them all, then the subpackage is here.
+        for module in dict.fromkeys(_LAZY.values()):
+            import_module(module, __name__)
+        return import_module(f".{name}", __name__)
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})
+
+
+def _version() -> str:
+    """The installed distribution's version (read from its metadata only when asked)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("vibiso")
+    except PackageNotFoundError:  # running from a source tree without installing
+        return "0+unknown"
+
 
 __all__ = [
     "__version__",

@@ -30,9 +30,6 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
-from .analysis.response import KINDS, default_frequencies
-from .analysis.static import LOCAL_COMPONENTS
 from .errors import VibisoError, VibisoWarning
 from .io import load
 from .model.coerce import LARGEST
@@ -42,6 +39,9 @@ from .model.units import angular
 __all__ = ["main"]
 
 
+#: The kinds of FRF (vibiso.analysis.response.KINDS), named here so that the parser is
+#: built without importing the solvers; a test checks that the two agree.
+KINDS = ("receptance", "mobility", "accelerance")
 #: The most frequencies a --freq grid may have.
 MAX_POINTS = 1_000_000
 
@@ -181,6 +181,8 @@ def _cmd_transmitted(args: argparse.Namespace) -> None:
 
 
 def _cmd_static(args: argparse.Namespace) -> None:
+    from .analysis.static import LOCAL_COMPONENTS
+
     results = load(args.file).static()
     if args.json:
         _print_json({"cases": [{
@@ -245,6 +247,7 @@ def _cmd_plot(args: argparse.Namespace) -> None:
     except ImportError:
         raise VibisoError('vibiso plot needs matplotlib: pip install "vibiso[plot]"') from None
     from . import plot
+    from .analysis.response import default_frequencies
 
     system = load(args.file)
     first = system.bodies[0].name
@@ -345,11 +348,26 @@ def _cmd_export(args: argparse.Namespace) -> None:
         raise VibisoError(f"-o: cannot write {args.output}: {err.strerror or err}") from None
 
 
+class _Version(argparse.Action):
+    """``--version``: the version is looked up (in the installed metadata) only when asked."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS,
+                 help=None):
+        super().__init__(option_strings=option_strings, dest=dest, default=default, nargs=0,
+                         help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from . import __version__
+
+        print(f"vibiso {__version__}")
+        parser.exit()
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="vibiso", description="Machinery vibration isolation by the generalised matrix "
         "method: modes, FRFs and forces transmitted to the foundation.")
-    parser.add_argument("--version", action="version", version=f"vibiso {__version__}")
+    parser.add_argument("--version", action=_Version, help="show program's version number and exit")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     modes = sub.add_parser("modes", help="natural frequencies and what moves in each mode")

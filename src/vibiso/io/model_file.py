@@ -13,23 +13,24 @@ import tomllib
 from collections.abc import Mapping
 from os import PathLike
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import BaseModel, ValidationError
 
-from ..analysis.excitation import PointLoad
-from ..analysis.forcing import Forcing
-from ..analysis.response import load_vector
-from ..analysis.static import LoadCase
 from ..errors import AnalysisError, ModelError, did_you_mean
 from ..model import coerce
 from ..model.builders import two_stage_isolator
 from ..model.frequency_table import FrequencyTable
 from ..model.system import LOAD_NAMES, Isolator, RigidBody, System, check_references, isolator_axes
-from .foundation_build import build_foundation
-from .frequency_table_csv import read_table_csv
 from .schema import ForcingEntry, FrequencyTableEntry, IsolatorEntry, ModelFile, PointLoadEntry
+
+if TYPE_CHECKING:
+    from ..analysis.forcing import Forcing
+
+# The analyses, the foundation and the CSV reader are imported where a model file uses
+# them (load cases, forcing, a foundation, a table file), so that loading a model that
+# has none imports no analysis.
 
 __all__ = ["load", "load_dict"]
 
@@ -153,6 +154,8 @@ def load_dict(data: Mapping[str, Any], file: str | None = None) -> System:
     except ModelError as err:
         raise err.located(file=file) from None
     if parsed.foundation is not None:  # checked like every table, though not part of System
+        from .foundation_build import build_foundation
+
         build_foundation(parsed.foundation, system, base, file)
     return system
 
@@ -247,6 +250,8 @@ def _build(model: ModelFile, base: Path) -> System:
     gravity = coerce.as_vector(model.gravity, "gravity")
     load_cases = []
     for n, entry in enumerate(model.load_cases):
+        from ..analysis.static import LoadCase
+
         try:
             load_cases.append(LoadCase(name=entry.name, acceleration=entry.acceleration,
                                        loads=entry.loads, gravity=entry.gravity))
@@ -310,6 +315,8 @@ def _in_file_terms(err: ModelError, model: ModelFile) -> ModelError:
 
 
 def _forcing(entry: ForcingEntry, bodies: list[RigidBody]) -> Forcing:
+    from ..analysis.forcing import Forcing
+
     if (entry.frequency_hz is None) == (entry.rpm is None):
         raise ModelError("give exactly one of frequency_hz, or rpm (with an optional order)",
                          key="frequency_hz")
@@ -338,6 +345,8 @@ def _point_input(entry: PointLoadEntry, bodies: list[RigidBody]) -> dict[str, fl
         raise ModelError(f'unknown body "{entry.body}"{did_you_mean(entry.body, known)}; '
                          f"bodies are: {', '.join(known)}", key="load.body")
     try:
+        from ..analysis.excitation import PointLoad
+
         load = PointLoad(entry.body, entry.point, entry.direction, kind=entry.kind)
     except ModelError as err:
         raise ModelError(err.message, key=f"load.{err.key}") from None
@@ -356,6 +365,8 @@ def _check_labels(system: System, model: ModelFile) -> None:
                     "input" if isinstance(e.input, str) else f"input.{label}", label)
                    for label in labels]
     for element, key, label in places:
+        from ..analysis.response import load_vector
+
         try:
             load_vector(system, label)
         except AnalysisError as err:
@@ -374,6 +385,8 @@ def _table(entry: FrequencyTableEntry | None, stiffness: Any, loss_factor: float
             if extra:
                 raise ModelError(f"give a file or the values inline, not both ({', '.join(extra)})",
                                  key="file")
+            from .frequency_table_csv import read_table_csv
+
             return read_table_csv(base / entry.file, static, loss_factor)
         if entry.frequency_hz is None:
             raise ModelError("give file, or frequency_hz with stiffness_ratio or stiffness "

@@ -45,20 +45,48 @@ def _non_numbers(value: object) -> list[object]:
     return []
 
 
+#: The types a model file's numbers come as (bool, a subclass of int, is not one).
+_PLAIN = frozenset({float, int})
+
+
+def _plain_numbers(value: object) -> bool:
+    """True when ``value`` is certainly numbers: a float or int, or a list or tuple of
+    them, or of lists or tuples of them.  False means "look closer" (not "wrong")."""
+    kind = type(value)
+    if kind in _PLAIN:
+        return True
+    if kind is not list and kind is not tuple:
+        return False
+    for item in value:  # type: ignore[attr-defined]
+        kind = type(item)
+        if kind in _PLAIN:
+            continue
+        if kind is not list and kind is not tuple:
+            return False
+        for number in item:
+            if type(number) not in _PLAIN:
+                return False
+    return True
+
+
 def as_float_array(value: object, key: str) -> NDArray[np.float64]:
     """Any numeric array, checked for numbers, rectangular shape and finiteness."""
-    bad = _non_numbers(value)
-    if bad:
-        kind = {bool: "a boolean", str: "a string"}.get(type(bad[0]), type(bad[0]).__name__)
-        where = "" if bad[0] is value else f" in {value!r}"
-        raise ModelError(f"expected numbers, got {kind} ({bad[0]!r}){where}", key=key)
+    if not (isinstance(value, np.ndarray) and value.dtype.kind in "iuf") \
+            and not _plain_numbers(value):
+        bad = _non_numbers(value)
+        if bad:
+            kind = {bool: "a boolean", str: "a string"}.get(type(bad[0]), type(bad[0]).__name__)
+            where = "" if bad[0] is value else f" in {value!r}"
+            raise ModelError(f"expected numbers, got {kind} ({bad[0]!r}){where}", key=key)
     try:
         arr = np.asarray(value, dtype=float)
     except ValueError:
         raise ModelError(f"expected rows of equal length, got {value!r}", key=key) from None
-    if not np.all(np.isfinite(arr)):
-        raise ModelError(f"values must be finite, got {value!r}", key=key)
-    if arr.size and np.abs(arr).max() > LARGEST:
+    # One reduction for the common case: the largest magnitude is nan or inf when a
+    # value is not finite, and only then are the two checks made one by one.
+    if arr.size and not np.abs(arr).max() <= LARGEST:
+        if not np.all(np.isfinite(arr)):
+            raise ModelError(f"values must be finite, got {value!r}", key=key)
         raise ModelError(f"{arr.flat[np.abs(arr).argmax()]:g} is too large: " + LIMIT_NOTE,
                          key=key)
     return arr
@@ -75,13 +103,24 @@ def check_magnitude(value: float, what: str, key: str) -> None:
         raise ModelError(f"{what} reaches {value:g}, too large: {LIMIT_NOTE}", key=key)
 
 
+def _symmetric(arr: NDArray[np.float64], atol: float) -> bool:
+    """``np.allclose(arr, arr.T, rtol=0, atol=atol)`` for a finite square ``arr``."""
+    return bool(np.abs(arr - arr.T).max() <= atol)
+
+
+_EYE3 = np.eye(3)
+
+
 def as_scalar(value: object, key: str, *, minimum: float | None = None,
               strict: bool = False) -> float:
     """A finite float, optionally ``>= minimum`` (``> minimum`` if strict)."""
-    arr = as_float_array(value, key)
-    if arr.ndim != 0:
-        raise ModelError(f"expected one number, got {_describe(value)}", key=key)
-    out = float(arr)
+    if type(value) in _PLAIN and -LARGEST <= value <= LARGEST:  # type: ignore[operator]
+        out = float(value)  # type: ignore[arg-type]
+    else:
+        arr = as_float_array(value, key)
+        if arr.ndim != 0:
+            raise ModelError(f"expected one number, got {_describe(value)}", key=key)
+        out = float(arr)
     if minimum is not None:
         if strict and not out > minimum:
             raise ModelError(f"must be > {minimum:g}, got {out:g}", key=key)
@@ -111,7 +150,7 @@ def as_six_by_six(value: object, key: str, what: str) -> NDArray[np.float64]:
         return np.diag(arr)
     if arr.shape == (6, 6):
         scale = max(np.abs(arr).max(), 1.0)
-        if not np.allclose(arr, arr.T, rtol=0.0, atol=1e-12 * scale):
+        if not _symmetric(arr, 1e-12 * scale):
             raise ModelError(f"a 6x6 {what} matrix must be symmetric", key=key)
         sym = 0.5 * (arr + arr.T)
         lowest = np.linalg.eigvalsh(sym).min()
@@ -139,7 +178,7 @@ def as_inertia(value: object, key: str = "inertia") -> NDArray[np.float64]:
         tensor = np.array([[ixx, -ixy, -ixz], [-ixy, iyy, -iyz], [-ixz, -iyz, izz]])
     elif arr.shape == (3, 3):
         scale = max(np.abs(arr).max(), 1e-300)
-        if not np.allclose(arr, arr.T, rtol=0.0, atol=1e-12 * scale):
+        if not _symmetric(arr, 1e-12 * scale):
             raise ModelError("a 3x3 inertia tensor must be symmetric", key=key)
         tensor = 0.5 * (arr + arr.T)
     else:
@@ -165,11 +204,13 @@ def as_axes(value: object, key: str) -> NDArray[np.float64]:
     arr = as_float_array(value, key)
     if arr.shape != (3, 3):
         raise ModelError(f"expected a 3x3 matrix, got {_describe(value)}", key=key)
-    if not np.allclose(arr.T @ arr, np.eye(3), rtol=0.0, atol=1e-6):
+    if not np.abs(arr.T @ arr - _EYE3).max() <= 1e-6:
         raise ModelError(
             "the axes matrix must be orthonormal (columns p, q, r of unit length "
             "and mutually perpendicular)", key=key)
-    if np.linalg.det(arr) < 0:
+    (a, b, c), (d, e, f), (g, h, i) = arr.tolist()
+    # The determinant, +1 or -1 to within 1e-5 here, its sign all that is asked.
+    if a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g) < 0:
         raise ModelError("the axes must be right-handed (p x q = r); these are left-handed",
                          key=key)
     return arr

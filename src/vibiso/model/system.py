@@ -318,19 +318,20 @@ class System:
     forcing: tuple[Forcing, ...] = ()
 
     def __post_init__(self) -> None:
-        from ..analysis.forcing import Forcing
-        from ..analysis.static import LoadCase
-
         object.__setattr__(self, "bodies", tuple(self.bodies))
         object.__setattr__(self, "isolators", tuple(self.isolators))
         object.__setattr__(self, "load_cases", tuple(self.load_cases))
         object.__setattr__(self, "forcing", tuple(self.forcing))
         object.__setattr__(self, "gravity", coerce.as_vector(self.gravity, "gravity"))
-        for key, kind in (("load_cases", LoadCase), ("forcing", Forcing)):
-            for n, item in enumerate(getattr(self, key)):
-                if not isinstance(item, kind):
-                    raise ModelError(f"expected a {kind.__name__}, got {type(item).__name__}",
-                                     key=f"{key}[{n}]")
+        # The analyses' types are imported only for a system that has some of them.
+        if self.load_cases:
+            from ..analysis.static import LoadCase
+
+            _check_kind(self.load_cases, LoadCase, "load_cases")
+        if self.forcing:
+            from ..analysis.forcing import Forcing
+
+            _check_kind(self.forcing, Forcing, "forcing")
         if not self.bodies:
             raise ModelError("a system needs at least one body", key="bodies")
         _unique([b.name for b in self.bodies], "bodies", "body")
@@ -500,6 +501,13 @@ def _check_scale(system: System) -> None:
                 check(abs(value), f"the load {label} x amplitude", "amplitude")
         except ModelError as err:
             raise err.located(element=f'forcing[{n}] "{forcing.name}"') from None
+
+
+def _check_kind(items: tuple[object, ...], kind: type, key: str) -> None:
+    for n, item in enumerate(items):
+        if not isinstance(item, kind):
+            raise ModelError(f"expected a {kind.__name__}, got {type(item).__name__}",
+                             key=f"{key}[{n}]")
 
 
 def _unique(names: list[str], key: str, what: str) -> None:
