@@ -68,3 +68,58 @@ def test_unknown_name_is_an_attribute_error():
         assert "no_such_name" in str(err)
     else:
         raise AssertionError("expected AttributeError")
+
+
+# --- the batched checks agree with the element-by-element ones ------------------------
+
+def _unchecked_system(bodies, isolators, gravity=(0.0, 0.0, -9.81)):
+    """A System whose own checks have not run (to show the checks what they refuse)."""
+    import numpy as np
+
+    system = object.__new__(vibiso.System)
+    for key, value in (("bodies", tuple(bodies)), ("isolators", tuple(isolators)),
+                       ("name", ""), ("gravity", np.asarray(gravity, dtype=float)),
+                       ("load_cases", ()), ("forcing", ())):
+        object.__setattr__(system, key, value)
+    return system
+
+
+def test_batched_scale_check_never_passes_what_the_exact_one_refuses():
+    import numpy as np
+
+    from vibiso.errors import ModelError
+    from vibiso.model import system as model_system
+
+    rng = np.random.default_rng(8)
+    refused = passed = 0
+    for _ in range(300):
+        nbodies = int(rng.integers(1, 4))
+        bodies = [vibiso.RigidBody(f"b{k}", mass=10 ** rng.uniform(-3, 50),
+                                   inertia=10 ** rng.uniform(-3, 3) * np.ones(3),
+                                   cog=rng.normal(size=3) * 10 ** rng.uniform(-2, 15))
+                  for k in range(nbodies)]
+        isolators = []
+        for k in range(int(rng.integers(1, 5))):
+            axes = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+            axes[:, 2] *= np.sign(np.linalg.det(axes))  # right-handed
+            a = int(rng.integers(nbodies))
+            others = [b.name for n, b in enumerate(bodies) if n != a] + ["ground"]
+            isolators.append(vibiso.Isolator(
+                f"i{k}", bodies[a].name, rng.normal(size=3) * 10 ** rng.uniform(-2, 15),
+                stiffness=10 ** rng.uniform(0, 80, 6),
+                body_b=others[int(rng.integers(len(others)))],
+                axes=axes,
+                loss_factor=float(rng.uniform(0, 0.2)),
+                damping=10 ** rng.uniform(0, 80, 6) * (rng.uniform() < 0.5)))
+        system = _unchecked_system(bodies, isolators)
+        with np.errstate(over="ignore", invalid="ignore"):
+            batched = model_system._within_scale(system)
+            try:
+                model_system._check_each_scale(system)
+                exact = True
+            except ModelError:
+                exact = False
+        assert exact or not batched
+        refused += not exact
+        passed += exact
+    assert refused > 30 and passed > 30  # both sides of the limit were tried

@@ -37,10 +37,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.linalg
-import scipy.sparse
 from numpy.typing import NDArray
 
 if TYPE_CHECKING:
+    import scipy.sparse
+
     from ..model.system import System
 
 __all__ = ["RigidGroup", "RigidMotions", "rigid_motions", "rigid_body_modes",
@@ -129,6 +130,19 @@ def length_scale(system: System) -> float:
     return largest if largest > 0 else 1.0
 
 
+def _sparse():
+    """``scipy.sparse``, imported when a model needs it (a small one never does)."""
+    import scipy.sparse
+
+    return scipy.sparse
+
+
+def _unscale(scale: float) -> NDArray[np.float64]:
+    """``(6,)`` the diagonal of ``S^-1``, ``S = diag(1, 1, 1, L, L, L)``: rotations in metres."""
+    inverse = 1.0 / scale
+    return np.array((1.0, 1.0, 1.0, inverse, inverse, inverse))
+
+
 def _skew_batch(r: NDArray[np.float64]) -> NDArray[np.float64]:
     """``(n, 3, 3)`` cross-product matrices of the rows of ``r``."""
     out = np.zeros((len(r), 3, 3))
@@ -191,7 +205,7 @@ def _element_roots(system: System, scale: float, reference_hz: float | None = No
                 ratio = np.sqrt(iso.table.at([reference_hz], iso.name)[0][0])
                 stiffness[e] = stiffness[e] * ratio[:, None] * ratio[None, :]
     # Rotations in metres: K' = S^-1 K S^-1 with S = diag(1, 1, 1, L, L, L).
-    unscale = np.r_[np.ones(3), np.full(3, 1.0 / scale)]
+    unscale = _unscale(scale)
     scaled = stiffness * unscale[:, None] * unscale[None, :]
     diagonal = np.all(stiffness == stiffness * np.eye(6), axis=(1, 2))
     # A diagonal stiffness is taken exactly; otherwise rounding-level values are zero.
@@ -239,7 +253,7 @@ def stiffness_root(system: System, reference_hz: float | None = None) -> scipy.s
     (6 nisolators, ndof) scipy.sparse.csr_matrix
     """
     if not system.isolators:
-        return scipy.sparse.csr_matrix((0, system.ndof))
+        return _sparse().csr_matrix((0, system.ndof))
     bodies, local = _element_maps(system)
     roots, _, _ = _element_roots(system, length_scale(system), reference_hz)
     return _root_rows(system, bodies, local, roots)
@@ -265,7 +279,7 @@ def _groups(system: System, bodies: NDArray[np.intp]):
         return np.array([first[r] for r in roots], dtype=np.intp)
     from scipy.sparse.csgraph import connected_components
 
-    graph = scipy.sparse.coo_matrix((np.ones(len(joined)), (joined[:, 0], joined[:, 1])),
+    graph = _sparse().coo_matrix((np.ones(len(joined)), (joined[:, 0], joined[:, 1])),
                                     shape=(nbodies, nbodies))
     _, labels = connected_components(graph, directed=False)
     return labels
@@ -275,7 +289,7 @@ def _null_space(matrix, dofs: int) -> NDArray[np.float64]:
     """Orthonormal basis of the directions of a dimensionless PSD ``matrix`` that
     meet nothing (eigenvalue at most :data:`DIRECTION_TOLERANCE` of its largest)."""
     if dofs <= DENSE_GROUP_DOFS:
-        dense = matrix.toarray() if scipy.sparse.issparse(matrix) else matrix
+        dense = matrix if isinstance(matrix, np.ndarray) else matrix.toarray()
         # Most groups have no free direction: a Cholesky factor of D minus the
         # tolerance proves it (every eigenvalue above it) at a fraction of an eigh.
         bound = np.abs(dense).sum(axis=1).max(initial=0.0)  # >= the largest eigenvalue
@@ -289,13 +303,14 @@ def _null_space(matrix, dofs: int) -> NDArray[np.float64]:
         return vectors[:, values <= DIRECTION_TOLERANCE * max(values[-1], 0.0)]
     from scipy.sparse.linalg import eigsh, splu
 
-    matrix = scipy.sparse.csc_matrix(matrix)
+    sparse = _sparse()
+    matrix = sparse.csc_matrix(matrix)
     top = abs(matrix).sum(axis=1).max()  # bounds the largest eigenvalue
     if top == 0:
         return np.eye(dofs)
     # Sylvester's law of inertia: a symmetric LDL^T of D minus the tolerance (an LU with
     # diagonal pivots only) has as many negative pivots as D has free directions.
-    shifted = matrix - DIRECTION_TOLERANCE * top * scipy.sparse.identity(dofs, format="csc")
+    shifted = matrix - DIRECTION_TOLERANCE * top * sparse.identity(dofs, format="csc")
     count = 12
     try:
         lu = splu(shifted, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
@@ -344,18 +359,20 @@ def rigid_motions(system: System) -> RigidMotions:
         softest = np.zeros(0)
     labels = _groups(system, bodies)
     # The direction matrix in metres: q' = S q, so each element map becomes G_e S^-1.
-    unscale = np.tile(np.r_[np.ones(3), np.full(3, 1.0 / scale)], 2)
+    unscale = np.tile(_unscale(scale), 2)
     dimensionless = local * unscale[None, None, :]
     blocks = dimensionless.transpose(0, 2, 1) @ directions @ dimensionless  # (n, 12, 12)
     cols = _columns(bodies)
+    # Each block entry's place in the (ndof, ndof) matrix, flattened; the ground's are -1.
+    flat = cols[:, :, None] * ndof + cols[:, None, :]
     keep = (cols[:, :, None] >= 0) & (cols[:, None, :] >= 0)
-    rows_i = np.broadcast_to(cols[:, :, None], blocks.shape)[keep]
-    cols_i = np.broadcast_to(cols[:, None, :], blocks.shape)[keep]
     if ndof <= DENSE_GROUP_DOFS:
-        matrix = np.zeros((ndof, ndof))
-        np.add.at(matrix, (rows_i, cols_i), blocks[keep])
+        # summed in the order of the entries, as np.add.at would, but in one pass
+        matrix = np.bincount(flat[keep], weights=blocks[keep],
+                             minlength=ndof * ndof).reshape(ndof, ndof)
     else:
-        matrix = scipy.sparse.csr_matrix((blocks[keep], (rows_i, cols_i)), shape=(ndof, ndof))
+        rows_i, cols_i = np.divmod(flat[keep], ndof)
+        matrix = _sparse().csr_matrix((blocks[keep], (rows_i, cols_i)), shape=(ndof, ndof))
     root_rows = None
     basis_parts, groups = [], []
     element_group = labels[bodies[:, 0]] if len(bodies) else np.zeros(0, dtype=np.intp)
@@ -365,8 +382,12 @@ def rigid_motions(system: System) -> RigidMotions:
         names = tuple(system.bodies[n].name for n in members)
         in_group = element_group == g
         grounded = bool(np.any(bodies[in_group, 1] < 0))
-        block = matrix[np.ix_(dofs, dofs)] if isinstance(matrix, np.ndarray) \
-            else matrix[dofs][:, dofs]
+        if len(dofs) == ndof:  # one group of every body: the matrix is its block
+            block = matrix
+        elif isinstance(matrix, np.ndarray):
+            block = matrix[np.ix_(dofs, dofs)]
+        else:
+            block = matrix[dofs][:, dofs]
         free = _null_space(block, len(dofs))
         if free.shape[1]:
             free = free * np.tile(unscale[:6], len(members))[:, None]  # back to radians
@@ -392,7 +413,7 @@ def _root_rows(system, bodies, local, roots):
     row_index = np.broadcast_to(np.arange(6 * n).reshape(n, 6, 1), rows.shape)
     col_index = np.broadcast_to(cols[:, None, :], rows.shape)
     keep = col_index >= 0
-    return scipy.sparse.csr_matrix((rows[keep], (row_index[keep], col_index[keep])),
+    return _sparse().csr_matrix((rows[keep], (row_index[keep], col_index[keep])),
                                    shape=(6 * n, system.ndof))
 
 

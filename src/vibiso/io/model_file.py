@@ -150,7 +150,8 @@ def load_dict(data: Mapping[str, Any], file: str | None = None) -> System:
         raise _schema_error(err, data, file) from None
     base = Path(file).parent if file is not None else Path.cwd()
     try:
-        system = _build(parsed, base)
+        with coerce.checked_once():  # a value the file gives several elements: checked once
+            system = _build(parsed, base)
     except ModelError as err:
         raise err.located(file=file) from None
     if parsed.foundation is not None:  # checked like every table, though not part of System
@@ -162,6 +163,9 @@ def load_dict(data: Mapping[str, Any], file: str | None = None) -> System:
 
 #: Lists nest no deeper than this in a model (a table of rows is 2 deep).
 MAX_DEPTH = 8
+#: Values that :func:`_plain` passes on as they are (exact types: a subclass, such as
+#: numpy's float64, is converted).  An int is not one: it is checked for its size.
+_SCALARS = frozenset({float, str, bool})
 
 
 def _plain(data: Mapping[str, Any], file: str | None) -> dict[str, Any]:
@@ -172,17 +176,21 @@ def _plain(data: Mapping[str, Any], file: str | None) -> dict[str, Any]:
     schema sees what a TOML file would give.  An integer beyond the range of a
     float, and lists nested past :data:`MAX_DEPTH`, are refused with their key.
     """
-    def walk(value: Any, loc: list[Any]) -> Any:
+    def walk(value: Any, loc: list[Any], depth: int) -> Any:
+        # depth: how many of loc's parts are integers (list indices), as the limit counts.
         if isinstance(value, Mapping):
-            return {key: walk(item, [*loc, key]) for key, item in value.items()}
+            return {key: item if type(item) in _SCALARS
+                    else walk(item, [*loc, key], depth + isinstance(key, int))
+                    for key, item in value.items()}
         if isinstance(value, np.ndarray):
             value = value.tolist()
         if isinstance(value, (list, tuple)):
-            if sum(isinstance(part, int) for part in loc) >= MAX_DEPTH:
+            if depth >= MAX_DEPTH:
                 raise _located_error(f"lists nested more than {MAX_DEPTH} deep; the deepest "
                                      "value in a model is a matrix, a list of lists",
                                      loc, data, file)
-            return [walk(item, [*loc, n]) for n, item in enumerate(value)]
+            return [item if type(item) in _SCALARS else walk(item, [*loc, n], depth + 1)
+                    for n, item in enumerate(value)]
         if isinstance(value, np.generic):
             value = value.item()
         if isinstance(value, int) and not isinstance(value, bool):
@@ -198,7 +206,7 @@ def _plain(data: Mapping[str, Any], file: str | None) -> dict[str, Any]:
         raise ModelError(f"expected a table (a dict of keys), got {type(data).__name__}",
                          file=file)
     try:
-        return walk(data, [])
+        return walk(data, [], 0)
     except RecursionError:
         raise ModelError("tables nested too deeply (or a list that contains itself); the "
                          "deepest value in a model is a matrix, a list of lists",

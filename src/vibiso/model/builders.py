@@ -79,43 +79,46 @@ def two_stage_isolator(
     (RigidBody, Isolator, Isolator)
         The intermediate mass, the upper spring and the lower spring.
     """
-    try:
-        # Neither spring alone joins a body to itself; the element as a whole can.
-        # (body_a = ground is the upper spring's own error.)
-        if body_a == body_b != GROUND:
-            raise ModelError(f'joins body "{body_a}" to itself', key="body_b")
-        point_a = coerce.as_vector(point_a, "point_a")
-        point_b = point_a if point_b is None else coerce.as_vector(point_b, "point_b")
-        axes = coerce.as_axes(axes, "orientation")
-    except ModelError as err:
-        raise err.located(element=f'isolator "{name}"') from None
-    # The inertia is given in the isolator's unrotated frame; the frame turns by
-    # the rotation that takes the default axes to these axes.
-    turn = axes @ DEFAULT_AXES.T
-    try:
-        tensor = coerce.as_inertia(inertia)
-        body = RigidBody(name=f"{name}.mass", mass=mass, inertia=turn @ tensor @ turn.T,
-                         cog=point_a if cog is None else cog, intermediate_of=name)
-    except ModelError as err:
-        raise ModelError(err.message, element=f'isolator "{name}"',
-                         key=f"intermediate.{err.key}") from None
-    upper = Isolator(name=f"{name}.upper", body_a=body_a, point_a=point_a, body_b=body.name,
-                     stiffness=stiffness, axes=axes, loss_factor=loss_factor, damping=damping,
-                     rated_load=rated_load, max_deflection=max_deflection, table=table,
-                     formulation=formulation)
-    try:
-        lower = Isolator(
-            name=f"{name}.lower", body_a=body.name, point_a=point_b, body_b=body_b,
-            stiffness=stiffness if lower_stiffness is None else lower_stiffness, axes=axes,
-            loss_factor=loss_factor if lower_loss_factor is None else lower_loss_factor,
-            damping=damping if lower_damping is None else lower_damping,
-            rated_load=rated_load if lower_rated_load is None else lower_rated_load,
-            max_deflection=max_deflection if lower_max_deflection is None
-            else lower_max_deflection, table=lower_table, formulation=formulation)
-    except ModelError as err:
-        key = err.key if err.key in ("body_b", "point_b") else f"lower_{err.key}"
-        raise ModelError(err.message, element=f'isolator "{name}"', key=key) from None
-    return body, upper, lower
+    # The points, axes, stiffness and damping go to the mass and to both springs: each
+    # value is checked once (vibiso.model.coerce.checked_once).
+    with coerce.checked_once():
+        try:
+            # Neither spring alone joins a body to itself; the element as a whole can.
+            # (body_a = ground is the upper spring's own error.)
+            if body_a == body_b != GROUND:
+                raise ModelError(f'joins body "{body_a}" to itself', key="body_b")
+            point_a = coerce.as_vector(point_a, "point_a")
+            point_b = point_a if point_b is None else coerce.as_vector(point_b, "point_b")
+            axes = coerce.as_axes(axes, "orientation")
+        except ModelError as err:
+            raise err.located(element=f'isolator "{name}"') from None
+        # The inertia is given in the isolator's unrotated frame; the frame turns by
+        # the rotation that takes the default axes to these axes.
+        turn = axes @ DEFAULT_AXES.T
+        try:
+            tensor = coerce.as_inertia(inertia)
+            body = RigidBody(name=f"{name}.mass", mass=mass, inertia=turn @ tensor @ turn.T,
+                             cog=point_a if cog is None else cog, intermediate_of=name)
+        except ModelError as err:
+            raise ModelError(err.message, element=f'isolator "{name}"',
+                             key=f"intermediate.{err.key}") from None
+        upper = Isolator(name=f"{name}.upper", body_a=body_a, point_a=point_a, body_b=body.name,
+                         stiffness=stiffness, axes=axes, loss_factor=loss_factor, damping=damping,
+                         rated_load=rated_load, max_deflection=max_deflection, table=table,
+                         formulation=formulation)
+        try:
+            lower = Isolator(
+                name=f"{name}.lower", body_a=body.name, point_a=point_b, body_b=body_b,
+                stiffness=stiffness if lower_stiffness is None else lower_stiffness, axes=axes,
+                loss_factor=loss_factor if lower_loss_factor is None else lower_loss_factor,
+                damping=damping if lower_damping is None else lower_damping,
+                rated_load=rated_load if lower_rated_load is None else lower_rated_load,
+                max_deflection=max_deflection if lower_max_deflection is None
+                else lower_max_deflection, table=lower_table, formulation=formulation)
+        except ModelError as err:
+            key = err.key if err.key in ("body_b", "point_b") else f"lower_{err.key}"
+            raise ModelError(err.message, element=f'isolator "{name}"', key=key) from None
+        return body, upper, lower
 
 
 def _per_mount(axes: ArrayLike | None, n: int) -> NDArray[np.float64]:

@@ -6,6 +6,9 @@ raises says what was expected and what came.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
 from numbers import Real
 
 import numpy as np
@@ -18,6 +21,52 @@ from ..errors import ModelError
 #: weight).  It is far beyond physics, and small enough that the products the
 #: analyses form of two such quantities stay finite in double precision.
 LARGEST = 1e100
+
+
+#: Within :func:`checked_once`: (check, id(value)) -> (value, its checked result).
+_CHECKED: ContextVar[dict[tuple[object, int], tuple[object, NDArray[np.float64]]] | None] = \
+    ContextVar("vibiso_checked", default=None)
+
+
+@contextmanager
+def checked_once() -> Iterator[None]:
+    """Within it, a value given again to the same check is not checked again.
+
+    Building a model hands the same objects to several checks: a two-stage
+    isolator's axes go to the isolator and to both of its springs, its
+    stiffness and damping to both springs.  In this context :func:`as_vector`,
+    :func:`as_six_by_six`, :func:`as_inertia` and :func:`as_axes` remember
+    what they returned for each object (the object itself, not an equal one)
+    and give it again: the same array where they returned the value itself, a
+    copy where they made a new one, so that no two results share memory that
+    did not before.  Only what passed is remembered; a value that failed is
+    checked, and fails, each time.  The context holds for the build it
+    encloses (nested, the outermost one), during which nothing changes the
+    values it is given.
+    """
+    if _CHECKED.get() is not None:
+        yield
+        return
+    token = _CHECKED.set({})
+    try:
+        yield
+    finally:
+        _CHECKED.reset(token)
+
+
+def _once(check: object, value: object,
+          compute: Callable[[], NDArray[np.float64]]) -> NDArray[np.float64]:
+    """``compute()``, or within :func:`checked_once` what it gave for this ``value`` before."""
+    memo = _CHECKED.get()
+    if memo is None:
+        return compute()
+    known = memo.get((check, id(value)))
+    if known is not None and known[0] is value:
+        result = known[1]
+        return result if result is value else result.copy()
+    result = compute()
+    memo[(check, id(value))] = (value, result)  # keeps value alive: its id stays its own
+    return result
 
 
 def _describe(value: object) -> str:
@@ -131,6 +180,10 @@ def as_scalar(value: object, key: str, *, minimum: float | None = None,
 
 def as_vector(value: object, key: str, length: int = 3) -> NDArray[np.float64]:
     """A finite vector of the given length."""
+    return _once(("vector", length), value, lambda: _as_vector(value, key, length))
+
+
+def _as_vector(value: object, key: str, length: int) -> NDArray[np.float64]:
     arr = as_float_array(value, key)
     if arr.shape != (length,):
         raise ModelError(f"expected {length} values, got {_describe(value)}", key=key)
@@ -142,9 +195,13 @@ def as_six_by_six(value: object, key: str, what: str) -> NDArray[np.float64]:
 
     ``what`` names the quantity in the message ("stiffness", "damping").
     """
+    return _once("six_by_six", value, lambda: _as_six_by_six(value, key, what))
+
+
+def _as_six_by_six(value: object, key: str, what: str) -> NDArray[np.float64]:
     arr = as_float_array(value, key)
     if arr.shape == (6,):
-        if np.any(arr < 0):
+        if arr.min() < 0:
             bad = ", ".join(f"{v:g}" for v in arr[arr < 0])
             raise ModelError(f"{what} must be >= 0 along every axis, got {bad}", key=key)
         return np.diag(arr)
@@ -170,6 +227,10 @@ def as_inertia(value: object, key: str = "inertia") -> NDArray[np.float64]:
     definite and its principal moments must satisfy the triangle inequality
     (no moment exceeds the sum of the other two), as every real body does.
     """
+    return _once("inertia", value, lambda: _as_inertia(value, key))
+
+
+def _as_inertia(value: object, key: str) -> NDArray[np.float64]:
     arr = as_float_array(value, key)
     if arr.shape == (3,):
         tensor = np.diag(arr)
@@ -201,6 +262,10 @@ def as_inertia(value: object, key: str = "inertia") -> NDArray[np.float64]:
 
 def as_axes(value: object, key: str) -> NDArray[np.float64]:
     """A 3x3 orthonormal right-handed matrix (columns p, q, r)."""
+    return _once("axes", value, lambda: _as_axes(value, key))
+
+
+def _as_axes(value: object, key: str) -> NDArray[np.float64]:
     arr = as_float_array(value, key)
     if arr.shape != (3, 3):
         raise ModelError(f"expected a 3x3 matrix, got {_describe(value)}", key=key)

@@ -440,6 +440,94 @@ def _check_scale(system: System) -> None:
     viscous damping carried to the bodies' CoGs (and summed on each body), and
     each forcing's inertia force, so that no inf or nan reaches a solver.
     """
+    if not _within_scale(system):
+        _check_each_scale(system)
+    check = coerce.check_magnitude
+    heaviest = max(max(body.mass, float(np.abs(body.inertia).max())) for body in system.bodies)
+    for n, forcing in enumerate(system.forcing):
+        omega = angular(forcing.frequency_hz)
+        try:
+            if not any(forcing.excitation.values()):
+                zero = "amplitude 0" if forcing.amplitude == 0 else "every amplitude 0"
+                raise ModelError(f"the load is zero ({zero}), so nothing is transmitted and "
+                                 "its isolation is undefined; give a non-zero amplitude (N or "
+                                 "N m), or remove the entry",
+                                 key="amplitude" if forcing.amplitude == 0 else "input")
+            check(omega ** 2 * heaviest, "the inertia force (2 pi frequency_hz)^2 x the "
+                  "largest mass or inertia", "frequency_hz")
+            for label, value in forcing.excitation.items():
+                check(abs(value), f"the load {label} x amplitude", "amplitude")
+        except ModelError as err:
+            raise err.located(element=f'forcing[{n}] "{forcing.name}"') from None
+
+
+#: What :func:`_within_scale` allows: far enough below :data:`~vibiso.model.coerce.LARGEST`
+#: that the rounding of its batched products cannot decide a check.
+_SAFE = coerce.LARGEST / 2
+
+
+def _within_scale(system: System) -> bool:
+    """Whether every quantity :func:`_check_scale` checks on the bodies, load cases and
+    isolators is certainly below the limit: the same products, for all of them at once.
+
+    False sends the check to :func:`_check_each_scale`, one element at a time, which
+    finds the first one too large, with its message (or passes one close to the limit).
+    """
+    bodies = system.bodies
+    mass = np.array([body.mass for body in bodies])
+    cog = np.array([body.cog for body in bodies])
+    g = float(np.linalg.norm(system.gravity))
+    if not (np.all(mass * (cog * cog).sum(axis=1) <= _SAFE) and np.all(mass * g <= _SAFE)):
+        return False
+    heaviest = mass.max()
+    if not all(heaviest * float(np.linalg.norm(case.acceleration)) <= _SAFE
+               for case in system.load_cases):
+        return False
+    isolators = system.isolators
+    if not isolators:
+        return True
+    n = len(isolators)
+    index = system.body_index
+    tables = [iso.table for iso in isolators]
+    ratio = np.array([1.0 if t is None else float(np.max(t.ratio)) for t in tables])
+    table_loss = np.array([0.0 if t is None else float(np.max(t.loss_factor)) for t in tables])
+    loss = np.array([iso.loss_factor for iso in isolators])
+    stiffness = np.array([iso.stiffness for iso in isolators])
+    damping = np.array([iso.damping for iso in isolators])
+    to_local = np.zeros((n, 6, 6))
+    axes_t = np.array([iso.axes for iso in isolators]).transpose(0, 2, 1)
+    to_local[:, :3, :3] = to_local[:, 3:, 3:] = axes_t
+    points = np.array([iso.force_points for iso in isolators])  # (n, 2, 3)
+    summed = np.zeros(len(bodies))
+    for side, names in enumerate(([iso.body_a for iso in isolators],
+                                  [iso.body_b for iso in isolators])):
+        which = np.array([index.get(name, -1) for name in names])
+        on = which >= 0
+        if not on.any():
+            continue
+        arm = points[on, side] - cog[which[on]]
+        # local = to_local @ point_transfer(arm): [[A^T, A^T skew(arm)^T], [0, A^T]]
+        transfer = np.broadcast_to(np.eye(6), (len(arm), 6, 6)).copy()
+        x, y, z = arm.T
+        transfer[:, 0, 4], transfer[:, 0, 5] = z, -y
+        transfer[:, 1, 3], transfer[:, 1, 5] = -z, x
+        transfer[:, 2, 3], transfer[:, 2, 4] = y, -x
+        local = to_local[on] @ transfer
+        local_t = local.transpose(0, 2, 1)
+        carried = np.abs(local_t @ stiffness[on] @ local).max(axis=(1, 2))
+        viscous = np.abs(local_t @ damping[on] @ local).max(axis=(1, 2))
+        tabled = carried * ratio[on] * (1 + table_loss[on])
+        if not (np.all(carried <= _SAFE) and np.all(carried * loss[on] <= _SAFE)
+                and np.all(tabled <= _SAFE) and np.all(viscous <= _SAFE)):
+            return False
+        summed += np.bincount(which[on], weights=carried * np.maximum(ratio[on], 1.0),
+                              minlength=len(bodies))
+    return bool(np.all(summed <= _SAFE))
+
+
+def _check_each_scale(system: System) -> None:
+    """The checks of :func:`_check_scale` on the bodies, load cases and isolators, one
+    at a time in the model's order: the first quantity too large raises."""
     check = coerce.check_magnitude
     index = {body.name: n for n, body in enumerate(system.bodies)}
     g = float(np.linalg.norm(system.gravity))
@@ -485,22 +573,6 @@ def _check_scale(system: System) -> None:
                       f'"{body.name}", summed up to this one,', "stiffness")
         except ModelError as err:
             raise err.located(element=f'isolator "{iso.name}"') from None
-    heaviest = max(max(body.mass, float(np.abs(body.inertia).max())) for body in system.bodies)
-    for n, forcing in enumerate(system.forcing):
-        omega = angular(forcing.frequency_hz)
-        try:
-            if not any(forcing.excitation.values()):
-                zero = "amplitude 0" if forcing.amplitude == 0 else "every amplitude 0"
-                raise ModelError(f"the load is zero ({zero}), so nothing is transmitted and "
-                                 "its isolation is undefined; give a non-zero amplitude (N or "
-                                 "N m), or remove the entry",
-                                 key="amplitude" if forcing.amplitude == 0 else "input")
-            check(omega ** 2 * heaviest, "the inertia force (2 pi frequency_hz)^2 x the "
-                  "largest mass or inertia", "frequency_hz")
-            for label, value in forcing.excitation.items():
-                check(abs(value), f"the load {label} x amplitude", "amplitude")
-        except ModelError as err:
-            raise err.located(element=f'forcing[{n}] "{forcing.name}"') from None
 
 
 def _check_kind(items: tuple[object, ...], kind: type, key: str) -> None:
