@@ -494,10 +494,19 @@ def _within_scale(system: System) -> bool:
     loss = np.array([iso.loss_factor for iso in isolators])
     stiffness = np.array([iso.stiffness for iso in isolators])
     damping = np.array([iso.damping for iso in isolators])
+    points = np.array([iso.force_points for iso in isolators])  # (n, 2, 3)
+    # First a bound, without the products: a column of local = to_local @ transfer has
+    # an absolute sum of at most sqrt(6) (1 + 2 |arm|max), so every entry of
+    # local^T X local is at most 6 (1 + 2 |arm|max)^2 |X|max, and a body's sum at most
+    # that summed over its isolators; |arm| <= |point| + |cog|.
+    arm = np.abs(points).max() + np.abs(cog).max()
+    each = np.maximum(np.abs(stiffness).max(axis=(1, 2)), np.abs(damping).max(axis=(1, 2))) \
+        * np.maximum(ratio, 1.0) * (1 + table_loss) * np.maximum(loss, 1.0)
+    if 6 * (1 + 2 * arm) ** 2 * each.sum() <= _SAFE:
+        return True
     to_local = np.zeros((n, 6, 6))
     axes_t = np.array([iso.axes for iso in isolators]).transpose(0, 2, 1)
     to_local[:, :3, :3] = to_local[:, 3:, 3:] = axes_t
-    points = np.array([iso.force_points for iso in isolators])  # (n, 2, 3)
     summed = np.zeros(len(bodies))
     for side, names in enumerate(([iso.body_a for iso in isolators],
                                   [iso.body_b for iso in isolators])):
