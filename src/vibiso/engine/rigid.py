@@ -121,12 +121,17 @@ class RigidMotions:
 def length_scale(system: System) -> float:
     """The model's length (m) that turns rotations into displacements: the largest
     distance of an attachment point from its body's CoG, or 1 m if all are zero."""
-    arms = [0.0]
-    for iso in system.isolators:
-        for body, point in zip((iso.body_a, iso.body_b), iso.force_points):
-            if body in system.body_index:
-                arms.append(float(np.abs(point - system.bodies[system.body_index[body]].cog).max()))
-    largest = max(arms)
+    isolators = system.isolators
+    if not isolators:
+        return 1.0
+    index = system.body_index
+    which = np.array([[index.get(iso.body_a, -1), index.get(iso.body_b, -1)]
+                      for iso in isolators], dtype=np.intp)
+    points = np.array([iso.force_points for iso in isolators])  # (n, 2, 3)
+    cogs = np.array([body.cog for body in system.bodies])
+    on = which >= 0
+    arms = np.abs(points - cogs[np.where(on, which, 0)]).max(axis=2)
+    largest = float(arms[on].max(initial=0.0))
     return largest if largest > 0 else 1.0
 
 
