@@ -50,12 +50,10 @@ WRONG_TYPES = ["1.0", "", True, [], [1.0], {"a": 1.0}, [[1.0, 2.0], [3.0]], [Non
 
 #: Failures in code this test does not own (engine/, analysis/), skipped by name until
 #: they are fixed there; each entry is (name, predicate on the mutant's outcome).
-KNOWN_ELSEWHERE: list[tuple[str, object]] = [
-    # engine/solvers.py: the direct solve of a model whose stiffnesses span 1e20 or more (a
-    # lever arm of 1e12 m, say) raises numpy's LinAlgError "Singular matrix" from
-    # transmitted_forces (check_forcing) instead of an AnalysisError.
-    ("singular direct solve", lambda outcome: isinstance(outcome[3], np.linalg.LinAlgError)),
-]
+KNOWN_ELSEWHERE: list[tuple[str, object]] = []
+#: The AnalysisError of a solve whose dynamic stiffness is numerically singular (a model
+#: whose stiffnesses span 1e20 or more, e.g. a lever arm of 1e12 m): it names the frequency.
+SINGULAR = "numerically singular"
 
 
 def _paths(value, prefix=()):
@@ -192,7 +190,8 @@ def _check(kind, path, content, tmp_path):
         try:
             checks = system.check_forcing()
         except AnalysisError as err:  # forces on the foundation need an isolator to it
-            assert not any(iso.grounded for iso in system.isolators), str(err)
+            assert SINGULAR in str(err) or not any(iso.grounded for iso in system.isolators), \
+                str(err)
             checks = []
         for check in checks:
             assert _finite(check.transmitted, check.summed_vertical_force,
@@ -201,7 +200,7 @@ def _check(kind, path, content, tmp_path):
         try:
             response = system.frf([0.5, 7.0, 110.0], [f"{first}.Fz"], [f"{first}.z"])
         except AnalysisError as err:  # a response at 0 Hz or of a free model is refused
-            assert rigid, str(err)
+            assert rigid or SINGULAR in str(err), str(err)
         else:
             assert _finite(response.values), "frf not finite"
         leaked = [f"{w.category.__name__}: {w.message}" for w in caught

@@ -189,3 +189,20 @@ def test_the_summary_is_the_full_result_reduced(rafted):
     np.testing.assert_allclose(summary.resultant, full.resultant([0.1, 0.0, -1.0]), rtol=1e-13,
                                atol=1e-13 * np.abs(full.resultant()).max())
     assert summary.isolators == full.isolators and summary.method == full.method
+
+
+@pytest.mark.parametrize("method", ["direct", "condensed", "sparse"])
+def test_a_numerically_singular_solve_names_the_frequency(method):
+    """Issue 9: stiffnesses spanning 1e20+ (a lever arm of 1e12 m) make LAPACK's LU fail;
+    every path says so in an AnalysisError naming the frequency, not numpy's LinAlgError."""
+    import tomllib
+
+    from conftest import EXAMPLES
+    from vibiso.io.model_file import load_dict
+
+    data = tomllib.loads((EXAMPLES / "genset_on_raft.toml").read_text())
+    data["isolators"][1]["point_a"] = [1e12, -0.45, 0.25]
+    system = load_dict(data, file="genset_on_raft.toml")
+    name = system.bodies[0].name
+    with pytest.raises(vibiso.AnalysisError, match=r"numerically singular at 0\.5 Hz"):
+        system.frf([0.5, 7.0], [f"{name}.Fz"], [f"{name}.z"], method=method)

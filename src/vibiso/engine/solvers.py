@@ -279,6 +279,43 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
     warn_outside_tables(system.isolators, freq)
     chosen = choose_method(system, freq) if method == "auto" else method
     tabled = any(iso.table is not None for iso in system.isolators)
+    try:
+        return _dispatch(system, freq, loads, observe, chosen, tabled)
+    except np.linalg.LinAlgError:
+        raise _singular_error(system, freq, chosen) from None
+
+
+def _singular_error(system: System, freq: NDArray[np.float64], chosen: str) -> AnalysisError:
+    """The AnalysisError for a solve that LAPACK found exactly singular, naming the first
+    frequency at which the dynamic stiffness is (numerically) singular."""
+    where = None
+    if system.ndof <= SPARSE_LIMIT:
+        mats = system.matrices
+        chunk = max(1, CHUNK_ENTRIES // system.ndof**2)
+        for start in range(0, len(freq), chunk):
+            part = freq[start:start + chunk]
+            z = mats.dynamic_stiffness(angular(part))
+            try:
+                np.linalg.solve(z, np.ones(z.shape[:2] + (1,)))
+            except np.linalg.LinAlgError:
+                for f, one in zip(part, z):
+                    try:
+                        np.linalg.solve(one, np.ones(len(one)))
+                    except np.linalg.LinAlgError:
+                        where = f"at {f:.17g} Hz"
+                        break
+                break
+    if where is None:  # singular in an intermediate step (an intermediate mass's block)
+        where = f"at a frequency between {freq.min():.17g} and {freq.max():.17g} Hz"
+    return AnalysisError(
+        f"the dynamic stiffness is numerically singular {where} (the "
+        f"{chosen!r} solve failed): its entries span too many orders of magnitude for double "
+        "precision (a stiffness, or a lever arm between an isolator's point and its body's "
+        "CoG, far out of scale with the rest), or an undamped resonance; check the model's "
+        "values")
+
+
+def _dispatch(system, freq, loads, observe, chosen, tabled):
     if chosen == "modal":
         basis = None if tabled else _cached(system, "modal")
         if basis is None:
@@ -383,8 +420,10 @@ def _sparse(system, freq, loads, observe):
         try:
             lu = scipy.sparse.linalg.splu(mats.dynamic_stiffness(w))
         except RuntimeError:
-            raise AnalysisError(f"the dynamic stiffness is singular at {freq[f]:g} Hz: an "
-                                "undamped resonance, or motion that meets no spring") from None
+            raise AnalysisError(f"the dynamic stiffness is numerically singular at "
+                                f"{freq[f]:.17g} Hz: an undamped resonance, motion that meets "
+                                "no spring, or entries that span too many orders of magnitude "
+                                "for double precision") from None
         q = lu.solve(np.ascontiguousarray(loads[f] if loads.ndim == 3 else loads))
         out[f] = np.asarray(observe @ q)
     return out
