@@ -218,6 +218,8 @@ def _condensed_by_type(system, plan, groups, freq, loads, observe):
     omega_all = angular(freq)
     chunk = max(1, CHUNK_ENTRIES // (len(inner) * 6 * nl + (6 * n_outer) ** 2
                                      + 36 * 8 * groups["count"]))
+    operators = {id(g): {name: np.ascontiguousarray(g[name].T, dtype=complex)
+                         for name in ("aa", "ab", "ba", "bb")} for g in groups["groups"]}
     for start in range(0, len(freq), chunk):
         part = slice(start, start + chunk)
         omega = omega_all[part]
@@ -240,8 +242,9 @@ def _condensed_by_type(system, plan, groups, freq, loads, observe):
             pairs = [("aa", g["a"], g["a"])]
             if g["b"] >= 0:
                 pairs += [("ab", g["a"], g["b"]), ("ba", g["b"], g["a"]), ("bb", g["b"], g["b"])]
-            for name, r, c in pairs:
-                schur[r, c] += (x[name].reshape(nf, 36) @ g[name].T).reshape(nf, 6, 6)
+            for name, r, c in pairs:  # complex @ complex: BLAS (a mixed product is not)
+                schur[r, c] += (x[name].reshape(nf, 36) @ operators[id(g)][name]
+                                ).reshape(nf, 6, 6)
         _add_outer(system, plan, omega, schur)
         rhs = loads_at(loads, part, nf).reshape(nf, -1, 6, nl)[:, outer] \
             .reshape(nf, 6 * n_outer, nl)
@@ -251,19 +254,22 @@ def _condensed_by_type(system, plan, groups, freq, loads, observe):
         q = np.zeros((nf, system.ndof, nl), dtype=complex)
         for k, n in enumerate(outer):
             q[:, 6 * n:6 * n + 6] = q_outer[:, k]
-        q_inner = np.empty((len(inner), nf, 6, nl), dtype=complex)
+        by_body = q.reshape(nf, -1, 6, nl)
         for ty in range(groups["count"]):
             x = per_type[ty]
             members = np.flatnonzero(groups["type_of"] == ty)
-            at_a = np.einsum("mij,fmjl->mfil", plan["au"][members], q_outer[:, a[members]])
-            value = -np.einsum("fij,mfjl->mfil", x["w_ut"], at_a)
-            has_b = b[members] >= 0
-            if has_b.any():
-                with_b = members[has_b]
-                at_b = np.einsum("mij,fmjl->mfil", plan["bl"][with_b], q_outer[:, b[with_b]])
-                value[has_b] -= np.einsum("fij,mfjl->mfil", x["w_lt"], at_b)
-            q_inner[members] = value
-        q.reshape(nf, -1, 6, nl)[:, inner] = q_inner.transpose(1, 0, 2, 3)
+            value = np.zeros((nf, 6, len(members), nl), dtype=complex)
+            for bodies, side, w in ((a[members], "au", x["w_ut"]), (b[members], "bl", x["w_lt"])):
+                for body in np.unique(bodies[bodies >= 0]):
+                    sel = np.flatnonzero(bodies == body)
+                    # the side maps of every mount on this body times its motion: one real
+                    # product on the float view, then W at each frequency (BLAS, not einsum)
+                    motion = np.ascontiguousarray(q_outer[:, body].transpose(1, 0, 2))
+                    at = (plan[side][members[sel]].reshape(-1, 6)
+                          @ motion.reshape(6, -1).view(float)).view(complex)
+                    at = at.reshape(len(sel), 6, nf, nl).transpose(2, 1, 0, 3)
+                    value[:, :, sel] -= (w @ at.reshape(nf, 6, -1)).reshape(nf, 6, len(sel), nl)
+            by_body[:, inner[members]] = value.transpose(0, 2, 1, 3)
         out[part] = observe_outputs(observe, q)
     return out
 

@@ -325,10 +325,12 @@ class GroundForceMap:
             tabled = [self.isolators[n] for n in self.tabled]
             on_a = isolator_forces(tabled, omega, blocks[:, n_plain + n_damped:])
             rotations = np.array([block_rotation(iso.axes) for iso in tabled])
+            # a real rotation times a complex force: one real product on the float views
+            # (real and imaginary parts as columns; a mixed real-complex product is slow)
             if len(self.tabled) == len(self.isolators):  # no gather, no temporaries
-                np.matmul(rotations[None], on_a, out=out)
+                np.matmul(rotations[None], on_a.view(float), out=out.view(float))
                 return np.negative(out, out=out)
-            out[:, self.tabled] = -(rotations[None] @ on_a)
+            out[:, self.tabled] = -(rotations[None] @ on_a.view(float)).view(complex)
         return out
 
 
