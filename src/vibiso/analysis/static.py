@@ -14,10 +14,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.linalg
+import scipy.sparse.linalg
 from numpy.typing import ArrayLike, NDArray
 
-from ..engine.elements import element_map
-from ..engine.solvers import check_static
+from ..engine.elements import element_maps
+from ..engine.solvers import SPARSE_LIMIT, SPLU_OPTIONS, check_static, sparse_stiffness
 from ..errors import AnalysisError, IllConditionedWarning, ModelError
 from ..model import coerce
 from ..model.geometry import block_rotation
@@ -169,7 +170,6 @@ def solve_static(system: System, gravity: ArrayLike = (0.0, 0.0, -GRAVITY),
     tuple of StaticResult
     """
     gravity = coerce.as_vector(gravity, "gravity")
-    mats = system.matrices
     try:
         check_static(system, np.zeros(1))
     except AnalysisError:
@@ -179,35 +179,58 @@ def solve_static(system: System, gravity: ArrayLike = (0.0, 0.0, -GRAVITY),
         (case.name, case.acceleration + (gravity if case.gravity else 0.0), case.loads)
         for case in load_cases]
     rhs = np.column_stack([_load_vector(system, acc, loads) for _, acc, loads in cases])
+    displacements = _solve_stiffness(system, rhs)
+    isolators = system.isolators
+    columns, local = element_maps(system)
+    stiffness = np.array([iso.stiffness for iso in isolators], dtype=float).reshape(-1, 6, 6)
+    # every isolator's local deflection and force on body_a (the spring resists its
+    # deflection), batched over isolators: (ncases, nisolators, 6)
+    padded = np.vstack([displacements, np.zeros((1, len(cases)))])  # row -1: the ground
+    deflections = np.einsum("nij,njc->cni", local, padded[columns])
+    forces = -np.einsum("nij,cnj->cni", stiffness, deflections)
+    grounded = np.array([iso.grounded for iso in isolators], dtype=bool)
+    rotations = np.array([block_rotation(iso.axes) for iso in isolators if iso.grounded],
+                         dtype=float).reshape(-1, 6, 6)
+    arms = np.array([iso.force_points[1] for iso in isolators if iso.grounded],
+                    dtype=float).reshape(-1, 3)
+    on_ground = -np.einsum("nij,cnj->cni", rotations, forces[:, grounded])
+    reactions = on_ground.sum(axis=1)
+    reactions[:, 3:] += np.cross(arms[None], on_ground[:, :, :3]).sum(axis=1)
+    results = []
+    for n, (name, _, _) in enumerate(cases):
+        per_isolator = tuple(
+            IsolatorLoads(name=iso.name, forces=force, deflection=local_deflection,
+                          axial_load=float(force[0]),
+                          flags=_flags(iso, force[0], local_deflection))
+            for iso, force, local_deflection in zip(isolators, forces[n], deflections[n]))
+        applied = load_resultant(system, rhs[:, n])
+        results.append(StaticResult(case=name, displacements=displacements[:, n],
+                                    dof_labels=system.dof_labels, isolators=per_isolator,
+                                    ground_reaction=reactions[n], applied=applied))
+    return tuple(results)
+
+
+def _solve_stiffness(system: System, rhs: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``K^-1 rhs``: a dense symmetric solve, or for models of more than
+    :data:`~vibiso.engine.solvers.SPARSE_LIMIT` DOFs a sparse LU of the sparse ``K``."""
+    if system.ndof > SPARSE_LIMIT:
+        stiffness = sparse_stiffness(system)
+        try:
+            lu = scipy.sparse.linalg.splu(stiffness.tocsc(), **SPLU_OPTIONS)
+        except RuntimeError:
+            raise AnalysisError("no static equilibrium: the stiffness matrix is numerically "
+                                "singular (its stiffnesses, or their lever arms, span more "
+                                "orders of magnitude than double precision holds)") from None
+        return lu.solve(rhs)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", scipy.linalg.LinAlgWarning)
-        displacements = scipy.linalg.solve(mats.stiffness, rhs, assume_a="sym")
+        displacements = scipy.linalg.solve(system.matrices.stiffness, rhs, assume_a="sym")
     if any(issubclass(w.category, scipy.linalg.LinAlgWarning) for w in caught):
         warnings.warn(
             "the stiffness matrix is ill-conditioned (its stiffnesses, or their lever arms, "
             "span more orders of magnitude than double precision holds): the static "
-            "displacements may have lost digits", IllConditionedWarning, stacklevel=2)
-    maps = [element_map(system, iso) for iso in system.isolators]
-    results = []
-    for n, (name, _, _) in enumerate(cases):
-        u = displacements[:, n]
-        reaction = np.zeros(6)
-        per_isolator = []
-        for iso, emap in zip(system.isolators, maps):
-            local = emap.local @ u[emap.dofs]
-            forces = -iso.stiffness @ local  # on body_a: the spring resists its deflection
-            per_isolator.append(IsolatorLoads(name=iso.name, forces=forces, deflection=local,
-                                              axial_load=float(forces[0]),
-                                              flags=_flags(iso, forces[0], local)))
-            if iso.grounded:
-                on_ground = -(block_rotation(iso.axes) @ forces)
-                reaction[:3] += on_ground[:3]
-                reaction[3:] += on_ground[3:] + np.cross(iso.force_points[1], on_ground[:3])
-        applied = load_resultant(system, rhs[:, n])
-        results.append(StaticResult(case=name, displacements=u, dof_labels=system.dof_labels,
-                                    isolators=tuple(per_isolator), ground_reaction=reaction,
-                                    applied=applied))
-    return tuple(results)
+            "displacements may have lost digits", IllConditionedWarning, stacklevel=3)
+    return displacements
 
 
 def _flags(iso: Isolator, axial: float, local: NDArray[np.float64]) -> tuple[str, ...]:

@@ -26,6 +26,7 @@ from .elements import (
     complex_stiffness,
     element_dynamic_stiffness,
     element_map,
+    element_maps,
     element_stiffness,
     isolator_gather,
     mount_types,
@@ -180,22 +181,35 @@ def sparse_matrices(system: System) -> SparseMatrices:
     shape = (system.ndof, system.ndof)
     mass = scipy.sparse.csr_matrix((np.concatenate(mass_values), (
         np.concatenate(rows), np.concatenate(cols))), shape=shape)
-    maps = [element_map(system, iso) for iso in system.isolators]
-    if not maps:
+    if not system.isolators:
         empty = scipy.sparse.csr_matrix(shape)
         return SparseMatrices(mass, empty, empty, empty)
-    e_rows = np.concatenate([np.repeat(m.dofs, len(m.dofs)) for m in maps])
-    e_cols = np.concatenate([np.tile(m.dofs, len(m.dofs)) for m in maps])
+    columns, local = element_maps(system)  # batched: no Python loop over isolators
+    keep = (columns[:, :, None] >= 0) & (columns[:, None, :] >= 0)
+    e_rows = np.broadcast_to(columns[:, :, None], keep.shape)[keep]
+    e_cols = np.broadcast_to(columns[:, None, :], keep.shape)[keep]
+    local_t = local.transpose(0, 2, 1)
 
-    def total(local_matrix) -> scipy.sparse.csr_matrix:
-        values = np.concatenate([(m.local.T @ local_matrix(iso) @ m.local).ravel()
-                                 for iso, m in zip(system.isolators, maps)])
+    def total(local_matrices) -> scipy.sparse.csr_matrix:
+        values = (local_t @ local_matrices @ local)[keep]
         return scipy.sparse.csr_matrix((values, (e_rows, e_cols)), shape=shape)
 
-    tabled = tuple((iso, m) for iso, m in zip(system.isolators, maps) if iso.table is not None)
-    return SparseMatrices(mass=mass, stiffness=total(lambda iso: iso.stiffness),
-                          structural=total(lambda iso: iso.loss_factor * iso.stiffness),
-                          damping=total(lambda iso: iso.damping), tabled=tabled)
+    isolators = system.isolators
+    stiffness = np.array([iso.stiffness for iso in isolators], dtype=float).reshape(-1, 6, 6)
+    loss = np.array([iso.loss_factor for iso in isolators], dtype=float)
+    damping = np.array([iso.damping for iso in isolators], dtype=float).reshape(-1, 6, 6)
+    tabled = tuple((iso, element_map(system, iso)) for iso in isolators if iso.table is not None)
+    static = total(stiffness)
+    if np.all(loss == loss[0]):  # one loss factor: eta K, without a second assembly
+        structural = static * loss[0]
+    else:
+        structural = total(loss[:, None, None] * stiffness)
+    if not np.any(damping):
+        viscous = scipy.sparse.csr_matrix(shape)
+    else:
+        viscous = total(damping)
+    return SparseMatrices(mass=mass, stiffness=static, structural=structural, damping=viscous,
+                          tabled=tabled)
 
 
 def assemble_sparse(system: System):

@@ -49,7 +49,8 @@ from ..model.units import hertz
 if TYPE_CHECKING:
     from ..model.system import Isolator, System
 
-__all__ = ["ElementMap", "MountTypes", "isolator_gather", "element_map", "ground_map",
+__all__ = ["ElementMap", "MountTypes", "isolator_gather", "element_map", "element_maps",
+           "element_points", "ground_map",
            "complex_stiffness", "element_stiffness", "element_dynamic_stiffness",
            "mount_types", "type_stiffness", "deflection_map", "isolator_forces",
            "warn_outside_tables", "GroundForceMap", "ground_force_map"]
@@ -106,6 +107,65 @@ def element_map(system: System, isolator: Isolator) -> ElementMap:
     return ElementMap(dofs=dofs, local=local)
 
 
+def element_maps(system: System) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+    """Every isolator's :func:`element_map`, batched over the isolators.
+
+    Returns
+    -------
+    columns : (nisolators, 12) int ndarray
+        The global DOF of each column of ``local``: body_a's six, then
+        body_b's; -1 for the ground's.
+    local : (nisolators, 6, 12) ndarray
+        The local deflection ``local @ [q_a; q_b]`` (the ground's columns zero).
+    """
+    cache = system.__dict__.setdefault("_solver_cache", {})  # a System is immutable
+    if "element_maps" not in cache:
+        cache["element_maps"] = _element_maps(system)
+    return cache["element_maps"]
+
+
+def element_points(system: System) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+    """``(nisolators, 2)`` the body index of each isolator's sides (-1: the ground) and
+    ``(nisolators, 2, 3)`` the points where they act (:attr:`Isolator.force_points`),
+    gathered once per system."""
+    cache = system.__dict__.setdefault("_solver_cache", {})
+    if "element_points" not in cache:
+        isolators = system.isolators
+        n = len(isolators)
+        index = system.body_index
+        bodies = np.array([[index[i.body_a], index.get(i.body_b, -1)] for i in isolators],
+                          dtype=np.intp).reshape(n, 2)
+        points = np.array([i.force_points for i in isolators], dtype=float).reshape(n, 2, 3)
+        cache["element_points"] = bodies, points
+    return cache["element_points"]
+
+
+def _element_maps(system: System) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+    isolators = system.isolators
+    n = len(isolators)
+    bodies, points = element_points(system)
+    axes_t = np.array([i.axes for i in isolators], dtype=float).reshape(n, 3, 3) \
+        .transpose(0, 2, 1)
+    cogs = np.array([b.cog for b in system.bodies], dtype=float).reshape(-1, 3)
+    local = np.zeros((n, 6, 12))
+    for side, sign in ((0, 1.0), (1, -1.0)):
+        on = bodies[:, side] >= 0
+        arm = points[:, side] - cogs[np.where(on, bodies[:, side], 0)]
+        skew_t = np.zeros((n, 3, 3))  # skew(arm).T, as in point_transfer
+        skew_t[:, 1, 0], skew_t[:, 2, 0] = -arm[:, 2], arm[:, 1]
+        skew_t[:, 0, 1], skew_t[:, 2, 1] = arm[:, 2], -arm[:, 0]
+        skew_t[:, 0, 2], skew_t[:, 1, 2] = -arm[:, 1], arm[:, 0]
+        block = np.zeros((n, 6, 6))
+        block[:, :3, :3] = axes_t
+        block[:, :3, 3:] = axes_t @ skew_t
+        block[:, 3:, 3:] = axes_t
+        local[:, :, 6 * side:6 * side + 6] = np.where(on[:, None, None], sign * block, 0.0)
+    base = np.where(bodies >= 0, 6 * bodies, -1)
+    columns = np.concatenate([base[:, :1] + np.arange(6), base[:, 1:] + np.arange(6)], axis=1)
+    columns = np.where(np.repeat(bodies >= 0, 6, axis=1), columns, -1)
+    return columns, local
+
+
 def ground_map(isolator: Isolator) -> NDArray[np.float64]:
     """``(6, 6)``: local deflection per motion of the ground at ``point_b``.
 
@@ -130,6 +190,15 @@ def complex_stiffness(stiffness: NDArray, loss: NDArray, damping: NDArray,
     scalar ``omega`` the result is ``(n, n)``, and the operands may be sparse.
     """
     w = np.asarray(omega, dtype=float)
+    if w.ndim == 1 and all(isinstance(x, np.ndarray) and x.ndim == 1 and x.dtype.kind == "f"
+                           for x in (stiffness, loss, damping)):
+        # diagonal (modal) operands: the same numbers, written into one array instead of
+        # summing four complex temporaries (the real part is the stiffness exactly)
+        out = np.empty((len(w), 1, len(stiffness)), dtype=complex)
+        out.real[:] = stiffness
+        np.multiply(np.sign(w)[:, None, None], loss, out=out.imag)
+        out.imag += w[:, None, None] * damping
+        return out
     w = float(w) if w.ndim == 0 else w[:, None, None]
     return stiffness + 1j * np.sign(w) * loss + 1j * w * damping
 

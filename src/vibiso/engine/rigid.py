@@ -40,6 +40,8 @@ import scipy.linalg
 import scipy.sparse
 from numpy.typing import NDArray
 
+from .elements import element_maps, element_points
+
 if TYPE_CHECKING:
     from ..model.system import System
 
@@ -120,12 +122,12 @@ class RigidMotions:
 def length_scale(system: System) -> float:
     """The model's length (m) that turns rotations into displacements: the largest
     distance of an attachment point from its body's CoG, or 1 m if all are zero."""
-    arms = [0.0]
-    for iso in system.isolators:
-        for body, point in zip((iso.body_a, iso.body_b), iso.force_points):
-            if body in system.body_index:
-                arms.append(float(np.abs(point - system.bodies[system.body_index[body]].cog).max()))
-    largest = max(arms)
+    if not system.isolators:
+        return 1.0
+    bodies, points = element_points(system)  # batched (10^5 isolators in a second)
+    cogs = np.array([b.cog for b in system.bodies], dtype=float).reshape(-1, 3)
+    arms = np.abs(points - cogs[np.maximum(bodies, 0)]).max(axis=2)
+    largest = float(arms[bodies >= 0].max(initial=0.0))
     return largest if largest > 0 else 1.0
 
 
@@ -149,23 +151,8 @@ def _element_maps(system: System):
         ``d_local = local @ [q_a; q_b]`` (the ground side's columns are zero);
         the same map as :func:`vibiso.engine.assembly.element_map`.
     """
-    isolators = system.isolators
-    n = len(isolators)
-    index = system.body_index
-    bodies = np.array([[index[i.body_a], index.get(i.body_b, -1)] for i in isolators],
-                      dtype=np.intp).reshape(n, 2)
-    points = np.array([i.force_points for i in isolators]).reshape(n, 2, 3)
-    axes_t = np.array([i.axes for i in isolators]).reshape(n, 3, 3).transpose(0, 2, 1)
-    cogs = np.array([b.cog for b in system.bodies])
-    local = np.zeros((n, 6, 12))
-    for side, sign in ((0, 1.0), (1, -1.0)):
-        on = bodies[:, side] >= 0
-        arm = points[:, side] - cogs[np.where(on, bodies[:, side], 0)]
-        block = np.zeros((n, 6, 6))
-        block[:, :3, :3] = axes_t
-        block[:, :3, 3:] = axes_t @ _skew_batch(arm).transpose(0, 2, 1)
-        block[:, 3:, 3:] = axes_t
-        local[:, :, 6 * side:6 * side + 6] = np.where(on[:, None, None], sign * block, 0.0)
+    columns, local = element_maps(system)  # the element layer's maps, cached per system
+    bodies = np.where(columns[:, [0, 6]] >= 0, columns[:, [0, 6]] // 6, -1)
     return bodies, local
 
 
