@@ -29,6 +29,7 @@ if TYPE_CHECKING:
     from ..model.system import System
 
 __all__ = ["CHUNK_ENTRIES", "condensable", "two_stage_plan", "mount_groups", "solve_condensed",
+           "outer_positions",
            "observe_outputs", "loads_at"]
 
 #: Complex entries per chunk of batched matrices.
@@ -209,7 +210,28 @@ def _add_outer(system, plan, omega, schur) -> None:
                 schur[kr, kc] += block[:, 6 * r:6 * r + 6, 6 * c:6 * c + 6]
 
 
-def _condensed_by_type(system, plan, groups, freq, loads, observe):
+def outer_positions(system: System, dofs: NDArray[np.intp]) -> NDArray[np.intp] | None:
+    """The rows of the condensed (ordinary bodies') matrix of the global ``dofs``, or None
+    when the condensed path cannot take a stiffness added there (no two-stage plan, or a
+    DOF of an intermediate mass)."""
+    plan = two_stage_plan(system)
+    if plan is None:
+        return None
+    body = np.asarray(dofs) // 6
+    if not all(int(n) in plan["where"] for n in body):
+        return None
+    return np.array([6 * plan["where"][int(n)] for n in body], dtype=np.intp) \
+        + np.asarray(dofs) % 6
+
+
+def _add_stiffness(dense, added, part) -> None:
+    """``dense[f][positions, positions] += matrices[f]`` for one frequency chunk."""
+    if added is not None:
+        positions, matrices = added
+        dense[:, positions[:, None], positions[None, :]] += matrices[part]
+
+
+def _condensed_by_type(system, plan, groups, freq, loads, observe, added=None):
     """Eliminate the intermediate masses once per mount type (no loads on them)."""
     inner, outer, a, b = plan["inner"], plan["outer"], plan["a"], plan["b"]
     n_outer, nl = len(outer), loads.shape[-1]
@@ -249,6 +271,7 @@ def _condensed_by_type(system, plan, groups, freq, loads, observe):
         rhs = loads_at(loads, part, nf).reshape(nf, -1, 6, nl)[:, outer] \
             .reshape(nf, 6 * n_outer, nl)
         dense = schur.transpose(2, 0, 3, 1, 4).reshape(nf, 6 * n_outer, 6 * n_outer)
+        _add_stiffness(dense, added, part)
         q_outer = np.linalg.solve(dense, rhs).reshape(nf, n_outer, 6, nl)
         # q_i = -W (U^T G_au q_a + L^T G_bl q_b), one mount type at a time
         q = np.zeros((nf, system.ndof, nl), dtype=complex)
@@ -274,15 +297,20 @@ def _condensed_by_type(system, plan, groups, freq, loads, observe):
     return out
 
 
-def solve_condensed(system, freq, loads, observe):
+def solve_condensed(system, freq, loads, observe, added=None):
+    """The condensed solve; ``added``, ``(positions, (nfreq, k, k) matrices)`` from
+    :func:`outer_positions`, is a dynamic stiffness added at ordinary bodies' DOFs (a
+    flexible foundation's, seen through the grounded isolators)."""
     plan = two_stage_plan(system)
     if plan is None:
+        if added is not None:
+            raise ValueError("a stiffness added to the condensed path needs a two-stage plan")
         return _condensed_generic(system, freq, loads, observe)
     if not np.any(loads.reshape(*loads.shape[:-2], -1, 6, loads.shape[-1])[..., plan["inner"],
                                                                           :, :]):
         groups = mount_groups(system, plan)
         if groups["count"] < len(plan["inner"]):  # worth it: some mounts are alike
-            return _condensed_by_type(system, plan, groups, freq, loads, observe)
+            return _condensed_by_type(system, plan, groups, freq, loads, observe, added)
     inner, outer, a, b = plan["inner"], plan["outer"], plan["a"], plan["b"]
     n_inner, n_outer, nl = len(inner), len(outer), loads.shape[-1]
     has_b = b >= 0
@@ -317,6 +345,7 @@ def solve_condensed(system, freq, loads, observe):
         np.add.at(rhs, b[has_b], -(z_bi @ x_f)[has_b])
         _add_outer(system, plan, omega, schur)
         dense = schur.transpose(2, 0, 3, 1, 4).reshape(nf, 6 * n_outer, 6 * n_outer)
+        _add_stiffness(dense, added, part)
         q_outer = np.linalg.solve(dense, rhs.transpose(1, 0, 2, 3).reshape(nf, 6 * n_outer, nl))
         q_outer = q_outer.reshape(nf, n_outer, 6, nl).transpose(1, 0, 2, 3)  # (no, nf, 6, nl)
         q_inner = x_f - x_a @ q_outer[a]

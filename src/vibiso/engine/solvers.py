@@ -68,6 +68,7 @@ from .condensed import (
     loads_at,
     mount_groups,
     observe_outputs,
+    outer_positions,
     solve_condensed,
     two_stage_plan,
 )
@@ -244,7 +245,9 @@ def _complex_basis(system: System):
 
 
 def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np.complex128],
-          observe: NDArray[np.float64], method: str = "auto") -> tuple[NDArray, str]:
+          observe: NDArray[np.float64], method: str = "auto",
+          added: tuple[NDArray[np.intp], NDArray[np.complex128]] | None = None
+          ) -> tuple[NDArray, str]:
     """Outputs ``observe @ q`` of the response ``q`` to each load column.
 
     Parameters
@@ -257,6 +260,11 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
     observe : (nout, ndof) array_like or sparse matrix
         The output map.
     method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
+    added : (dofs, matrices), optional
+        A dynamic stiffness added to ``Z(w)``: ``(k,)`` global DOFs of ordinary
+        bodies and ``(nfreq, k, k)`` complex matrices (a flexible foundation seen
+        through the grounded isolators).  Served by the condensed path only
+        (:func:`vibiso.engine.condensed.outer_positions`).
 
     Returns
     -------
@@ -286,7 +294,15 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
     warn_outside_tables(system.isolators, freq)
     chosen = choose_method(system, freq) if method == "auto" else method
     tabled = any(iso.table is not None for iso in system.isolators)
+    if added is not None:
+        positions = outer_positions(system, added[0]) if chosen == "condensed" else None
+        if positions is None:
+            raise AnalysisError("a stiffness added at the interface needs the condensed path "
+                                "with the DOFs on ordinary bodies")
+        added = (positions, np.asarray(added[1], dtype=complex))
     try:
+        if added is not None:
+            return solve_condensed(system, freq, loads, observe, added), chosen
         return _dispatch(system, freq, loads, observe, chosen, tabled)
     except np.linalg.LinAlgError:
         raise _singular_error(system, freq, chosen) from None

@@ -21,8 +21,9 @@ import numpy as np
 import scipy.sparse
 from numpy.typing import ArrayLike, NDArray
 
+from ...engine.condensed import outer_positions
 from ...engine.elements import deflection_map, ground_map, mount_types, type_stiffness
-from ...engine.solvers import CHUNK_ENTRIES, solve
+from ...engine.solvers import CHUNK_ENTRIES, choose_method, solve
 from ...errors import AnalysisError, FrequencyTableWarning, did_you_mean
 from ...model.labels import LOAD_NAMES
 from ...model.units import angular
@@ -169,6 +170,10 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     ground = ground.astype(complex)  # matmul of mixed real and complex stacks skips BLAS
     types = mount_types(att.isolators)
     ndof, nc, ng = system.ndof, foundation.size, len(att.isolators)
+    primal = _primal(system, freq, body, method)
+    if primal is not None:
+        return _foundation_primal(system, foundation, att, freq, excitation, load, recept,
+                                  body, ground, types, primal)
     f = np.empty((len(freq), nc), dtype=complex)
     on_bodies = np.empty((len(freq), ndof, 1), dtype=complex)
     chunk = max(1, CHUNK_ENTRIES // ((ndof + 6 * ng) * (1 + nc) + nc * 6 * ng))
@@ -209,6 +214,82 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
         motion, chosen = solve(system, freq, on_bodies,
                                scipy.sparse.identity(ndof, format="csr"), method)
     q = motion[..., 0]
+    u = np.einsum("fab,fb->fa", recept, f)
+    shape = (len(freq), len(foundation.points), foundation.dofs)
+    return FoundationResponse(
+        frequencies_hz=freq, points=foundation.points, positions=att.positions,
+        point_dofs=POINT_DOFS[foundation.dofs], forces=f.reshape(shape),
+        displacements_at_points=u.reshape(shape), dof_labels=system.dof_labels,
+        displacements=q, input_power=input_power(load, q, omega), excitation=excitation,
+        method=chosen)
+
+
+def _primal(system, freq, body, method):
+    """The DOFs at which the foundation's stiffness is added to the condensed solve, or
+    None where the dual form is used (another path, or a grounded intermediate mass)."""
+    if method not in ("auto", "condensed") or choose_method(system, freq) != "condensed":
+        return None
+    dofs = np.unique(body.indices) if scipy.sparse.issparse(body) else \
+        np.flatnonzero(np.any(body, axis=0))
+    if not len(dofs) or outer_positions(system, dofs) is None:
+        return None
+    return dofs
+
+
+def _foundation_primal(system, foundation, att, freq, excitation, load, recept, body, ground,
+                       types, dofs):
+    """The primal (Schur) form: the foundation seen through the grounded isolators is the
+    dynamic stiffness ``-L^T Z_e G R_f (I + S R_f)^-1 G^T Z_e L`` at the bodies' DOFs they
+    join (``S = G^T Z_e G``), added inside the one solve, which then has one load column
+    instead of one per interface DOF.  No inverse of ``R_f`` is formed, so rigid
+    directions and low-rank receptances are allowed, as in the dual form.  Then
+    ``f = -(I + S R_f)^-1 G^T Z_e L q`` and ``u = R_f f``."""
+    omega = angular(freq)
+    nc, ng, k, kp = foundation.size, len(att.isolators), len(dofs), foundation.dofs
+    npoints = nc // kp
+    # each isolator's blocks: G_j (6, kp) at its own point, L_j (6, k) at the DOFs
+    columns = kp * att.point_index[:, None] + np.arange(kp)          # (ng, kp)
+    g_j = np.take_along_axis(ground.reshape(ng, 6, nc), columns[:, None, :], axis=2)
+    l_j = np.asarray(body[:, dofs].toarray() if scipy.sparse.issparse(body)
+                     else body[:, dofs]).reshape(ng, 6, k).astype(complex)
+    added = np.empty((len(freq), k, k), dtype=complex)
+    solved = np.empty((len(freq), nc, k), dtype=complex)             # (I + S R_f)^-1 C
+    chunk = max(1, CHUNK_ENTRIES // (ng * (36 + 6 * kp + 2 * kp * k) + nc * (nc + 2 * k)))
+    for start in range(0, len(freq), chunk):
+        part = slice(start, start + chunk)
+        nf = len(freq[part])
+        z_e = np.swapaxes(type_stiffness(types.representatives, omega[part])[types.type_of],
+                          0, 1)                                       # (nf, ng, 6, 6)
+        z_g = z_e @ g_j                                               # Z_e G, by isolator
+        # S = G^T Z_e G is block-diagonal by point: (nf, npoints, kp, kp)
+        s_points = np.zeros((nf, npoints, kp, kp), dtype=complex)
+        c = np.zeros((nf, nc, k), dtype=complex)                      # G^T Z_e L
+        d = np.zeros((nf, k, nc), dtype=complex)                      # L^T Z_e G
+        s_j = np.swapaxes(g_j, 1, 2) @ z_g                            # (nf, ng, kp, kp)
+        c_j = np.swapaxes(z_g, 2, 3) @ l_j                            # (nf, ng, kp, k)
+        d_j = np.swapaxes(l_j, 1, 2) @ z_g                            # (nf, ng, k, kp)
+        for j in range(ng):  # the isolators' blocks into their points' rows (a few dozen)
+            r = columns[j]
+            s_points[:, att.point_index[j]] += s_j[:, j]
+            c[:, r] += c_j[:, j]
+            d[:, :, r] += d_j[:, j]
+        # S R_f one point's rows at a time (a block-diagonal S: no nc^3 product)
+        coupling = (s_points @ recept[part].reshape(nf, npoints, kp, nc)).reshape(nf, nc, nc)
+        coupling[:, np.arange(nc), np.arange(nc)] += 1.0              # I + S R_f
+        try:
+            x = np.linalg.solve(coupling, c)
+        except np.linalg.LinAlgError:
+            raise AnalysisError("the coupled system is singular at some frequency (a motion "
+                                "that meets no spring, or an undamped natural frequency of the "
+                                "machine on the foundation)") from None
+        solved[part] = x
+        added[part] = -(d @ (recept[part] @ x))
+    motion, chosen = solve(system, freq, load[:, None],
+                           scipy.sparse.identity(system.ndof, format="csr"), "condensed",
+                           added=(dofs, added))
+    q = motion[..., 0]
+    _check_finite(motion, freq)
+    f = -(solved @ q[:, dofs, None])[..., 0]      # -(I + S R_f)^-1 G^T Z_e L q
     u = np.einsum("fab,fb->fa", recept, f)
     shape = (len(freq), len(foundation.points), foundation.dofs)
     return FoundationResponse(
