@@ -247,6 +247,8 @@ def _foundation_primal(system, foundation, att, freq, excitation, load, recept, 
     omega = angular(freq)
     nc, ng, k, kp = foundation.size, len(att.isolators), len(dofs), foundation.dofs
     npoints = nc // kp
+    incidence = np.zeros((npoints, ng), dtype=complex)  # 1 where isolator j is on a point
+    incidence[att.point_index, np.arange(ng)] = 1.0
     # each isolator's blocks: G_j (6, kp) at its own point, L_j (6, k) at the DOFs
     columns = kp * att.point_index[:, None] + np.arange(kp)          # (ng, kp)
     g_j = np.take_along_axis(ground.reshape(ng, 6, nc), columns[:, None, :], axis=2)
@@ -261,18 +263,15 @@ def _foundation_primal(system, foundation, att, freq, excitation, load, recept, 
         z_e = np.swapaxes(type_stiffness(types.representatives, omega[part])[types.type_of],
                           0, 1)                                       # (nf, ng, 6, 6)
         z_g = z_e @ g_j                                               # Z_e G, by isolator
-        # S = G^T Z_e G is block-diagonal by point: (nf, npoints, kp, kp)
-        s_points = np.zeros((nf, npoints, kp, kp), dtype=complex)
-        c = np.zeros((nf, nc, k), dtype=complex)                      # G^T Z_e L
-        d = np.zeros((nf, k, nc), dtype=complex)                      # L^T Z_e G
+        # the isolators' blocks summed into their points' (one product with the incidence
+        # matrix); S = G^T Z_e G is block-diagonal by point: (nf, npoints, kp, kp)
         s_j = np.swapaxes(g_j, 1, 2) @ z_g                            # (nf, ng, kp, kp)
         c_j = np.swapaxes(z_g, 2, 3) @ l_j                            # (nf, ng, kp, k)
         d_j = np.swapaxes(l_j, 1, 2) @ z_g                            # (nf, ng, k, kp)
-        for j in range(ng):  # the isolators' blocks into their points' rows (a few dozen)
-            r = columns[j]
-            s_points[:, att.point_index[j]] += s_j[:, j]
-            c[:, r] += c_j[:, j]
-            d[:, :, r] += d_j[:, j]
+        s_points = (incidence @ s_j.reshape(nf, ng, -1)).reshape(nf, npoints, kp, kp)
+        c = (incidence @ c_j.reshape(nf, ng, -1)).reshape(nf, nc, k)  # G^T Z_e L
+        d = (incidence @ np.swapaxes(d_j, 2, 3).reshape(nf, ng, -1)
+             ).reshape(nf, nc, k).swapaxes(1, 2)                      # L^T Z_e G
         # S R_f one point's rows at a time (a block-diagonal S: no nc^3 product)
         coupling = (s_points @ recept[part].reshape(nf, npoints, kp, nc)).reshape(nf, nc, nc)
         coupling[:, np.arange(nc), np.arange(nc)] += 1.0              # I + S R_f
