@@ -29,6 +29,7 @@ if TYPE_CHECKING:
     from ..model.system import System
 
 __all__ = ["CHUNK_ENTRIES", "condensable", "two_stage_plan", "mount_groups", "solve_condensed",
+           "outer_positions",
            "observe_outputs", "loads_at"]
 
 #: Complex entries per chunk of batched matrices.
@@ -209,7 +210,28 @@ def _add_outer(system, plan, omega, schur) -> None:
                 schur[kr, kc] += block[:, 6 * r:6 * r + 6, 6 * c:6 * c + 6]
 
 
-def _condensed_by_type(system, plan, groups, freq, loads, observe):
+def outer_positions(system: System, dofs: NDArray[np.intp]) -> NDArray[np.intp] | None:
+    """The rows of the condensed (ordinary bodies') matrix of the global ``dofs``, or None
+    when the condensed path cannot take a stiffness added there (no two-stage plan, or a
+    DOF of an intermediate mass)."""
+    plan = two_stage_plan(system)
+    if plan is None:
+        return None
+    body = np.asarray(dofs) // 6
+    if not all(int(n) in plan["where"] for n in body):
+        return None
+    return np.array([6 * plan["where"][int(n)] for n in body], dtype=np.intp) \
+        + np.asarray(dofs) % 6
+
+
+def _add_stiffness(dense, added, part) -> None:
+    """``dense[f][positions, positions] += matrices[f]`` for one frequency chunk."""
+    if added is not None:
+        positions, matrices = added
+        dense[:, positions[:, None], positions[None, :]] += matrices[part]
+
+
+def _condensed_by_type(system, plan, groups, freq, loads, observe, added=None):
     """Eliminate the intermediate masses once per mount type (no loads on them)."""
     inner, outer, a, b = plan["inner"], plan["outer"], plan["a"], plan["b"]
     n_outer, nl = len(outer), loads.shape[-1]
@@ -218,6 +240,8 @@ def _condensed_by_type(system, plan, groups, freq, loads, observe):
     omega_all = angular(freq)
     chunk = max(1, CHUNK_ENTRIES // (len(inner) * 6 * nl + (6 * n_outer) ** 2
                                      + 36 * 8 * groups["count"]))
+    operators = {id(g): {name: np.ascontiguousarray(g[name].T, dtype=complex)
+                         for name in ("aa", "ab", "ba", "bb")} for g in groups["groups"]}
     for start in range(0, len(freq), chunk):
         part = slice(start, start + chunk)
         omega = omega_all[part]
@@ -240,43 +264,53 @@ def _condensed_by_type(system, plan, groups, freq, loads, observe):
             pairs = [("aa", g["a"], g["a"])]
             if g["b"] >= 0:
                 pairs += [("ab", g["a"], g["b"]), ("ba", g["b"], g["a"]), ("bb", g["b"], g["b"])]
-            for name, r, c in pairs:
-                schur[r, c] += (x[name].reshape(nf, 36) @ g[name].T).reshape(nf, 6, 6)
+            for name, r, c in pairs:  # complex @ complex: BLAS (a mixed product is not)
+                schur[r, c] += (x[name].reshape(nf, 36) @ operators[id(g)][name]
+                                ).reshape(nf, 6, 6)
         _add_outer(system, plan, omega, schur)
         rhs = loads_at(loads, part, nf).reshape(nf, -1, 6, nl)[:, outer] \
             .reshape(nf, 6 * n_outer, nl)
         dense = schur.transpose(2, 0, 3, 1, 4).reshape(nf, 6 * n_outer, 6 * n_outer)
+        _add_stiffness(dense, added, part)
         q_outer = np.linalg.solve(dense, rhs).reshape(nf, n_outer, 6, nl)
         # q_i = -W (U^T G_au q_a + L^T G_bl q_b), one mount type at a time
         q = np.zeros((nf, system.ndof, nl), dtype=complex)
         for k, n in enumerate(outer):
             q[:, 6 * n:6 * n + 6] = q_outer[:, k]
-        q_inner = np.empty((len(inner), nf, 6, nl), dtype=complex)
+        by_body = q.reshape(nf, -1, 6, nl)
         for ty in range(groups["count"]):
             x = per_type[ty]
             members = np.flatnonzero(groups["type_of"] == ty)
-            at_a = np.einsum("mij,fmjl->mfil", plan["au"][members], q_outer[:, a[members]])
-            value = -np.einsum("fij,mfjl->mfil", x["w_ut"], at_a)
-            has_b = b[members] >= 0
-            if has_b.any():
-                with_b = members[has_b]
-                at_b = np.einsum("mij,fmjl->mfil", plan["bl"][with_b], q_outer[:, b[with_b]])
-                value[has_b] -= np.einsum("fij,mfjl->mfil", x["w_lt"], at_b)
-            q_inner[members] = value
-        q.reshape(nf, -1, 6, nl)[:, inner] = q_inner.transpose(1, 0, 2, 3)
+            value = np.zeros((nf, 6, len(members), nl), dtype=complex)
+            for bodies, side, w in ((a[members], "au", x["w_ut"]), (b[members], "bl", x["w_lt"])):
+                for body in np.unique(bodies[bodies >= 0]):
+                    sel = np.flatnonzero(bodies == body)
+                    # the side maps of every mount on this body times its motion: one real
+                    # product on the float view, then W at each frequency (BLAS, not einsum)
+                    motion = np.ascontiguousarray(q_outer[:, body].transpose(1, 0, 2))
+                    at = (plan[side][members[sel]].reshape(-1, 6)
+                          @ motion.reshape(6, -1).view(float)).view(complex)
+                    at = at.reshape(len(sel), 6, nf, nl).transpose(2, 1, 0, 3)
+                    value[:, :, sel] -= (w @ at.reshape(nf, 6, -1)).reshape(nf, 6, len(sel), nl)
+            by_body[:, inner[members]] = value.transpose(0, 2, 1, 3)
         out[part] = observe_outputs(observe, q)
     return out
 
 
-def solve_condensed(system, freq, loads, observe):
+def solve_condensed(system, freq, loads, observe, added=None):
+    """The condensed solve; ``added``, ``(positions, (nfreq, k, k) matrices)`` from
+    :func:`outer_positions`, is a dynamic stiffness added at ordinary bodies' DOFs (a
+    flexible foundation's, seen through the grounded isolators)."""
     plan = two_stage_plan(system)
     if plan is None:
+        if added is not None:
+            raise ValueError("a stiffness added to the condensed path needs a two-stage plan")
         return _condensed_generic(system, freq, loads, observe)
     if not np.any(loads.reshape(*loads.shape[:-2], -1, 6, loads.shape[-1])[..., plan["inner"],
                                                                           :, :]):
         groups = mount_groups(system, plan)
         if groups["count"] < len(plan["inner"]):  # worth it: some mounts are alike
-            return _condensed_by_type(system, plan, groups, freq, loads, observe)
+            return _condensed_by_type(system, plan, groups, freq, loads, observe, added)
     inner, outer, a, b = plan["inner"], plan["outer"], plan["a"], plan["b"]
     n_inner, n_outer, nl = len(inner), len(outer), loads.shape[-1]
     has_b = b >= 0
@@ -311,6 +345,7 @@ def solve_condensed(system, freq, loads, observe):
         np.add.at(rhs, b[has_b], -(z_bi @ x_f)[has_b])
         _add_outer(system, plan, omega, schur)
         dense = schur.transpose(2, 0, 3, 1, 4).reshape(nf, 6 * n_outer, 6 * n_outer)
+        _add_stiffness(dense, added, part)
         q_outer = np.linalg.solve(dense, rhs.transpose(1, 0, 2, 3).reshape(nf, 6 * n_outer, nl))
         q_outer = q_outer.reshape(nf, n_outer, 6, nl).transpose(1, 0, 2, 3)  # (no, nf, 6, nl)
         q_inner = x_f - x_a @ q_outer[a]

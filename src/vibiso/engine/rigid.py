@@ -39,6 +39,8 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 
+from .elements import element_maps, element_points
+
 if TYPE_CHECKING:
     import scipy.sparse
 
@@ -121,17 +123,12 @@ class RigidMotions:
 def length_scale(system: System) -> float:
     """The model's length (m) that turns rotations into displacements: the largest
     distance of an attachment point from its body's CoG, or 1 m if all are zero."""
-    isolators = system.isolators
-    if not isolators:
+    if not system.isolators:
         return 1.0
-    index = system.body_index
-    which = np.array([[index.get(iso.body_a, -1), index.get(iso.body_b, -1)]
-                      for iso in isolators], dtype=np.intp)
-    points = np.array([iso.force_points for iso in isolators])  # (n, 2, 3)
-    cogs = np.array([body.cog for body in system.bodies])
-    on = which >= 0
-    arms = np.abs(points - cogs[np.where(on, which, 0)]).max(axis=2)
-    largest = float(arms[on].max(initial=0.0))
+    bodies, points = element_points(system)  # batched (10^5 isolators in a second)
+    cogs = np.array([b.cog for b in system.bodies], dtype=float).reshape(-1, 3)
+    arms = np.abs(points - cogs[np.maximum(bodies, 0)]).max(axis=2)
+    largest = float(arms[bodies >= 0].max(initial=0.0))
     return largest if largest > 0 else 1.0
 
 
@@ -168,23 +165,8 @@ def _element_maps(system: System):
         ``d_local = local @ [q_a; q_b]`` (the ground side's columns are zero);
         the same map as :func:`vibiso.engine.assembly.element_map`.
     """
-    isolators = system.isolators
-    n = len(isolators)
-    index = system.body_index
-    bodies = np.array([[index[i.body_a], index.get(i.body_b, -1)] for i in isolators],
-                      dtype=np.intp).reshape(n, 2)
-    points = np.array([i.force_points for i in isolators]).reshape(n, 2, 3)
-    axes_t = np.array([i.axes for i in isolators]).reshape(n, 3, 3).transpose(0, 2, 1)
-    cogs = np.array([b.cog for b in system.bodies])
-    local = np.zeros((n, 6, 12))
-    for side, sign in ((0, 1.0), (1, -1.0)):
-        on = bodies[:, side] >= 0
-        arm = points[:, side] - cogs[np.where(on, bodies[:, side], 0)]
-        block = np.zeros((n, 6, 6))
-        block[:, :3, :3] = axes_t
-        block[:, :3, 3:] = axes_t @ _skew_batch(arm).transpose(0, 2, 1)
-        block[:, 3:, 3:] = axes_t
-        local[:, :, 6 * side:6 * side + 6] = np.where(on[:, None, None], sign * block, 0.0)
+    columns, local = element_maps(system)  # the element layer's maps, cached per system
+    bodies = np.where(columns[:, [0, 6]] >= 0, columns[:, [0, 6]] // 6, -1)
     return bodies, local
 
 

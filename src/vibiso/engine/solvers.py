@@ -68,6 +68,7 @@ from .condensed import (
     loads_at,
     mount_groups,
     observe_outputs,
+    outer_positions,
     solve_condensed,
     two_stage_plan,
 )
@@ -78,14 +79,21 @@ from .rigid import has_rigid_body_modes
 if TYPE_CHECKING:
     from ..model.system import System
 
-__all__ = ["METHODS", "CHUNK_ENTRIES", "choose_method", "solve", "check_static",
-           "check_resonance"]
+__all__ = ["METHODS", "CHUNK_ENTRIES", "SPARSE_LIMIT", "SPLU_OPTIONS", "choose_method", "solve",
+           "check_static", "check_resonance", "sparse_stiffness"]
 # the condensed path's plan and mount groups, under the names the tests use
 _two_stage_plan, _mount_groups = two_stage_plan, mount_groups
 
 METHODS = ("auto", "direct", "modal", "complex-modal", "condensed", "sparse")
 #: Above this many DOFs, ``"auto"`` uses the sparse LU unless the model condenses.
 SPARSE_LIMIT = 1500
+#: SuperLU options for the symmetric ``Z(w)`` (complex symmetric, the structure a body
+#: graph): a minimum-degree ordering of ``Z + Z^T`` and diagonal pivots unless one is
+#: below a tenth of its column's largest entry (threshold partial pivoting, so the
+#: factorisation stays stable).  On the 6,000-DOF grid this fills 0.7 M entries against
+#: COLAMD's 1.3 M and factorises some 30x faster.
+SPLU_OPTIONS = {"permc_spec": "MMD_AT_PLUS_A", "diag_pivot_thresh": 0.1,
+                "options": {"SymmetricMode": True}}
 #: ``"auto"`` leaves the modal paths for grids whose predicted relative error
 #: ``eps (f_max / f_1)^2`` is above this (see the module docstring).
 MODAL_ACCURACY = 1e-10
@@ -237,7 +245,9 @@ def _complex_basis(system: System):
 
 
 def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np.complex128],
-          observe: NDArray[np.float64], method: str = "auto") -> tuple[NDArray, str]:
+          observe: NDArray[np.float64], method: str = "auto",
+          added: tuple[NDArray[np.intp], NDArray[np.complex128]] | None = None
+          ) -> tuple[NDArray, str]:
     """Outputs ``observe @ q`` of the response ``q`` to each load column.
 
     Parameters
@@ -250,6 +260,11 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
     observe : (nout, ndof) array_like or sparse matrix
         The output map.
     method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
+    added : (dofs, matrices), optional
+        A dynamic stiffness added to ``Z(w)``: ``(k,)`` global DOFs of ordinary
+        bodies and ``(nfreq, k, k)`` complex matrices (a flexible foundation seen
+        through the grounded isolators).  Served by the condensed path only
+        (:func:`vibiso.engine.condensed.outer_positions`).
 
     Returns
     -------
@@ -279,6 +294,51 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
     warn_outside_tables(system.isolators, freq)
     chosen = choose_method(system, freq) if method == "auto" else method
     tabled = any(iso.table is not None for iso in system.isolators)
+    if added is not None:
+        positions = outer_positions(system, added[0]) if chosen == "condensed" else None
+        if positions is None:
+            raise AnalysisError("a stiffness added at the interface needs the condensed path "
+                                "with the DOFs on ordinary bodies")
+        added = (positions, np.asarray(added[1], dtype=complex))
+    try:
+        if added is not None:
+            return solve_condensed(system, freq, loads, observe, added), chosen
+        return _dispatch(system, freq, loads, observe, chosen, tabled)
+    except np.linalg.LinAlgError:
+        raise _singular_error(system, freq, chosen) from None
+
+
+def _singular_error(system: System, freq: NDArray[np.float64], chosen: str) -> AnalysisError:
+    """The AnalysisError for a solve that LAPACK found exactly singular, naming the first
+    frequency at which the dynamic stiffness is (numerically) singular."""
+    where = None
+    if system.ndof <= SPARSE_LIMIT:
+        mats = system.matrices
+        chunk = max(1, CHUNK_ENTRIES // system.ndof**2)
+        for start in range(0, len(freq), chunk):
+            part = freq[start:start + chunk]
+            z = mats.dynamic_stiffness(angular(part))
+            try:
+                np.linalg.solve(z, np.ones(z.shape[:2] + (1,)))
+            except np.linalg.LinAlgError:
+                for f, one in zip(part, z):
+                    try:
+                        np.linalg.solve(one, np.ones(len(one)))
+                    except np.linalg.LinAlgError:
+                        where = f"at {f:.17g} Hz"
+                        break
+                break
+    if where is None:  # singular in an intermediate step (an intermediate mass's block)
+        where = f"at a frequency between {freq.min():.17g} and {freq.max():.17g} Hz"
+    return AnalysisError(
+        f"the dynamic stiffness is numerically singular {where} (the "
+        f"{chosen!r} solve failed): its entries span too many orders of magnitude for double "
+        "precision (a stiffness, or a lever arm between an isolator's point and its body's "
+        "CoG, far out of scale with the rest), or an undamped resonance; check the model's "
+        "values")
+
+
+def _dispatch(system, freq, loads, observe, chosen, tabled):
     if chosen == "modal":
         basis = None if tabled else _cached(system, "modal")
         if basis is None:
@@ -371,20 +431,32 @@ def _direct(system, freq, loads, observe):
     return out
 
 
-def _sparse(system, freq, loads, observe):
-    """One sparse LU of ``Z(w)`` per frequency."""
+def _sparse_matrices(system: System):
+    """The sparse matrices of ``system``, assembled once per system."""
     cache = system.__dict__.setdefault("_solver_cache", {})
     if "sparse" not in cache:
         cache["sparse"] = sparse_matrices(system)
-    mats = cache["sparse"]
+    return cache["sparse"]
+
+
+def sparse_stiffness(system: System) -> scipy.sparse.csr_matrix:
+    """The static stiffness as a sparse matrix (assembled once per system)."""
+    return _sparse_matrices(system).stiffness
+
+
+def _sparse(system, freq, loads, observe):
+    """One sparse LU of ``Z(w)`` per frequency."""
+    mats = _sparse_matrices(system)
     omega = angular(freq)
     out = np.empty((len(freq), observe.shape[0], loads.shape[-1]), dtype=complex)
     for f, w in enumerate(omega):
         try:
-            lu = scipy.sparse.linalg.splu(mats.dynamic_stiffness(w))
+            lu = scipy.sparse.linalg.splu(mats.dynamic_stiffness(w), **SPLU_OPTIONS)
         except RuntimeError:
-            raise AnalysisError(f"the dynamic stiffness is singular at {freq[f]:g} Hz: an "
-                                "undamped resonance, or motion that meets no spring") from None
+            raise AnalysisError(f"the dynamic stiffness is numerically singular at "
+                                f"{freq[f]:.17g} Hz: an undamped resonance, motion that meets "
+                                "no spring, or entries that span too many orders of magnitude "
+                                "for double precision") from None
         q = lu.solve(np.ascontiguousarray(loads[f] if loads.ndim == 3 else loads))
         out[f] = np.asarray(observe @ q)
     return out
