@@ -127,17 +127,26 @@ def assemble(system: System) -> Matrices:
     mass = np.zeros((ndof, ndof))
     for n, body in enumerate(system.bodies):
         mass[6 * n:6 * n + 6, 6 * n:6 * n + 6] = body.mass_matrix
-    stiffness, structural, damping = (np.zeros((ndof, ndof)) for _ in range(3))
-    tabled = []
-    for iso in system.isolators:
-        emap = element_map(system, iso)
-        block = np.ix_(emap.dofs, emap.dofs)
-        k_block = emap.local.T @ iso.stiffness @ emap.local
-        stiffness[block] += k_block
-        structural[block] += iso.loss_factor * k_block
-        damping[block] += emap.local.T @ iso.damping @ emap.local
-        if iso.table is not None:
-            tabled.append((iso, emap))
+    isolators = system.isolators
+    if isolators:
+        # every element's G^T K G at once, scattered by one bincount per matrix (the
+        # contributions to each entry are summed in isolator order, as a loop would)
+        columns, local = element_maps(system)
+        flat = columns[:, :, None] * ndof + columns[:, None, :]
+        keep = (columns[:, :, None] >= 0) & (columns[:, None, :] >= 0)
+        local_t = local.transpose(0, 2, 1)
+        k = local_t @ np.array([i.stiffness for i in isolators]) @ local
+        c = local_t @ np.array([i.damping for i in isolators]) @ local
+        eta = np.array([i.loss_factor for i in isolators])[:, None, None]
+
+        def scatter(values):
+            return np.bincount(flat[keep], weights=values[keep],
+                               minlength=ndof * ndof).reshape(ndof, ndof)
+
+        stiffness, structural, damping = scatter(k), scatter(eta * k), scatter(c)
+    else:
+        stiffness, structural, damping = (np.zeros((ndof, ndof)) for _ in range(3))
+    tabled = [(iso, element_map(system, iso)) for iso in isolators if iso.table is not None]
     return Matrices(mass=mass, stiffness=stiffness, structural=structural, damping=damping,
                     dof_labels=system.dof_labels, tabled=tuple(tabled))
 

@@ -43,7 +43,7 @@ from numpy.typing import NDArray
 
 from ..errors import FrequencyTableWarning
 from ..model.frequency_table import complex_scaling
-from ..model.geometry import block_rotation, point_transfer
+from ..model.geometry import block_rotation, point_transfer, skew
 from ..model.units import hertz
 
 if TYPE_CHECKING:
@@ -151,10 +151,7 @@ def _element_maps(system: System) -> tuple[NDArray[np.intp], NDArray[np.float64]
     for side, sign in ((0, 1.0), (1, -1.0)):
         on = bodies[:, side] >= 0
         arm = points[:, side] - cogs[np.where(on, bodies[:, side], 0)]
-        skew_t = np.zeros((n, 3, 3))  # skew(arm).T, as in point_transfer
-        skew_t[:, 1, 0], skew_t[:, 2, 0] = -arm[:, 2], arm[:, 1]
-        skew_t[:, 0, 1], skew_t[:, 2, 1] = arm[:, 2], -arm[:, 0]
-        skew_t[:, 0, 2], skew_t[:, 1, 2] = -arm[:, 1], arm[:, 0]
+        skew_t = skew(arm.reshape(n, 3)).transpose(0, 2, 1)  # as in point_transfer
         block = np.zeros((n, 6, 6))
         block[:, :3, :3] = axes_t
         block[:, :3, 3:] = axes_t @ skew_t

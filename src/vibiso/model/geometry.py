@@ -31,18 +31,23 @@ def skew(r: ArrayLike) -> NDArray[np.float64]:
 
     Parameters
     ----------
-    r : (3,) array_like
+    r : (3,) or (..., 3) array_like
+        One vector, or a stack of them.
 
     Returns
     -------
-    (3, 3) ndarray
-        The paper's ``R_0i`` (eq. 9).
+    (3, 3) or (..., 3, 3) ndarray
+        The paper's ``R_0i`` (eq. 9), one per vector.
     """
     arr = np.asarray(r, dtype=float)
-    if arr.shape != (3,):
+    if arr.ndim == 0 or arr.shape[-1] != 3:
         raise ModelError(f"expected a 3-vector, got shape {arr.shape}", key="lever_arm")
-    x, y, z = arr
-    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    x, y, z = arr[..., 0], arr[..., 1], arr[..., 2]
+    out = np.zeros((*arr.shape, 3))
+    out[..., 0, 1], out[..., 0, 2] = -z, y
+    out[..., 1, 0], out[..., 1, 2] = z, -x
+    out[..., 2, 0], out[..., 2, 1] = -y, x
+    return out
 
 
 def rotation_matrix(axis: str, angle_deg: float) -> NDArray[np.float64]:
