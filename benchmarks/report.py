@@ -9,27 +9,41 @@ from pathlib import Path
 import numpy as np
 
 #: What issue 8 found behind each target that the engine before its rewrite misses.
+# Why a target is missed, as profiled after the engine rework (issue 8); shown only for
+# a missed row, so a row that comes to be met drops its text by itself.
 CAUSES = {
-    "P1 floor": "profiled at dd71be3: the modal sum makes the denominator, its reciprocal and "
-                "its real and imaginary parts as separate arrays, does two real products and "
-                "recombines them, and then forms each grounded isolator's force in a Python "
-                "loop",
+    "P1 floor": "profiled: the modal product runs on the interleaved complex output map, "
+                "about twice the floor's arithmetic; the floor's layout would change the "
+                "bits of chunked sweeps, which tests compare exactly",
     "P1 dense": "follows from the floor ratio: the dense solve is the same, vibiso is slower "
                 "than the floor",
-    "P2": "solves on its own direct path instead of the one solver dispatch (issue 8, item 1)",
-    "P3": "transmitted forces loop over the 1,000 grounded isolators in Python (issue 8)",
-    "large static": "a full dense eigen-decomposition checks for rigid-body modes (issue 8)",
-    "large frf": "measured at dd71be3 with a 300 s bound: the first call picks the modal "
-                 "path, whose dense eigen-decomposition of all 6,000 DOF takes 129 s and "
-                 "3.1 GB for one frequency; after it, 0.15 s per frequency. There is no "
-                 "sparse direct path for models without two-stage mounts (issue 8)",
-    "large modes": "profiled at dd71be3: the sparse assembly builds each of the 10^5 "
-                   "isolators' element map in a Python loop (6.2 of 7.3 s; the "
-                   "shift-invert eigen-solution 0.8 s)",
-    "exudyn": "descriptions built for every mode, repeated validation, per-isolator "
-              "scatter in assembly (issue 8)",
+    "P2": "each analysis observes every DOF and every isolator's deflection and forms the "
+          "element forces from them, several times frf's outputs; ratios near 1.5x move "
+          "with the machine's load from run to run",
+    "P2 base_motion_response": "its loads depend on frequency (nfreq, ndof, ninputs), built "
+                               "from each grounded isolator's ground map, and the ground's "
+                               "part is added to every grounded deflection; ratios move with "
+                               "the machine's load",
+    "P2 foundation_response": "the primal coupling first forms the foundation's stiffness "
+                              "through the 24 grounded mounts, -L^T Z_e G R_f (I + S R_f)^-1 "
+                              "G^T Z_e L, a 72 x 72 complex solve per frequency, then the "
+                              "one solve",
+    "P3": "the condensed path's elimination of the 1,000 intermediate masses per frequency "
+          "dominates; ratios move with the machine's load",
+    "large static": "a sparse LU of the stiffness and the sparse rigid-body check; the "
+                    "machine's load moves the time",
+    "large frf": "the sparse LU per frequency",
+    "large modes": "the shift-invert eigen-solution of the sparse matrices",
+    "exudyn": "profiled: the TOML parse (0.3-0.7 ms, which Exudyn's side does not pay: it "
+              "starts from parsed values), building and validating the model (about 0.7 ms) "
+              "and the rigid-body check (0.2 ms)",
     "startup": "",
 }
+
+
+def _duration(seconds: float) -> str:
+    minutes = round(seconds / 60)
+    return f"{minutes} minute{'s' if minutes != 1 else ''}" if minutes else f"{seconds:.0f} s"
 
 
 def _fmt(seconds: float) -> str:
@@ -82,8 +96,7 @@ def target_rows(records: list[dict]) -> list[str]:
             method = f", method {r['method']}" if r.get("method", "-") != "-" else ""
             row(f"P2 `{name}`", "<= 1.5x `frf`",
                 f"{_fmt(r['seconds'])}{method}; frf {_fmt(near)}: {ratio:.2f}x",
-                _verdict(ratio <= 1.5, CAUSES["P2"] if r.get("method", "-") in ("-", "direct")
-                         else ""))
+                _verdict(ratio <= 1.5, CAUSES.get(f"P2 {name}", CAUSES["P2"])))
     for how, label in (("summary", "`transmitted_summary`"),
                        ("forces", "`transmitted_forces(...).summed_magnitude`")):
         r = _find(records, f"P3 {how}")
@@ -109,7 +122,9 @@ def target_rows(records: list[dict]) -> list[str]:
             if step == "frf":
                 measured = f"{measured} for one frequency ({r['method']})"
                 if "second_call_per_frequency" in r:
-                    measured += (f", then {_fmt(r['second_call_per_frequency'])} per frequency "
+                    # the target is per frequency: the first call also assembles once
+                    value = r["second_call_per_frequency"]
+                    measured += (f", then {_fmt(value)} per frequency "
                                  "for two")
             if step == "modes" and r.get("method", "-") != "-":
                 measured += f" ({r['method']})"
@@ -276,7 +291,7 @@ def write(records: list[dict], machine: str, total: float, quick: bool, docs: Pa
                   f"{_fmt(build['seconds'])}." if build else "")
     text = f"""# Performance
 
-Measured by `python benchmarks/run.py` ({total / 60:.0f} minutes on the 2-core
+Measured by `python benchmarks/run.py` ({_duration(total)} on the 2-core
 development machine{', the `--quick` subset' if quick else ''}), which rewrites
 this page. Every ratio is of two things measured in the same run. Each case runs
 in its own process (its peak memory is its own), and a step that runs past its
@@ -289,6 +304,13 @@ Machine: {machine}; vibiso source at commit {commit}.{_load_note(records)}
 | case | target | measured | verdict |
 |---|---|---|---|
 {targets}
+
+Accuracy of the fast paths: every path agrees with the dense direct solve to
+1e-9 (tests/test_every_analysis.py). The modal paths' error grows as
+eps (f / f1)^2 with frequency (about 1e-5 relative at 1 MHz on the two-stage
+example), so `method="auto"` leaves them when that estimate passes 1e-10
+(`MODAL_ACCURACY` in `vibiso/engine/solvers.py`; above about 2.3 kHz on the
+two-stage example) and solves condensed or direct instead.
 
 - The floor (`benchmarks/floor.py`): P1's eigenbasis and output map cached;
   per call one in-place complex weight array of modes x frequencies and one
