@@ -10,8 +10,8 @@ The ranges are those of real installations, 1 to 1e4 kg and 1e4 to 1e7 N/m.
 A single model, though, spans at most :data:`MASS_SPREAD` in mass and
 :data:`STIFFNESS_SPREAD` in stiffness: a 1 kg body on 1e7 N/m springs next to
 a 1e4 kg body on 1e4 N/m ones would put the eigenvalues 1e10 apart, where the
-rigid-mode tolerance (``vibiso.engine.modes.RIGID_TOLERANCE``) and double precision
-both give out.  For the same reason the attachment points lie near their
+comparisons of the solver paths against the direct solve lose the digits
+their tolerances ask for.  For the same reason the attachment points lie near their
 body (within 1.5 half-widths of its box, along its principal axes), and the
 rotational stiffness of an element is its translational stiffness acting at
 a radius of 2 to 20 cm.
