@@ -220,18 +220,22 @@ def _solve_stiffness(system: System, rhs: NDArray[np.float64]
                      ) -> tuple[NDArray[np.float64], str]:
     """``(K^-1 rhs, method)``: a dense symmetric solve, or for models of more than
     :data:`~vibiso.engine.solvers.SPARSE_LIMIT` DOFs a sparse LU of the sparse ``K``."""
+    singular = AnalysisError("no static equilibrium: the stiffness matrix is numerically "
+                             "singular (its stiffnesses, or their lever arms, span more "
+                             "orders of magnitude than double precision holds)")
     if system.ndof > SPARSE_LIMIT:
         stiffness = sparse_stiffness(system)
         try:
             lu = scipy.sparse.linalg.splu(stiffness.tocsc(), **SPLU_OPTIONS)
         except RuntimeError:
-            raise AnalysisError("no static equilibrium: the stiffness matrix is numerically "
-                                "singular (its stiffnesses, or their lever arms, span more "
-                                "orders of magnitude than double precision holds)") from None
+            raise singular from None
         return lu.solve(rhs), "sparse LU"
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", scipy.linalg.LinAlgWarning)
-        displacements = scipy.linalg.solve(system.matrices.stiffness, rhs, assume_a="sym")
+        try:
+            displacements = scipy.linalg.solve(system.matrices.stiffness, rhs, assume_a="sym")
+        except np.linalg.LinAlgError:
+            raise singular from None
     if any(issubclass(w.category, scipy.linalg.LinAlgWarning) for w in caught):
         warnings.warn(
             "the stiffness matrix is ill-conditioned (its stiffnesses, or their lever arms, "
