@@ -51,7 +51,7 @@ WRONG_TYPES = ["1.0", "", True, [], [1.0], {"a": 1.0}, [[1.0, 2.0], [3.0]], [Non
 #: Failures in code this test does not own (engine/, analysis/), skipped by name until
 #: they are fixed there; each entry is (name, predicate on the mutant's outcome).
 KNOWN_ELSEWHERE: list[tuple[str, object]] = []
-#: The AnalysisError of a solve whose dynamic stiffness is numerically singular (a model
+#: The AnalysisError of a solve whose (dynamic or static) stiffness is numerically singular (a model
 #: whose stiffnesses span 1e20 or more, e.g. a lever arm of 1e12 m): it names the frequency.
 SINGULAR = "numerically singular"
 
@@ -182,8 +182,9 @@ def _check(kind, path, content, tmp_path):
         rigid = any(issubclass(w.category, RigidBodyModeWarning) for w in caught)
         try:
             static = system.static()
-        except AnalysisError:
-            assert rigid, "static refused a model without rigid-body modes"
+        except AnalysisError as err:  # rigid-body modes, or stiffnesses beyond double precision
+            assert rigid or SINGULAR in str(err), \
+                f"static refused a model without rigid-body modes: {err}"
         else:
             for case in static:
                 assert _finite(case.displacements, case.ground_reaction), "static not finite"
