@@ -270,14 +270,7 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
         motion, chosen = solve(system, freq, on_bodies,
                                scipy.sparse.identity(ndof, format="csr"), method)
     q = motion[..., 0]
-    u = np.einsum("fab,fb->fa", recept, f)
-    shape = (len(freq), len(foundation.points), foundation.dofs)
-    return FoundationResponse.from_parts(
-        frequencies_hz=freq, points=foundation.points, positions=att.positions,
-        point_dofs=POINT_DOFS[foundation.dofs], forces=f.reshape(shape),
-        displacements_at_points=u.reshape(shape), dof_labels=system.dof_labels,
-        displacements=q, input_power=input_power(load, q, omega), excitation=excitation,
-        method=chosen)
+    return _response(system, foundation, att, freq, recept, f, q, load, excitation, chosen)
 
 
 def _primal(system, freq, body, method):
@@ -345,14 +338,21 @@ def _foundation_primal(system, foundation, att, freq, excitation, load, recept, 
     q = motion[..., 0]
     _check_finite(motion, freq)
     f = -(solved @ q[:, dofs, None])[..., 0]      # -(I + S R_f)^-1 G^T Z_e L q
+    return _response(system, foundation, att, freq, recept, f, q, load, excitation, chosen)
+
+
+def _response(system, foundation, att, freq, recept, f, q, load, excitation, method
+              ) -> FoundationResponse:
+    """The result from the interface forces ``f`` and the bodies' motion ``q``, the same
+    for the primal and the dual coupling."""
     u = np.einsum("fab,fb->fa", recept, f)
     shape = (len(freq), len(foundation.points), foundation.dofs)
     return FoundationResponse.from_parts(
         frequencies_hz=freq, points=foundation.points, positions=att.positions,
         point_dofs=POINT_DOFS[foundation.dofs], forces=f.reshape(shape),
         displacements_at_points=u.reshape(shape), dof_labels=system.dof_labels,
-        displacements=q, input_power=input_power(load, q, omega), excitation=excitation,
-        method=chosen)
+        displacements=q, input_power=input_power(load, q, angular(freq)),
+        excitation=excitation, method=method)
 
 
 def _check_finite(values, freq):
