@@ -345,7 +345,7 @@ Machine: {machine}; vibiso source at commit {commit}.{_load_note(records)}
 {targets}
 
 Accuracy of the fast paths: every path agrees with the dense direct solve to
-1e-9 (tests/test_every_analysis.py). The modal paths' error grows as
+1e-9 (tests/analysis/test_every_analysis.py). The modal paths' error grows as
 eps (f / f1)^2 with frequency (about 1e-5 relative at 1 MHz on the two-stage
 example), so `method="auto"` leaves them when that estimate passes 1e-10
 (`MODAL_ACCURACY` in `vibiso/engine/solvers.py`; above about 2.3 kHz on the

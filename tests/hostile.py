@@ -2,7 +2,7 @@
 
 import tomllib
 
-from conftest import EXAMPLES
+from tests.conftest import EXAMPLES
 
 #: Each name holds a comment opener, a script tag, a script end, a link or an image.
 BODY = '<!--<script>genset'

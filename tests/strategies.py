@@ -16,7 +16,7 @@ body (within 1.5 half-widths of its box, along its principal axes), and the
 rotational stiffness of an element is its translational stiffness acting at
 a radius of 2 to 20 cm.
 
-Use them from other test modules with ``from strategies import systems``
+Use them from other test modules with ``from tests.strategies import systems``
 (pytest puts ``tests/`` on ``sys.path``).  Inside, the composites call plain
 ``_draw``-taking helpers and reuse module-level strategies: building
 hypothesis strategies anew on every draw costs more than drawing from them.

@@ -26,7 +26,7 @@ import pytest
 
 import vibiso
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[1]
 SRC = ROOT / "src" / "vibiso"
 
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import vibiso
-from conftest import EXAMPLES
+from tests.conftest import EXAMPLES
 
 G = 9.81
 

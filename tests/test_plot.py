@@ -20,7 +20,7 @@ from vibiso import plot
 from vibiso.cli import main
 from vibiso.errors import AnalysisError
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[1]
 SINGLE = str(ROOT / "examples" / "paper_single_stage.toml")
 TWO_STAGE = str(ROOT / "examples" / "paper_two_stage.toml")
 SIGNATURES = {"png": b"\x89PNG\r\n\x1a\n", "pdf": b"%PDF-", "svg": b"<?xml"}

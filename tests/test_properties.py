@@ -25,7 +25,7 @@ from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
 import vibiso
-from strategies import box_inertia, off_resonance_frequencies, rotations, systems
+from tests.strategies import box_inertia, off_resonance_frequencies, rotations, systems
 from vibiso.model.system import DEFAULT_AXES, DOF_NAMES, GROUND, LOAD_NAMES
 
 PROPERTY = settings(max_examples=30, deadline=None)

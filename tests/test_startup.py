@@ -13,7 +13,7 @@ import vibiso
 from vibiso import cli
 from vibiso.analysis import response
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_cli_kinds_are_the_analysis_kinds():

@@ -27,8 +27,8 @@ does not grow with the number of frequencies beyond the outputs themselves.
     :data:`SPARSE_LIMIT` DOFs that the condensed path does not serve, where a
     dense matrix (and a dense eigen-decomposition) would not fit in time.
 
-Every path agrees with ``"direct"`` to rounding (tests/test_solvers.py,
-tests/test_dispatch.py), with one limit: the modal paths add up modes whose
+Every path agrees with ``"direct"`` to rounding (tests/engine/test_solvers.py,
+tests/engine/test_dispatch.py), with one limit: the modal paths add up modes whose
 terms ``1 / (l_k - w^2)`` all tend to ``-1 / w^2``, so far above the highest
 natural frequency their relative error grows like ``eps (f / f_1)^2``
 (``f_1`` the lowest non-zero natural frequency): about 1e-5 at 1 MHz on the

@@ -1,7 +1,7 @@
 """Everything the design report shows, computed once by the engine.
 
 The report draws these numbers and nothing else, so its curves are the API's:
-to the last digit on the paper's examples (tests/test_report.py); the response
+to the last digit on the paper's examples (tests/report/test_report.py); the response
 step solves every unit load at once, which on another solver path can differ from
 one-load calls by rounding.  What is computed is bounded whatever the model's
 size (:func:`default_max_modes`, :data:`RESPONSE_BODIES`), and :attr:`ReportData.left_out`
