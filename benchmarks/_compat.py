@@ -39,7 +39,7 @@ def summed_vertical_force(system, frequencies_hz, load: str):
     if transmitted_summary is not None:
         result = transmitted_summary(system, frequencies_hz, load)
         return result.summed_magnitude[:, 2], result.method
-    result = system.transmitted_forces(frequencies_hz, load)
+    result = vibiso.transmitted_forces(system, frequencies_hz, load)
     return result.summed_magnitude("Fz"), result.method
 
 

@@ -8,8 +8,9 @@ analyses on their own. Both are measured in the same run, each in its own worker
 
 - ``report N``: `vibiso.report.write_report(system, path)` with its default limits;
 - ``report N analyses``: what the page shows, each by the public call a user would make
-  for it, with the same limits: `system.modes(n=...)`, `effective_mass`,
-  `strain_energy`, `system.static()`, `system.check_forcing()`, one `system.frf` from
+  for it, with the same limits: `vibiso.solve_modes(system, n=...)`, `effective_mass`,
+  `strain_energy`, `vibiso.solve_static(system)`, `vibiso.check_forcing(system)`,
+  one `vibiso.frf` from
   every unit load of the drawn bodies to their DOFs, and `transmitted_summary` for each
   of those unit loads (the summed forces on the foundation the figures draw).
 
@@ -80,16 +81,16 @@ def work_analyses(lower_mounts: int) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", vibiso.FrequencyTableWarning)
         start = time.perf_counter()
-        modes = system.modes(n=default_max_modes(system))
+        modes = vibiso.solve_modes(system, n=default_max_modes(system))
         vibiso.effective_mass(system, modes)
         strain_energy(system, modes)
-        system.static()
-        forcing = system.check_forcing()
+        vibiso.solve_static(system)
+        forcing = vibiso.check_forcing(system)
         freq = default_frequencies(modes.frequencies_hz, [c.forcing.frequency_hz
                                                           for c in forcing])
         bodies = response_bodies(system)
         loads = [f"{b}.{n}" for b in bodies for n in loads_of]
-        system.frf(freq, loads, [f"{b}.{d}" for b in bodies for d in dofs_of])
+        vibiso.frf(system, freq, loads, [f"{b}.{d}" for b in bodies for d in dofs_of])
         for load in loads:
             transmitted_summary(system, freq, load)
         seconds = time.perf_counter() - start

@@ -26,6 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
+import vibiso
+
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 ROOT = HERE.parent
@@ -73,20 +75,21 @@ def work_p1(quick: bool) -> None:
     load = "machine.Fz"
     freq = np.geomspace(1.0, 1000.0, 10_000)
     start = time.perf_counter()
-    first = system.transmitted_forces(freq, load)
+    first = vibiso.transmitted_forces(system, freq, load)
     cold = time.perf_counter() - start
     start = time.perf_counter()
     floor_model = floor.P1Floor(system, load)
     floor_setup = time.perf_counter() - start
     vib, flo = [], []
     for _ in range(7):          # interleaved, so that drift hits both alike
-        t, result = _timed(lambda: system.transmitted_forces(freq, load))
+        t, result = _timed(lambda: vibiso.transmitted_forces(system, freq, load))
         vib.append(t)
         t, values = _timed(lambda: floor_model(freq))
         flo.append(t)
     count = 1_000 if quick else 10_000
     t, reference = _timed(lambda: baseline.transmitted_forces(system, freq[:count], load))
-    near = vib + [_timed(lambda: system.transmitted_forces(freq, load))[0] for _ in range(3)]
+    near = vib + [_timed(lambda: vibiso.transmitted_forces(system, freq,
+                                                           load))[0] for _ in range(3)]
     _emit(case="P1", seconds_near_baseline=statistics.median(near), ndof=system.ndof,
           isolators=len(system.isolators), method=result.method,
           seconds=statistics.median(vib), cold_seconds=cold, floor_seconds=statistics.median(flo),
@@ -106,8 +109,8 @@ def _p2_analyses(system, freq):
     foundation = vibiso.Foundation.springs(grounded, [1e9, 1e9, 1e9], loss_factor=0.02)
     outputs = list(system.dof_labels)
     return {
-        "frf": lambda: system.frf(freq, inputs=["M1.Fz"], outputs=outputs),
-        "transmitted_forces": lambda: system.transmitted_forces(freq, "M1.Fz"),
+        "frf": lambda: vibiso.frf(system, freq, inputs=["M1.Fz"], outputs=outputs),
+        "transmitted_forces": lambda: vibiso.transmitted_forces(system, freq, "M1.Fz"),
         "load_response": lambda: vibiso.load_response(system, freq, point),
         "unbalance_response": lambda: against_speed(
             vibiso.unbalance_response, system, freq * 60,
@@ -158,12 +161,12 @@ def work_p2_forces(quick: bool) -> None:
 
     system = models.p2()
     freq = np.geomspace(1.0, 1000.0, 10_000)
-    t, result = _timed(lambda: system.transmitted_forces(freq, "M1.Fz"))
+    t, result = _timed(lambda: vibiso.transmitted_forces(system, freq, "M1.Fz"))
     peak = _peak_mb()
     count = 50 if quick else 200
     sample = np.geomspace(1.0, 1000.0, count)
     tb, reference = _timed(lambda: baseline.transmitted_forces(system, sample, "M1.Fz"))
-    check = system.transmitted_forces(sample, "M1.Fz").values
+    check = vibiso.transmitted_forces(system, sample, "M1.Fz").values
     _emit(case="P2 forces", ndof=system.ndof, method=result.method, seconds=t, peak_mb=peak,
           baseline_seconds=tb * len(freq) / count, baseline_frequencies=count,
           frequencies=len(freq), max_relative_difference=_relative(check, reference))
@@ -173,7 +176,7 @@ def work_p3_modes(quick: bool) -> None:
     import models
 
     system = models.p3()
-    t, modes = _timed(lambda: system.modes(n=60))
+    t, modes = _timed(lambda: vibiso.solve_modes(system, n=60))
     _emit(case="P3 modes", ndof=system.ndof, seconds=t, method=getattr(modes, "method", "-"),
           lowest_hz=float(modes.frequencies_hz[0]), peak_mb=_peak_mb())
 
@@ -191,7 +194,7 @@ def work_p3(quick: bool, how: str = "summary") -> None:
         t, (summed, method) = _timed(lambda: summed_vertical_force(system, freq, "M1.Fz"))
     else:
         def call():
-            forces = system.transmitted_forces(freq, "M1.Fz")
+            forces = vibiso.transmitted_forces(system, freq, "M1.Fz")
             return forces.summed_magnitude("Fz"), forces.method
         t, (summed, method) = _timed(call)
     record = dict(case=f"P3 {how}", ndof=system.ndof, isolators=len(system.isolators),
@@ -228,17 +231,17 @@ def work_large(quick: bool, step: str) -> None:
     elif step == "frf":
         f = [5.0, 12.0]
         start = time.perf_counter()
-        result = system.frf(f[:1], inputs=["B0_0.Fz"], outputs=["B0_0.z"])
+        result = vibiso.frf(system, f[:1], inputs=["B0_0.Fz"], outputs=["B0_0.z"])
         first = time.perf_counter() - start
         _emit(case="large frf", seconds=first, frequencies=1, method=result.method,
               peak_mb=_peak_mb())
         start = time.perf_counter()
-        result = system.frf(f, inputs=["B0_0.Fz"], outputs=["B0_0.z"])
+        result = vibiso.frf(system, f, inputs=["B0_0.Fz"], outputs=["B0_0.z"])
         _emit(case="large frf", seconds=first, frequencies=1, method=result.method,
               second_call_per_frequency=(time.perf_counter() - start) / len(f),
               peak_mb=_peak_mb())
     elif step == "modes":
-        t, modes = _timed(lambda: system.modes(n=30))
+        t, modes = _timed(lambda: vibiso.solve_modes(system, n=30))
         _emit(case="large modes", seconds=t, lowest_hz=float(modes.frequencies_hz[0]),
               method=getattr(modes, "method", "-"), peak_mb=_peak_mb())
 
@@ -261,7 +264,7 @@ def work_exudyn(quick: bool) -> None:
         ours, theirs = [], []
         for _ in range(repeat):
             start = time.perf_counter()
-            modes = vibiso.load(path).modes()
+            modes = vibiso.solve_modes(vibiso.load(path))
             ours.append(time.perf_counter() - start)
             start = time.perf_counter()
             frequencies = exudyn_models.eigenfrequencies_hz(system)
@@ -273,7 +276,7 @@ def work_exudyn(quick: bool) -> None:
         if exudyn_models.differs(system):
             same = exudyn_models.coincident(system)
             record["coincident_agreement"] = _relative(exudyn_models.eigenfrequencies_hz(same),
-                                                       same.modes().frequencies_hz)
+                                                       vibiso.solve_modes(same).frequencies_hz)
         _emit(**record)
 
 
@@ -282,8 +285,8 @@ def work_scaling(quick: bool, lower_mounts: int) -> None:
 
     system = models.raft_system(10, 10, lower_mounts, 5000.0, 60000.0, two_stage_lower=True)
     freq = np.geomspace(1.0, 1000.0, 20)
-    system.transmitted_forces(freq[:1], "M1.Fz")  # plans and caches, not timed
-    t, result = _timed(lambda: system.transmitted_forces(freq, "M1.Fz"))
+    vibiso.transmitted_forces(system, freq[:1], "M1.Fz")  # plans and caches, not timed
+    t, result = _timed(lambda: vibiso.transmitted_forces(system, freq, "M1.Fz"))
     _emit(case=f"scaling {lower_mounts}", ndof=system.ndof, lower_mounts=lower_mounts,
           method=result.method, seconds_per_frequency=t / len(freq), peak_mb=_peak_mb())
 

@@ -54,7 +54,7 @@ def work(quick: bool) -> list[dict]:
         values = {"k": 1.1e7}
         freq = [5.0 * n for n in range(1, 11)]
         cases = {
-            "load + modes": lambda: vibiso.load(path, parameters=values).modes(),
+            "load + modes": lambda: vibiso.solve_modes(vibiso.load(path, parameters=values)),
             "sensitivities: modes": lambda: vibiso.sensitivities(model, values=values,
                                                                  static=False),
             "sensitivities: modes + static": lambda: vibiso.sensitivities(model, values=values),

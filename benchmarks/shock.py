@@ -47,7 +47,7 @@ def _case(name: str, system, pulse, step: float, load: str, basis_fmax_hz=None) 
     shock_s = time.perf_counter() - start
     freq = np.geomspace(1.0, 1000.0, STEPS)
     start = time.perf_counter()
-    sweep = system.transmitted_forces(freq, load)
+    sweep = vibiso.transmitted_forces(system, freq, load)
     sweep_s = time.perf_counter() - start
     record = {"case": f"shock {name}", "dof": system.ndof, "steps": len(result.times_s) - 1,
               "shock_s": shock_s, "modes_s": modes_s, "sweep_s": sweep_s,

@@ -34,7 +34,7 @@ def measure(quick: bool = False, gradients: str = "auto") -> dict:
     single = []
     for _ in range(repeat):
         start = time.perf_counter()
-        vibiso.load(MODEL).modes()
+        vibiso.solve_modes(vibiso.load(MODEL))
         single.append(time.perf_counter() - start)
     start = time.perf_counter()
     result = optimise(model, study)

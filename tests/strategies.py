@@ -360,7 +360,7 @@ def systems(draw: st.DrawFn, *, max_bodies: int = 3, max_two_stage: int = 2,
 
 def natural_frequencies(system: vibiso.System) -> NDArray[np.float64]:
     """Natural frequencies (Hz), ascending, straight from scipy rather than vibiso.engine.modes."""
-    mats = system.matrices
+    mats = vibiso.assemble(system)
     eigenvalues = scipy.linalg.eigh(mats.stiffness, mats.mass, eigvals_only=True)
     return np.sqrt(np.clip(eigenvalues, 0.0, None)) / (2 * np.pi)
 

@@ -2,7 +2,7 @@
 public API whose every type is exported (docs/develop.md, "Import rules").
 
 The import graph is read from the source with ``ast``, so it sees the imports inside
-functions and methods too (``System.modes()`` importing the engine), which a graph of
+functions and methods too (``vibiso.solve_modes(System)`` importing the engine), which a graph of
 ``sys.modules`` after ``import vibiso`` would miss.  Imports under ``if TYPE_CHECKING:``
 are left out: they never run.
 """
@@ -212,7 +212,7 @@ def test_every_known_cycle_edge_is_on_a_cycle(graph):
 
 
 # The layers, lowest first (docs/develop.md, "Layers").  A module-level import goes to the
-# same layer or a lower one.  An import inside a function may go up (System.modes() runs
+# same layer or a lower one.  An import inside a function may go up (vibiso.solve_modes(System) runs
 # the engine, _repr_html_ draws with notebook) as long as it closes no circle, which
 # test_no_import_cycles checks.
 LAYERS: tuple[tuple[str, ...], ...] = (
@@ -529,7 +529,7 @@ def test_api_type_walk_finds_what_it_should():
     """The walk is not vacuous: it reaches results through System's methods and the
     classes inside results."""
     found = api_types()
-    assert vibiso.Modes in found and "System.modes" in found[vibiso.Modes]
+    assert vibiso.Modes in found and "solve_modes" in found[vibiso.Modes]
     assert vibiso.System in found and vibiso.Isolator in found
 
 

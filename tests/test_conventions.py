@@ -85,12 +85,12 @@ def test_the_method_check_can_fail():
 
 
 def test_every_result_records_the_method_that_ran(single_stage):
-    static = single_stage.static()[0]
+    static = vibiso.solve_static(single_stage)[0]
     assert static.method == "dense symmetric"
-    modes = single_stage.modes()
+    modes = vibiso.solve_modes(single_stage)
     mass = effective_mass(single_stage, modes)
     assert mass.method == modes.method
-    check = vibiso.check_forcing(single_stage, vibiso.Forcing("f", 17.0, {"machine.Fz": 1.0}))
+    (check,) = vibiso.check_forcing(single_stage, vibiso.Forcing("f", 17.0, {"machine.Fz": 1.0}))
     assert check.method in vibiso.engine.solvers.METHODS
     loss = rigid_insertion_loss(single_stage, FREQ, "machine.Fz", method="direct")
     assert loss.method == "direct"
@@ -199,11 +199,11 @@ def test_inputs_is_the_name_and_one_label_still_works(single_stage):
 
 @pytest.mark.parametrize("call", [
     lambda s: vibiso.frf(s, FREQ, ["machine.Fz"], ["machine.z"], "mobility"),
-    lambda s: s.frf(FREQ, ["machine.Fz"], ["machine.z"], "mobility"),
+    lambda s: vibiso.frf(s, FREQ, ["machine.Fz"], ["machine.z"], "mobility"),
     lambda s: vibiso.transmitted_forces(s, FREQ, "machine.Fz", None, "direct"),
-    lambda s: s.transmitted_forces(FREQ, "machine.Fz", None, "direct"),
+    lambda s: vibiso.transmitted_forces(s, FREQ, "machine.Fz", None, "direct"),
     lambda s: vibiso.solve_modes(s, 10.0),
-    lambda s: s.modes(10.0),
+    lambda s: vibiso.solve_modes(s, 10.0),
     lambda s: vibiso.load_response(s, FREQ, np.eye(s.ndof)[2], "direct"),
     lambda s: vibiso.acceleration_transmissibility(s, FREQ, (0, 0, 0)),
 ])
@@ -213,7 +213,7 @@ def test_options_are_keyword_only(single_stage, call):
 
 
 def test_effective_mass_is_mode_last_like_the_shapes(single_stage):
-    modes = single_stage.modes()
+    modes = vibiso.solve_modes(single_stage)
     mass = effective_mass(single_stage, modes)
     assert mass.masses.shape == (6, len(modes.frequencies_hz)) == (6, modes.shapes.shape[1])
     np.testing.assert_allclose(mass.mass_fractions, mass.masses / mass.totals[:, None])

@@ -14,7 +14,7 @@ def test_every_example_loads_and_has_no_rigid_body_mode():
     assert len(files) >= 4
     for path in files:
         system = vibiso.load(path)
-        assert system.modes().frequencies_hz.min() > 0, path.name
+        assert vibiso.solve_modes(system).frequencies_hz.min() > 0, path.name
 
 
 @pytest.fixture(scope="module")
@@ -27,13 +27,13 @@ def test_genset_vertical_modes_are_the_two_mass_closed_form(genset):
     m0, m1, k1, k2 = 3000.0, 1500.0, 6 * 1.26e6, 4 * 1.2e6
     a, b, c = m0 * m1, -(k1 * m1 + (k1 + k2) * m0), k1 * k2
     w2 = (-b + np.array([-1, 1]) * np.sqrt(b * b - 4 * a * c)) / (2 * a)
-    modes = genset.modes()
+    modes = vibiso.solve_modes(genset)
     z = [k for k, text in enumerate(modes.descriptions) if text.startswith("z translation")]
     np.testing.assert_allclose(modes.frequencies_hz[z], np.sqrt(w2) / (2 * np.pi), rtol=1e-12)
 
 
 def test_genset_static_loads_share_the_weight_equally(genset):
-    gravity = genset.static()[0]
+    gravity = vibiso.solve_static(genset)[0]
     for iso in gravity.isolators:
         share = 3000 * G / 6 if iso.name.startswith("U") else 4500 * G / 4
         k = 1.26e6 if iso.name.startswith("U") else 1.2e6
@@ -43,7 +43,7 @@ def test_genset_static_loads_share_the_weight_equally(genset):
 
 
 def test_genset_forcing_frequencies_from_rpm(genset):
-    checks = genset.check_forcing()
+    checks = vibiso.check_forcing(genset)
     assert [c.forcing.frequency_hz for c in checks] == pytest.approx([50.0, 50.0, 25.0, 20.0])
     # the idle order lies between the raft modes and must be warned about
     assert checks[3].warnings

@@ -17,18 +17,18 @@ TABLE6_GROUP_MEANS = [14.53, 17.17, 32.37, 120.83, 174.38, 193.47]
 
 
 def test_table6_lowest_six_frequencies(two_stage):
-    freq = two_stage.modes().frequencies_hz
+    freq = vibiso.solve_modes(two_stage).frequencies_hz
     assert len(freq) == 42
     assert np.round(freq[:6], 2).tolist() == TABLE6_LOWEST
 
 
 def test_table6_intermediate_group_means(two_stage):
-    groups = two_stage.modes().frequencies_hz[6:].reshape(6, 6)
+    groups = vibiso.solve_modes(two_stage).frequencies_hz[6:].reshape(6, 6)
     assert np.round(groups.mean(axis=1), 2).tolist() == TABLE6_GROUP_MEANS
 
 
 def test_table6_descriptions_of_machine_modes(two_stage):
-    text = two_stage.modes().descriptions
+    text = vibiso.solve_modes(two_stage).descriptions
     assert text[0] == "x translation of machine"
     assert text[1] == "y translation of machine"
     assert text[2] == "z translation of machine"
@@ -51,14 +51,14 @@ def test_table6_descriptions_of_machine_modes(two_stage):
     (5, "rx rotation of intermediate mass"),
 ])
 def test_table6_descriptions_of_intermediate_mass_groups(two_stage, group, phrase):
-    text = two_stage.modes().descriptions[6 + 6 * group:12 + 6 * group]
+    text = vibiso.solve_modes(two_stage).descriptions[6 + 6 * group:12 + 6 * group]
     # Table 6 describes each group of six as a whole; most of its modes must say it.
     assert sum(t.startswith(phrase) for t in text) >= 4, text
 
 
 def test_rafted_vertical_modes(rafted):
     """Text under Figure 8: z modes at 6.68 and 16.87 Hz with little motion elsewhere."""
-    modes = rafted.modes()
+    modes = vibiso.solve_modes(rafted)
     z_rows = [modes.dof_labels.index("machine.z"), modes.dof_labels.index("raft.z")]
     for target in (6.68, 16.87):
         k = int(np.argmin(abs(modes.frequencies_hz - target)))
@@ -78,16 +78,17 @@ def test_high_frequency_roll_off(request, name, slope, load):
     and from 3 f_max on it is within 1.5 dB/decade of it.
     """
     system = request.getfixturevalue(name)
-    f_max = system.modes().frequencies_hz.max()
+    f_max = vibiso.solve_modes(system).frequencies_hz.max()
     f = np.array([1.5, 15.0, 3.0, 30.0]) * f_max
-    db = 20 * np.log10(system.transmitted_forces(f, load).summed_magnitude("Fz"))
+    db = 20 * np.log10(vibiso.transmitted_forces(system, f, load).summed_magnitude("Fz"))
     assert db[1] - db[0] <= slope + 0.5
     assert db[3] - db[2] == pytest.approx(slope, abs=1.5)
 
 
 def test_figure9_static_limit_is_the_applied_force(paper_system):
     """At low frequency the foundation carries the whole 1 N (every mount pushes down)."""
-    force = paper_system.transmitted_forces([0.0, 0.01], "machine.Fz").summed_magnitude("Fz")
+    force = vibiso.transmitted_forces(paper_system, [0.0, 0.01],
+                                      "machine.Fz").summed_magnitude("Fz")
     assert force == pytest.approx([1.0, 1.0], rel=1e-4)
 
 
@@ -100,7 +101,7 @@ def test_figure9_static_limit_is_the_applied_force(paper_system):
 def test_figure9_resonances(request, name, peaks):
     system = request.getfixturevalue(name)
     f = np.geomspace(1, 1000, 20000)
-    force = system.transmitted_forces(f, "machine.Fz").summed_magnitude("Fz")
+    force = vibiso.transmitted_forces(system, f, "machine.Fz").summed_magnitude("Fz")
     maxima = argrelmax(force)[0]
     # Resonances amplify the 1 N; the sum of magnitudes also has small cusps
     # where one mount's force passes through zero, which are not resonances.
@@ -111,9 +112,9 @@ def test_figure9_resonances(request, name, peaks):
 @pytest.mark.slow
 def test_figure10_shows_the_17_32_and_193_hz_groups(two_stage):
     """'The effects of the modes at 17 Hz, 32 Hz, and 193 Hz can be seen in Figure 10.'"""
-    groups = two_stage.modes().frequencies_hz[6:].reshape(6, 6)
+    groups = vibiso.solve_modes(two_stage).frequencies_hz[6:].reshape(6, 6)
     f = np.geomspace(1, 1000, 40000)
-    force = two_stage.transmitted_forces(f, "machine.Mx").summed_magnitude("Fz")
+    force = vibiso.transmitted_forces(two_stage, f, "machine.Mx").summed_magnitude("Fz")
     peaks = f[argrelmax(force)[0]]
     for g in (1, 2, 5):
         low, high = groups[g].min() * 0.999, groups[g].max() * 1.001
@@ -127,7 +128,7 @@ def test_figure10_static_limit_balances_the_moment(single_stage, two_stage):
     """A 1 N m moment about x is carried by a couple of vertical forces at y = +-0.5 m
     (and the mounts' own rotational and inclined stiffness): their net is zero."""
     for system in (single_stage, two_stage):
-        result = system.transmitted_forces([0.0], "machine.Mx")
+        result = vibiso.transmitted_forces(system, [0.0], "machine.Mx")
         assert result.component("Fz").sum() == pytest.approx(0.0, abs=1e-12)
         assert result.resultant()[0, 3] == pytest.approx(1.0, rel=1e-10)
 
@@ -160,10 +161,11 @@ def test_single_stage_matrix_is_equations_3_to_9(single_stage):
         kxa += kx @ r.T                     # eq. 5
         kaa += r @ kx @ r.T + ka            # eq. 6
     expected = np.block([[kxx, kxa], [kxa.T, kaa]])
-    np.testing.assert_allclose(single_stage.matrices.stiffness, expected, rtol=1e-12, atol=1e-3)
+    np.testing.assert_allclose(vibiso.assemble(single_stage).stiffness, expected, rtol=1e-12,
+                               atol=1e-3)
     mass = np.diag([10000.0] * 3 + [10000 * (1 + 2.25) / 12, 10000 * (4 + 2.25) / 12,
                                     10000 * (4 + 1) / 12])
-    np.testing.assert_allclose(single_stage.matrices.mass, mass, rtol=1e-12)
+    np.testing.assert_allclose(vibiso.assemble(single_stage).mass, mass, rtol=1e-12)
 
 
 def test_two_stage_matrix_is_equations_16_to_34(two_stage):
@@ -190,7 +192,7 @@ def test_two_stage_matrix_is_equations_16_to_34(two_stage):
         # eq. 29: intermediate mass moment row
         k[ai, a0] -= ka
         k[ai, ai] += ka + ka
-    np.testing.assert_allclose(two_stage.matrices.stiffness, k, rtol=1e-12, atol=1e-3)
+    np.testing.assert_allclose(vibiso.assemble(two_stage).stiffness, k, rtol=1e-12, atol=1e-3)
 
 
 TABLE4_R1 = [(1, .85, .2), (1, -.85, .2), (0, .85, .2), (0, -.85, .2), (-1, .85, .2),
@@ -229,7 +231,7 @@ def test_rafted_matrix_is_equations_42_to_64(rafted):
         k[x1, a1] += kx @ r1j.T
         k[a1, x1] += r1j @ kx                       # eq. 54, lower part
         k[a1, a1] += ka + r1j @ kx @ r1j.T
-    np.testing.assert_allclose(rafted.matrices.stiffness, k, rtol=1e-12, atol=1e-3)
+    np.testing.assert_allclose(vibiso.assemble(rafted).stiffness, k, rtol=1e-12, atol=1e-3)
 
 
 def test_builders_make_the_same_systems_as_the_example_files(single_stage, two_stage, rafted):
@@ -249,6 +251,8 @@ def test_builders_make_the_same_systems_as_the_example_files(single_stage, two_s
     ]
     for made, loaded in zip(built, (single_stage, two_stage, rafted)):
         assert made.dof_labels == loaded.dof_labels
-        np.testing.assert_allclose(made.matrices.stiffness, loaded.matrices.stiffness,
+        np.testing.assert_allclose(vibiso.assemble(made).stiffness,
+                                   vibiso.assemble(loaded).stiffness,
                                    rtol=1e-12, atol=1e-6)
-        np.testing.assert_allclose(made.matrices.mass, loaded.matrices.mass, rtol=1e-12)
+        np.testing.assert_allclose(vibiso.assemble(made).mass, vibiso.assemble(loaded).mass,
+                                   rtol=1e-12)

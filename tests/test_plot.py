@@ -32,13 +32,13 @@ def _heights(container) -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def two_stage_modes(two_stage):
-    return two_stage.modes()
+    return vibiso.solve_modes(two_stage)
 
 
 # --- plot_modes, plot_mode_grid ---------------------------------------------------------
 
 def test_plot_modes_one_mode_draws_its_shape_column(single_stage):
-    modes = single_stage.modes()
+    modes = vibiso.solve_modes(single_stage)
     ax = plot.plot_modes(modes, mode=2)
     (bars,) = ax.containers
     assert np.array_equal(_heights(bars), modes.shapes[:, 2])
@@ -75,7 +75,7 @@ def test_plot_mode_grid_small_multiples(two_stage_modes):
 
 
 def test_plot_mode_grid_chosen_modes_all_dofs(rafted):
-    modes = rafted.modes()  # 12 DOF: every DOF is drawn
+    modes = vibiso.solve_modes(rafted)  # 12 DOF: every DOF is drawn
     fig = plot.plot_mode_grid(modes, modes_to_show=[11, 0, 4, 5])
     assert len(fig.axes) == 4  # a 2 x 3 grid with the two spare cells removed
     for k, ax in zip([11, 0, 4, 5], fig.axes):
@@ -97,7 +97,7 @@ def test_plot_modes_bad_arguments(two_stage_modes, kwargs, message):
 
 def test_plot_frf_lines_are_the_engine_db(two_stage):
     f = np.geomspace(1, 100, 50)
-    result = two_stage.frf(f, ["machine.Fz", "machine.Mx"], ["machine.z", "I1.mass.y"],
+    result = vibiso.frf(two_stage, f, ["machine.Fz", "machine.Mx"], ["machine.z", "I1.mass.y"],
                            kind="mobility")
     ax = plot.plot_frf(result, forcing_hz=[25.0])
     assert ax.get_xscale() == "log"
@@ -114,7 +114,7 @@ def test_plot_frf_lines_are_the_engine_db(two_stage):
 def test_plot_transmitted_is_the_summed_magnitude_in_db(single_stage):
     f = np.geomspace(1, 200, 60)
     # the direct solver keeps the symmetry's zeros exact (other paths leave 1e-17)
-    result = single_stage.transmitted_forces(f, "machine.Mx", method="direct")
+    result = vibiso.transmitted_forces(single_stage, f, "machine.Mx", method="direct")
     ax = plot.plot_transmitted(result, forcing_hz=(12.5, 50))
     curve, *marks = ax.lines
     assert np.array_equal(curve.get_xdata(), f)
@@ -180,11 +180,12 @@ def test_cli_defaults_draw_the_engine_numbers(tmp_path, monkeypatch, single_stag
     assert np.array_equal(forces.frequencies_hz, expected_grid)
     assert forces.excitation == {"machine.Fz": 1.0}
     np.testing.assert_array_equal(
-        forces.values, single_stage.transmitted_forces(expected_grid, "machine.Fz").values)
+        forces.values, vibiso.transmitted_forces(single_stage, expected_grid, "machine.Fz").values)
     assert (response.inputs, response.outputs, response.kind) == (
         ("machine.Fz",), ("machine.z",), "receptance")
     np.testing.assert_array_equal(
-        response.values, single_stage.frf(expected_grid, ["machine.Fz"], ["machine.z"]).values)
+        response.values, vibiso.frf(single_stage, expected_grid, ["machine.Fz"],
+                                    ["machine.z"]).values)
 
 
 @pytest.mark.parametrize(("argv", "message"), [
@@ -238,13 +239,13 @@ def test_modes_html_has_table6(two_stage_modes):
 
 def test_response_html_summaries(two_stage):
     f = np.geomspace(1, 50, 40)
-    result = two_stage.frf(f, ["machine.Fz"], ["machine.z", "machine.y"])
+    result = vibiso.frf(two_stage, f, ["machine.Fz"], ["machine.z", "machine.y"])
     text = result._repr_html_()
     magnitude = np.abs(result.select("machine.z", "machine.Fz"))
     peak = int(np.argmax(magnitude))
     assert "receptance" in text and "40 frequencies, 1 to 50 Hz" in text
     assert ["machine.z", "machine.Fz", f"{magnitude[peak]:.4g}", f"{f[peak]:.4g}"] in _rows(text)
-    forces = two_stage.transmitted_forces(f, {"machine.Fz": 1.0, "machine.Mx": 0.5})
+    forces = vibiso.transmitted_forces(two_stage, f, {"machine.Fz": 1.0, "machine.Mx": 0.5})
     text = forces._repr_html_()
     summed = forces.summed_magnitude("Fz")
     assert "6 grounded isolators" in text and "I6.lower" in text
@@ -257,9 +258,9 @@ def test_html_escapes_names():
     mount = vibiso.Isolator(name='<script>"', body_a="<b>&", point_a=[0, 0, 0],
                             stiffness=[1e4] * 6)
     system = vibiso.System(bodies=[body], isolators=[mount], name="a < b")
-    modes = system.modes()
-    result = system.frf([1.0, 2.0], ["<b>&.Fz"], ["<b>&.z"])
-    forces = system.transmitted_forces([1.0, 2.0], "<b>&.Fz")
+    modes = vibiso.solve_modes(system)
+    result = vibiso.frf(system, [1.0, 2.0], ["<b>&.Fz"], ["<b>&.z"])
+    forces = vibiso.transmitted_forces(system, [1.0, 2.0], "<b>&.Fz")
     for text in (system._repr_html_(), modes._repr_html_(), result._repr_html_(),
                  forces._repr_html_()):
         assert "<b>&" not in text and "<script>" not in text

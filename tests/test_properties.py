@@ -40,7 +40,7 @@ def _loads(system: vibiso.System) -> list[str]:
 
 def _mass_scale(system: vibiso.System) -> NDArray[np.float64]:
     """``sqrt(diag(M))``: scales an FRF matrix to comparable, unit-free-ish entries."""
-    return np.sqrt(np.diag(system.matrices.mass))
+    return np.sqrt(np.diag(vibiso.assemble(system).mass))
 
 
 def _assert_close_scaled(actual: NDArray[np.complex128], desired: NDArray[np.complex128],
@@ -118,7 +118,7 @@ def test_matrices_are_symmetric_and_definite(system: vibiso.System) -> None:
     """M and K are symmetric, M is positive definite, K, the structural and the viscous
     damping matrices are positive semi-definite: each is a sum of ``L^T k L`` with a
     symmetric positive semi-definite element matrix ``k`` (and ``eta >= 0``)."""
-    mats = system.matrices
+    mats = vibiso.assemble(system)
     for matrix in (mats.mass, mats.stiffness, mats.structural, mats.damping):
         assert_allclose(matrix, matrix.T, rtol=0, atol=1e-12 * np.abs(matrix).max())
     assert np.linalg.eigvalsh(mats.mass).min() > 0
@@ -133,7 +133,7 @@ def test_matrices_equal_virtual_work(system: vibiso.System) -> None:
     """K, the structural and the damping matrix are the Hessians of the isolators'
     strain (and dissipation) energy ``1/2 d^T k d`` with the deflection ``d`` built from
     cross products in local axes (a second method); M is ``blockdiag(m I, inertia)``."""
-    mats = system.matrices
+    mats = vibiso.assemble(system)
     stiffness, structural, damping = (np.zeros((system.ndof, system.ndof)) for _ in range(3))
     for iso in system.isolators:
         g = _local_deflections(system, iso)
@@ -159,8 +159,8 @@ def test_modes_are_orthonormal(system: vibiso.System) -> None:
     """The modes solve ``K phi = w^2 M phi``: ascending non-negative frequencies,
     ``Phi^T M Phi = I``, ``Phi^T K Phi = diag(w^2)``, and energy fractions that are
     shares of 1 (per body never negative: ``phi_b^T M_b phi_b`` with ``M_b`` definite)."""
-    mats = system.matrices
-    modes = system.modes()
+    mats = vibiso.assemble(system)
+    modes = vibiso.solve_modes(system)
     freq, phi = modes.frequencies_hz, modes.shapes
     assert len(modes) == system.ndof == phi.shape[1]
     assert np.all(freq >= 0) and np.all(np.diff(freq) >= 0)
@@ -185,7 +185,7 @@ def test_frf_is_reciprocal(system: vibiso.System, data: st.DataObject) -> None:
     (``x`` <-> ``Fx``, ..., ``rz`` <-> ``Mz``), damping included, because the dynamic
     stiffness ``K (1 + i eta) + i w C - w^2 M`` is complex symmetric (no conjugate)."""
     freq = np.concatenate([[0.0], data.draw(off_resonance_frequencies(system))])
-    h = system.frf(freq, _loads(system), system.dof_labels).values
+    h = vibiso.frf(system, freq, _loads(system), system.dof_labels).values
     _assert_close_scaled(h, np.swapaxes(h, 1, 2), _mass_scale(system), rtol=1e-10)
 
 
@@ -208,10 +208,10 @@ def test_static_frf_is_inverse_stiffness(system: vibiso.System, data: st.DataObj
     cols = data.draw(st.lists(st.integers(0, n - 1), min_size=1, max_size=n, unique=True))
     inputs = [_loads(system)[j] for j in cols]
     outputs = [system.dof_labels[i] for i in rows]
-    flexibility = np.linalg.inv(system.matrices.stiffness)
-    full = system.frf(0.0, _loads(system), system.dof_labels).values
+    flexibility = np.linalg.inv(vibiso.assemble(system).stiffness)
+    full = vibiso.frf(system, 0.0, _loads(system), system.dof_labels).values
     _assert_close_scaled(full, flexibility[None], _mass_scale(system), rtol=1e-10)
-    picked = system.frf(0.0, inputs, outputs).values[0]
+    picked = vibiso.frf(system, 0.0, inputs, outputs).values[0]
     # the same numbers, to rounding (solver paths may sum in a different order)
     assert_allclose(picked, full[0][np.ix_(rows, cols)], rtol=1e-9,
                     atol=1e-12 * np.abs(full).max())
@@ -225,7 +225,7 @@ def test_static_frf_ignores_structural_damping() -> None:
     spring = vibiso.Isolator(name="I1", body_a="m", point_a=[0.0, 0.0, 0.0],
                              stiffness=[1e5] * 3 + [1e3] * 3, loss_factor=0.3)
     system = vibiso.System(bodies=(body,), isolators=(spring,))
-    assert_allclose(system.frf(0.0, ["m.Fz"], ["m.z"]).values[0, 0, 0], 1e-5, rtol=1e-12)
+    assert_allclose(vibiso.frf(system, 0.0, ["m.Fz"], ["m.z"]).values[0, 0, 0], 1e-5, rtol=1e-12)
 
 
 @PROPERTY
@@ -234,9 +234,9 @@ def test_frf_equals_inverse_dynamic_stiffness(system: vibiso.System,
                                               data: st.DataObject) -> None:
     """At f > 0 the receptance is the inverse of the dynamic stiffness assembled here from
     the matrices, ``K + i S + i w C - w^2 M`` (``numpy.linalg.inv``, a second solver)."""
-    mats = system.matrices
+    mats = vibiso.assemble(system)
     freq = data.draw(off_resonance_frequencies(system))
-    h = system.frf(freq, _loads(system), system.dof_labels).values
+    h = vibiso.frf(system, freq, _loads(system), system.dof_labels).values
     omega = 2 * np.pi * freq
     reference = np.array([
         np.linalg.inv(mats.stiffness + 1j * mats.structural + 1j * w * mats.damping
@@ -252,7 +252,7 @@ def test_moving_the_model_changes_nothing(system: vibiso.System,
                                           shift: NDArray[np.float64]) -> None:
     """Only relative positions enter the physics: moving every body and point by the
     same vector keeps the frequencies and each body's share of every mode's energy."""
-    before, after = system.modes(), _moved(system, shift).modes()
+    before, after = vibiso.solve_modes(system), vibiso.solve_modes(_moved(system, shift))
     fmax = before.frequencies_hz.max()
     assert_allclose(after.frequencies_hz, before.frequencies_hz, rtol=1e-9, atol=1e-12 * fmax)
     assert_allclose(_energy_by_cluster(after, before), _energy_by_cluster(before), rtol=0,
@@ -269,10 +269,11 @@ def test_turning_the_model_changes_nothing(system: vibiso.System,
     turned = _turned(system, rot)
     q = np.kron(np.eye(2 * len(system.bodies)), rot)
     for name in ("mass", "stiffness", "structural", "damping"):
-        original, new = getattr(system.matrices, name), getattr(turned.matrices, name)
+        original, new = getattr(vibiso.assemble(system), name), getattr(vibiso.assemble(turned),
+                                                                        name)
         assert_allclose(new, q @ original @ q.T, rtol=0,
                         atol=1e-12 * max(np.abs(original).max(), 1e-300))
-    before, after = system.modes(), turned.modes()
+    before, after = vibiso.solve_modes(system), vibiso.solve_modes(turned)
     fmax = before.frequencies_hz.max()
     assert_allclose(after.frequencies_hz, before.frequencies_hz, rtol=1e-9, atol=1e-12 * fmax)
     assert_allclose(_energy_by_cluster(after, before), _energy_by_cluster(before), rtol=0,
@@ -325,7 +326,7 @@ def test_axisymmetric_isolator_ignores_turn_about_its_axis(system: vibiso.System
         elements[n] = element
         return replace(system, isolators=tuple(elements))
 
-    a, b = with_element(symmetric).matrices, with_element(spun).matrices
+    a, b = vibiso.assemble(with_element(symmetric)), vibiso.assemble(with_element(spun))
     for name in ("stiffness", "structural", "damping"):
         desired = getattr(a, name)
         assert_allclose(getattr(b, name), desired, rtol=0,
@@ -345,9 +346,9 @@ def test_isolator_frame_is_a_change_of_basis(system: vibiso.System, g: NDArray[n
                       damping=g6.T @ iso.damping @ g6)
     elements = list(system.isolators)
     elements[n] = rebased
-    other = replace(system, isolators=tuple(elements)).matrices
+    other = vibiso.assemble(replace(system, isolators=tuple(elements)))
     for name in ("stiffness", "structural", "damping"):
-        desired = getattr(system.matrices, name)
+        desired = getattr(vibiso.assemble(system), name)
         assert_allclose(getattr(other, name), desired, rtol=0,
                         atol=1e-12 * max(np.abs(desired).max(), 1e-300))
 
@@ -357,7 +358,7 @@ def test_isolator_frame_is_a_change_of_basis(system: vibiso.System, g: NDArray[n
 def _body_motions(system: vibiso.System, freq: NDArray[np.float64],
                   load: str) -> NDArray[np.complex128]:
     """``(nfreq, nbodies, 6)`` receptance of every body's CoG motion to ``load``."""
-    h = system.frf(freq, [load], system.dof_labels).values[:, :, 0]
+    h = vibiso.frf(system, freq, [load], system.dof_labels).values[:, :, 0]
     return h.reshape(len(freq), len(system.bodies), len(DOF_NAMES))
 
 
@@ -376,7 +377,7 @@ def test_ground_force_balances_inertia(system: vibiso.System, data: st.DataObjec
     masses = np.array([b.mass for b in system.bodies])
     inertial = omega2[:, None] * np.einsum("b,fbi->fi", masses, x)
     applied = np.eye(3)[component]
-    transmitted = system.transmitted_forces(freq, load)
+    transmitted = vibiso.transmitted_forces(system, freq, load)
     scale = 1.0 + np.abs(transmitted.values[..., :3]).sum(axis=1).max(axis=1)
     error = transmitted.resultant()[:, :3] - (applied + inertial)
     assert np.all(np.abs(error) <= 1e-11 * scale[:, None])
@@ -405,7 +406,7 @@ def test_ground_moment_balances_angular_inertia(system: vibiso.System,
                + np.einsum("b,fbi->fi", masses, np.cross(cogs[None], x)))
     unit = np.eye(6)[component]
     applied = unit[3:] + np.cross(body.cog, unit[:3])
-    transmitted = system.transmitted_forces(freq, load)
+    transmitted = vibiso.transmitted_forces(system, freq, load)
     moments = transmitted.values[..., 3:] + np.cross(transmitted.points[None],
                                                      transmitted.values[..., :3])
     scale = 1.0 + np.abs(moments).sum(axis=1).max(axis=1)

@@ -6,7 +6,7 @@ location, orientation, stiffness and damping.
 
 >>> import vibiso
 >>> system = vibiso.load("examples/paper_two_stage.toml")    # doctest: +SKIP
->>> system.modes().frequencies_hz[:3].round(2)                # doctest: +SKIP
+>>> solve_modes(system).frequencies_hz[:3].round(2)                # doctest: +SKIP
 array([3.46, 4.93, 7.55])
 """
 

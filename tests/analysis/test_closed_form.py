@@ -24,13 +24,14 @@ def test_mass_on_one_spring_frequencies():
     inertia = dict(zip(["rx", "ry", "rz"], INERTIA))
     expected = sorted(np.sqrt(stiffness[d] / (inertia[d] if d.startswith("r") else MASS))
                       / (2 * np.pi) for d in stiffness)
-    np.testing.assert_allclose(_on_one_spring().modes().frequencies_hz, expected, rtol=1e-12)
+    np.testing.assert_allclose(vibiso.solve_modes(_on_one_spring()).frequencies_hz, expected,
+                               rtol=1e-12)
 
 
 def test_mass_on_one_spring_axial_along_x():
     """With p turned to global x, the axial stiffness acts along x."""
     axes = vibiso.isolator_axes(axes={"p": [1, 0, 0], "q": [0, 1, 0]})
-    f = _on_one_spring(axes=axes).frf([0.0], ["m.Fx"], ["m.x"]).values[0, 0, 0]
+    f = vibiso.frf(_on_one_spring(axes=axes), [0.0], ["m.Fx"], ["m.x"]).values[0, 0, 0]
     assert f == pytest.approx(1 / K_LOCAL[0], rel=1e-12)
 
 
@@ -43,7 +44,7 @@ def test_mass_on_one_spring_frf_with_both_dampings(kind):
     # hysteretic damping is eta sign(w): none at 0 Hz
     receptance = 1 / (K_LOCAL[0] * (1 + 1j * eta * np.sign(w)) + 1j * w * c - w**2 * MASS)
     factor = {"receptance": 1, "mobility": 1j * w, "accelerance": -w**2}[kind]
-    got = system.frf(f, ["m.Fz"], ["m.z"], kind=kind).values[:, 0, 0]
+    got = vibiso.frf(system, f, ["m.Fz"], ["m.z"], kind=kind).values[:, 0, 0]
     np.testing.assert_allclose(got, factor * receptance, rtol=1e-12, atol=1e-300)
 
 
@@ -54,7 +55,7 @@ def test_mass_on_one_spring_force_transmissibility():
     w = 2 * np.pi * f
     k = K_LOCAL[0] * (1 + 1j * eta) + 1j * w * c
     expected = k / (k - w**2 * MASS)
-    got = system.transmitted_forces(f, "m.Fz").component("Fz")[:, 0]
+    got = vibiso.transmitted_forces(system, f, "m.Fz").component("Fz")[:, 0]
     np.testing.assert_allclose(got, expected, rtol=1e-12)
 
 
@@ -75,7 +76,7 @@ def test_body_on_four_mounts_at_cog_height():
         "rz": 4 * (kq * b**2 + kr * a**2 + krp) / izz,
     }
     expected = sorted(np.sqrt(list(omega2.values())) / (2 * np.pi))
-    np.testing.assert_allclose(system.modes().frequencies_hz, expected, rtol=1e-12)
+    np.testing.assert_allclose(vibiso.solve_modes(system).frequencies_hz, expected, rtol=1e-12)
 
 
 def _uniaxial_two_stage(m0, m1, k1, k2, eta1=0.0, eta2=0.0):
@@ -96,7 +97,7 @@ def test_uniaxial_two_stage_natural_frequencies():
     # det([[k1 - w2 m0, -k1], [-k1, k1 + k2 - w2 m1]]) = 0
     a, b, c = m0 * m1, -(k1 * m1 + (k1 + k2) * m0), k1 * k2
     w2 = np.array([(-b - s * np.sqrt(b * b - 4 * a * c)) / (2 * a) for s in (1, -1)])
-    freq = _uniaxial_two_stage(m0, m1, k1, k2).modes()
+    freq = vibiso.solve_modes(_uniaxial_two_stage(m0, m1, k1, k2))
     z_modes = [k for k in range(len(freq)) if
                freq.kinetic_energy[[2, 8], k].sum() > 0.999]  # m0.z and I.mass.z
     np.testing.assert_allclose(freq.frequencies_hz[z_modes], np.sqrt(w2) / (2 * np.pi),
@@ -110,7 +111,7 @@ def test_uniaxial_two_stage_transmissibility_with_loss_factors():
     w = 2 * np.pi * f
     c1, c2 = k1 * (1 + 1j * eta1), k2 * (1 + 1j * eta2)
     expected = c1 * c2 / ((c1 - w**2 * m0) * (c1 + c2 - w**2 * m1) - c1**2)
-    got = system.transmitted_forces(f, "m0.Fz").component("Fz")[:, 0]
+    got = vibiso.transmitted_forces(system, f, "m0.Fz").component("Fz")[:, 0]
     np.testing.assert_allclose(got, expected, rtol=1e-10)
     # and the asymptote: -80 dB/decade, i.e. |T| ~ |c1 c2| / (w^4 m0 m1)
     assert abs(got[-1]) == pytest.approx(abs(c1 * c2) / (w[-1] ** 4 * m0 * m1), rel=2e-3)

@@ -59,9 +59,9 @@ def _analyses(system, freq):
     base = BaseMotion(acceleration=[0.1, 0.0, 1.0, 0.0, 0.2j, 0.0], about=[0.3, 0.0, -0.2])
     grid = np.unique(freq)
     dofs = list(system.dof_labels)
-    yield ("frf", lambda m: system.frf(freq, labels, dofs, method=m),
+    yield ("frf", lambda m: vibiso.frf(system, freq, labels, dofs, method=m),
            lambda a, b: _close(a.values, b.values))
-    yield ("transmitted", lambda m: system.transmitted_forces(
+    yield ("transmitted", lambda m: vibiso.transmitted_forces(system,
         freq, {labels[0]: 1.0, labels[1]: 0.5j}, method=m), lambda a, b: _close(a.values, b.values))
     yield ("load", lambda m: load_response(system, freq, load, method=m), _same_load_response)
     yield ("unbalance", lambda m: unbalance_response(system, 60 * freq, unbalance, method=m),

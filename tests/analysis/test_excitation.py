@@ -54,7 +54,7 @@ def test_force_at_a_point_equals_force_and_moment_at_the_cog(rafted):
     unit = direction / np.linalg.norm(direction)
     freq = np.geomspace(0.5, 80, 40)
     got = load_response(rafted, freq, PointLoad("machine", point, direction, amplitude=2 - 1j))
-    h = rafted.frf(freq, [f"machine.{name}" for name in LOADS], list(rafted.dof_labels))
+    h = vibiso.frf(rafted, freq, [f"machine.{name}" for name in LOADS], list(rafted.dof_labels))
     equivalent = (2 - 1j) * np.concatenate([unit, np.cross(point - machine.cog, unit)])
     expected = h.values @ equivalent
     np.testing.assert_allclose(got.displacements[..., 0], expected, rtol=1e-10,
@@ -76,7 +76,7 @@ def test_transmitted_forces_match_the_response_module(rafted):
     freq = np.geomspace(1, 60, 20)
     cog = rafted.body("machine").cog
     ours = load_response(rafted, freq, PointLoad("machine", cog, [0, 0, 1])).transmitted_forces()
-    theirs = rafted.transmitted_forces(freq, "machine.Fz")
+    theirs = vibiso.transmitted_forces(rafted, freq, "machine.Fz")
     assert ours.isolators == theirs.isolators
     np.testing.assert_allclose(ours.values, theirs.values, rtol=1e-12,
                                atol=1e-12 * np.abs(theirs.values).max())
@@ -242,10 +242,10 @@ def test_ground_translation_equals_the_relative_motion_formulation(system, data)
     and the absolute acceleration is ``r_a + w^2 H M r_a`` per unit base acceleration."""
     freq = data.draw(off_resonance_frequencies(system, count=2))
     w = angular(freq)
-    h = system.frf(freq, [f"{b.name}.{load}" for b in system.bodies for load in LOADS],
+    h = vibiso.frf(system, freq, [f"{b.name}.{load}" for b in system.bodies for load in LOADS],
                    list(system.dof_labels)).values
     t = acceleration_transmissibility(system, freq)
-    mass = system.matrices.mass
+    mass = vibiso.assemble(system).mass
     for j, label in enumerate(("ground.x", "ground.y", "ground.z")):
         rigid = np.tile(np.eye(6)[j], len(system.bodies))
         expected = rigid + w[:, None] ** 2 * (h @ (mass @ rigid))
@@ -372,7 +372,7 @@ def test_model_file_point_load_is_its_cog_equivalent():
     assert system.forcing[0].excitation == {"machine.Fz": 50.0, "machine.My": -25.0}
     labelled = vibiso.load(_with_forcing(input={"machine.Fz": 1.0, "machine.My": -0.5},
                                          amplitude=50.0))
-    a, b = system.check_forcing()[0], labelled.check_forcing()[0]
+    a, b = vibiso.check_forcing(system)[0], vibiso.check_forcing(labelled)[0]
     assert a.transmitted == pytest.approx(b.transmitted, rel=1e-12)
     moment = vibiso.load(_with_forcing(load={"body": "machine", "point": [9, 9, 9],
                                              "direction": [1, 0, 0], "kind": "moment"}))

@@ -12,7 +12,7 @@ def test_isolation_of_a_mass_on_a_spring_is_the_closed_form():
     fn = np.sqrt(k / m) / (2 * np.pi)
     system = vibiso.System((vibiso.RigidBody("m", m, [1, 1, 1]),),
                            (vibiso.Isolator("k", "m", [0, 0, 0], [k, 2 * k, 3 * k, 1, 2, 3]),))
-    check = check_forcing(system, Forcing("3 x f_n", 3 * fn, "m.Fz", amplitude=250.0))
+    (check,) = check_forcing(system, Forcing("3 x f_n", 3 * fn, "m.Fz", amplitude=250.0))
     assert check.transmissibility == pytest.approx(1 / 8, rel=1e-12)  # |1 / (1 - 9)|
     assert check.isolation_db == pytest.approx(20 * np.log10(8), rel=1e-12)
     assert check.transmitted == pytest.approx(250 / 8, rel=1e-12)
@@ -20,10 +20,10 @@ def test_isolation_of_a_mass_on_a_spring_is_the_closed_form():
 
 
 def test_warns_only_for_modes_the_load_excites(single_stage):
-    modes = single_stage.modes()
+    modes = vibiso.solve_modes(single_stage)
     z_mode = 2  # 11.11 Hz: z translation; rz at 15.88 Hz is inside the band too
     f = 1.1 * modes.frequencies_hz[z_mode]
-    check = check_forcing(single_stage, Forcing("blade pass", f, "machine.Fz"), modes)
+    (check,) = check_forcing(single_stage, Forcing("blade pass", f, "machine.Fz"), modes=modes)
     in_band = [k for k, fk in enumerate(modes.frequencies_hz)
                if 1 / np.sqrt(2) <= f / fk <= np.sqrt(2)]
     assert len(in_band) > 1

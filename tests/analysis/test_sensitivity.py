@@ -177,12 +177,12 @@ INPUTS = {"machine.Fz": 1.0, "machine.My": 0.3j}
 
 
 def _quantities(system: vibiso.System) -> dict[str, np.ndarray]:
-    modes = system.modes()
-    static = system.static()
+    modes = vibiso.solve_modes(system)
+    static = vibiso.solve_static(system)
     return {
         "natural_hz": modes.frequencies_hz,
         "kinetic_energy": modes.kinetic_energy,
-        "transmitted": system.transmitted_forces(FREQ, INPUTS, method="direct").values,
+        "transmitted": vibiso.transmitted_forces(system, FREQ, INPUTS, method="direct").values,
         "static_forces": np.array([[i.forces for i in r.isolators] for r in static]),
         "static_deflections": np.array([[i.deflection for i in r.isolators] for r in static]),
         "static_displacements": np.array([r.displacements for r in static]),
@@ -263,7 +263,8 @@ def test_magnitude_derivative(rich):
     j = result.index("k")
 
     def magnitude(system):
-        return {"m": np.abs(system.transmitted_forces(FREQ, INPUTS, method="direct").values)}
+        return {"m": np.abs(vibiso.transmitted_forces(system, FREQ, INPUTS,
+                                                      method="direct").values)}
 
     reference = _central(model, "k", magnitude)["m"]
     assert_derivative(result.d_transmitted_magnitude[..., j], reference, "d|T|/dk")
@@ -326,13 +327,14 @@ def test_random_models_agree_with_central_differences(seed):
     model = vibiso.ParametrisedModel.read(tomllib.loads(_random_model(seed)))
     inputs = {"machine.Fx": 0.5, "machine.Fz": 1.0, "machine.Mz": 0.2}
     system = model.system()
-    top = system.modes().frequencies_hz[-1]
+    top = vibiso.solve_modes(system).frequencies_hz[-1]
     freq = [0.3 * top, 1.7 * top]
 
     def quantities(system):
-        modes, static = system.modes(), system.static()[0]
+        modes, static = vibiso.solve_modes(system), vibiso.solve_static(system)[0]
         return {"natural_hz": modes.frequencies_hz, "kinetic_energy": modes.kinetic_energy,
-                "transmitted": system.transmitted_forces(freq, inputs, method="direct").values,
+                "transmitted": vibiso.transmitted_forces(system, freq, inputs,
+                                                         method="direct").values,
                 "static_forces": np.array([i.forces for i in static.isolators]),
                 "static_deflections": np.array([i.deflection for i in static.isolators])}
 
@@ -357,7 +359,7 @@ def symmetric():
 
 
 def _eigenvalues(system):
-    return {"lambda": (2 * np.pi * system.modes().frequencies_hz) ** 2}
+    return {"lambda": (2 * np.pi * vibiso.solve_modes(system).frequencies_hz) ** 2}
 
 
 def test_repeated_modes_are_found(symmetric):
@@ -376,7 +378,8 @@ def test_a_parameter_that_keeps_the_symmetry_has_the_central_difference(symmetri
     reference = _central(model, name, _eigenvalues)["lambda"]
     assert_derivative(result.d_eigenvalues[:, j], reference, name)
     simple = [2, 3]
-    energy, noise = _central(model, name, lambda s: {"e": s.modes().kinetic_energy})["e"]
+    energy, noise = _central(model, name,
+                             lambda s: {"e": vibiso.solve_modes(s).kinetic_energy})["e"]
     assert_derivative(result.d_kinetic_energy[:, simple, j], (energy[:, simple], noise), name)
 
 
@@ -406,10 +409,10 @@ def test_the_group_derivatives_are_the_projected_eigenvalues(symmetric):
     p = model.parameters["k1"]
     h = 1e-3 * p
     base = model.system()
-    modes = base.modes()
+    modes = vibiso.solve_modes(base)
     group = modes.shapes[:, [4, 5]]
-    dk = (model.system({"k1": p + h}).matrices.stiffness
-          - model.system({"k1": p - h}).matrices.stiffness) / (2 * h)  # K is linear in k1
+    dk = (vibiso.assemble(model.system({"k1": p + h})).stiffness
+          - vibiso.assemble(model.system({"k1": p - h})).stiffness) / (2 * h)  # K is linear in k1
     expected = np.linalg.eigvalsh(group.T @ dk @ group)
     np.testing.assert_allclose(result.d_eigenvalues[[4, 5], j], expected, rtol=1e-7)
 
@@ -475,7 +478,8 @@ def test_docs_example_runs_and_says_what_it_shows(monkeypatch):
     exec(compile(block, "docs/sensitivities.md", "exec"), namespace)
     s, relative = namespace["s"], namespace["relative"]
     model = namespace["model"]
-    reference, _ = _central(model, "beta", lambda system: {"f": system.modes().frequencies_hz})["f"]
+    reference, _ = _central(model, "beta",
+                            lambda system: {"f": vibiso.solve_modes(system).frequencies_hz})["f"]
     np.testing.assert_allclose(s.d_natural_hz[:, s.index("beta")], reference, rtol=1e-6,
                                atol=1e-9)
     flat = " ".join(text.split())
@@ -515,7 +519,7 @@ def test_frequency_tables_in_the_transmitted_forces():
     freq, inputs = [4.0, 15.0, 60.0], {"block.Fx": 1.0, "block.Fz": 0.5}
 
     def forces(system):
-        return {"t": system.transmitted_forces(freq, inputs, method="direct").values}
+        return {"t": vibiso.transmitted_forces(system, freq, inputs, method="direct").values}
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RepeatedModeWarning)

@@ -10,7 +10,7 @@ G = 9.81
 
 
 def test_vertical_mount_loads_sum_to_the_total_weight(paper_system):
-    (gravity,) = paper_system.static()
+    (gravity,) = vibiso.solve_static(paper_system)
     weight = paper_system.total_mass * G
     assert gravity.ground_reaction[2] == pytest.approx(-weight, rel=1e-12)
     assert gravity.applied[2] == pytest.approx(-weight, rel=1e-12)
@@ -25,7 +25,7 @@ def test_inclined_mounts_of_the_paper_carry_load_by_closed_form(single_stage):
     kp, kr, theta = 1e7, 2.5e6, np.radians(30)
     k_v = kp * np.cos(theta) ** 2 + kr * np.sin(theta) ** 2
     delta = 10000 * G / (6 * k_v)
-    (gravity,) = single_stage.static()
+    (gravity,) = vibiso.solve_static(single_stage)
     z = gravity.displacements[gravity.dof_labels.index("machine.z")]
     assert z == pytest.approx(-delta, rel=1e-12)
     for iso in gravity.isolators:
@@ -43,7 +43,7 @@ def test_lever_rule_with_an_offset_cog():
     # no rotational stiffness in the mounts, or the split is not the pure lever rule
     isolators = [vibiso.Isolator(f"I{n}", "m", [x, y, 0], [k, k, k, 0, 0, 0])
                  for n, (x, y) in enumerate([(-a, -1), (-a, 1), (a, -1), (a, 1)])]
-    (gravity,) = vibiso.System((body,), tuple(isolators)).static()
+    (gravity,) = vibiso.solve_static(vibiso.System((body,), tuple(isolators)))
     loads = [iso.axial_load for iso in gravity.isolators]
     expected_left = weight * (a - c) / (2 * a) / 2
     expected_right = weight * (a + c) / (2 * a) / 2
@@ -58,7 +58,7 @@ def test_two_stage_lower_spring_also_carries_the_intermediate_mass():
              for n, (x, y) in enumerate([(-1, -1), (-1, 1), (1, -1), (1, 1)])]
     system = vibiso.System((body, *[p[0] for p in parts]),
                            tuple(s for p in parts for s in p[1:]))
-    (gravity,) = system.static()
+    (gravity,) = vibiso.solve_static(system)
     for n in range(4):
         assert gravity.isolator(f"I{n}.upper").axial_load == pytest.approx(m0 * G / 4, rel=1e-10)
         assert gravity.isolator(f"I{n}.lower").axial_load == pytest.approx((m0 / 4 + m1) * G,
@@ -70,7 +70,7 @@ def test_load_cases_balance_force_and_moment(two_stage):
     cases = [LoadCase("3 g lateral", [0, 3 * G, 0]), LoadCase("torque", loads={"machine.Mx": 2e3}),
              LoadCase("torque alone", loads={"machine.Mz": -5e2}, gravity=False)]
     system = vibiso.System(two_stage.bodies, two_stage.isolators, load_cases=cases)
-    results = system.static()
+    results = vibiso.solve_static(system)
     assert [r.case for r in results] == ["gravity", "3 g lateral", "torque", "torque alone"]
     for r in results:
         np.testing.assert_allclose(r.ground_reaction, r.applied, rtol=1e-10, atol=1e-6)
@@ -86,7 +86,7 @@ def test_flags_for_tension_overload_and_deflection(single_stage):
              for iso in single_stage.isolators]
     system = vibiso.System(single_stage.bodies, tuple(rated),
                            load_cases=[LoadCase("3 g lateral", [0, 3 * G, 0])])
-    gravity, lateral = system.static()
+    gravity, lateral = vibiso.solve_static(system)
     # gravity: 17,427 N each > 17,000 N rated; 2.01 mm < 2.1 mm
     assert all(iso.flags == ("overloaded: 1.743e+04 N > rated 1.7e+04 N",)
                for iso in gravity.isolators)
@@ -98,4 +98,4 @@ def test_flags_for_tension_overload_and_deflection(single_stage):
 def test_a_model_without_equilibrium_is_an_error():
     free = vibiso.System((vibiso.RigidBody("m", 1.0, [1, 1, 1]),), ())
     with pytest.raises(vibiso.AnalysisError, match="no static equilibrium"):
-        free.static()
+        vibiso.solve_static(free)

@@ -44,7 +44,7 @@ def fails(capsys, *argv: str) -> str:
 
 def test_modes_json_keeps_its_keys_and_adds_type_and_method(capsys):
     data = json.loads(run(capsys, "modes", RAFTED, "--json"))
-    modes = vibiso.load(RAFTED).modes()
+    modes = vibiso.solve_modes(vibiso.load(RAFTED))
     assert data["type"] == "Modes" and data["method"] == modes.method
     assert data["frequencies_hz"] == modes.frequencies_hz.tolist()   # to the last digit
     assert np.array_equal(data["shapes"], modes.shapes)
@@ -54,7 +54,7 @@ def test_modes_json_keeps_its_keys_and_adds_type_and_method(capsys):
 
 def test_modes_csv_one_row_per_mode_with_its_shape(capsys):
     header, body = rows_of(run(capsys, "modes", TWO_STAGE, "--csv"))
-    modes = vibiso.load(TWO_STAGE).modes()
+    modes = vibiso.solve_modes(vibiso.load(TWO_STAGE))
     assert header[:3] == ["mode", "frequency_hz", "description"]
     assert len(body) == len(modes) == 42
     assert [float(row[1]) for row in body] == modes.frequencies_hz.tolist()
@@ -72,11 +72,12 @@ def test_effective_masses_sum_to_the_total_mass(capsys):
     masses = np.array(data["masses"])
     assert masses.shape == (6, 42)
     np.testing.assert_allclose(masses[:3].sum(axis=1), system.total_mass, rtol=1e-10)
-    api = vibiso.effective_mass(system, system.modes())
+    api = vibiso.effective_mass(system, vibiso.solve_modes(system))
     assert np.array_equal(masses, api.masses)
     header, body = rows_of(run(capsys, "modes", TWO_STAGE, "--effective-mass", "--csv",
                                "--about", "0,0,1"))
-    about = vibiso.effective_mass(system, system.modes(), about=np.array([0.0, 0.0, 1.0]))
+    about = vibiso.effective_mass(system, vibiso.solve_modes(system), about=np.array([0.0, 0.0,
+                                                                                      1.0]))
     assert header[:7] == ["mode", "x", "y", "z", "rx", "ry", "rz"]
     assert [float(row[4]) for row in body] == about.masses[3].tolist()
     table = run(capsys, "modes", TWO_STAGE, "--effective-mass")
@@ -113,7 +114,7 @@ stiffness = [1.3e5, 1.1e5, 1.2e5, 2e4, 2.1e4, 2.2e4]
 """)
     lines = run(capsys, "modes", str(model)).splitlines()
     start = lines[0].index("description")
-    modes = vibiso.load(model).modes()
+    modes = vibiso.solve_modes(vibiso.load(model))
     assert max(len(", ".join(f"{label} {100 * s:.0f}%" for label, s in modes.dominant_dofs(k)[:3]))
                for k in range(len(modes))) > 44   # the old fixed width
     for k, line in enumerate(lines[1:]):
@@ -175,7 +176,7 @@ def test_static_table_shows_round_off_as_zero(capsys):
     """The genset's mounts are vertical and symmetric about both CoGs: under gravity no
     mount carries a lateral force (exactly), which the solve gives as round-off."""
     system = vibiso.load(GENSET)
-    gravity = system.static()[0]
+    gravity = vibiso.solve_static(system)[0]
     lateral = np.array([iso.forces[1:3] for iso in gravity.isolators])
     assert np.all(np.abs(lateral) < 1e-6)
     out = run(capsys, "static", GENSET)
@@ -186,14 +187,14 @@ def test_static_table_shows_round_off_as_zero(capsys):
 
 
 def test_static_clean_is_relative_to_the_largest_force():
-    gravity = vibiso.load(GENSET).static()[0]
+    gravity = vibiso.solve_static(vibiso.load(GENSET))[0]
     largest = max(np.abs(iso.forces).max() for iso in gravity.isolators)
     values = np.array([0.5e-9 * largest, 2e-9 * largest, -largest])
     assert gravity.clean(values).tolist() == [0.0, values[1], values[2]]
 
 
 def test_static_json_and_csv_match_the_api(capsys):
-    results = vibiso.load(GENSET).static()
+    results = vibiso.solve_static(vibiso.load(GENSET))
     data = json.loads(run(capsys, "static", GENSET, "--json"))
     assert data["type"] == "StaticResult" and len(data["cases"]) == len(results)
     case = data["cases"][1]
@@ -210,7 +211,7 @@ def test_static_json_and_csv_match_the_api(capsys):
 
 
 def test_forcing_csv_matches_the_api(capsys):
-    checks = vibiso.load(GENSET).check_forcing()
+    checks = vibiso.check_forcing(vibiso.load(GENSET))
     header, body = rows_of(run(capsys, "forcing", GENSET, "--csv"))
     assert header[:2] == ["name", "frequency_hz"] and len(body) == len(checks)
     for row, check in zip(body, checks):

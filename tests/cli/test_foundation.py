@@ -43,7 +43,8 @@ def test_the_deck_example_is_the_paper_machine_on_an_infinite_plate(deck):
     """The example's [foundation] is docs/foundation.md's deck built in Python."""
     system, foundation = deck
     paper = vibiso.load(SINGLE)
-    assert system.modes().frequencies_hz.tolist() == paper.modes().frequencies_hz.tolist()
+    assert (vibiso.solve_modes(system).frequencies_hz.tolist()
+            == vibiso.solve_modes(paper).frequencies_hz.tolist())
     mounts = [iso.name for iso in paper.isolators if iso.grounded]
     built = vibiso.Foundation.infinite_plate(
         mounts, thickness=0.020, youngs_modulus=210e9, density=7850.0,

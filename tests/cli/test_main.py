@@ -38,7 +38,7 @@ def test_readme_test_command_is_what_ci_runs():
 def test_modes_json(capsys):
     assert main(["modes", RAFTED, "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    modes = vibiso.load(RAFTED).modes()
+    modes = vibiso.solve_modes(vibiso.load(RAFTED))
     assert data["frequencies_hz"] == pytest.approx(modes.frequencies_hz.tolist(), rel=1e-15)
     assert data["dof_labels"] == list(modes.dof_labels)
     assert data["descriptions"] == list(modes.descriptions)
@@ -52,7 +52,7 @@ def test_frf_csv_matches_api(capsys):
     header, body = rows[0], np.array(rows[1:], dtype=float)
     f = np.geomspace(1, 100, 7)
     np.testing.assert_allclose(body[:, 0], f, rtol=1e-15)
-    expected = vibiso.load(TWO_STAGE).frf(f, ["machine.Fz", "machine.Mx"], ["machine.z"],
+    expected = vibiso.frf(vibiso.load(TWO_STAGE), f, ["machine.Fz", "machine.Mx"], ["machine.z"],
                                           kind="mobility").values[:, 0, 1]
     column = header.index("machine.z/machine.Mx.re")
     np.testing.assert_allclose(body[:, column] + 1j * body[:, column + 1], expected, rtol=1e-15)
@@ -73,7 +73,7 @@ def test_transmitted_json_matches_api(capsys):
     assert main(["transmitted", TWO_STAGE, "--input", "machine.Fz", "--freq", "1:300:4",
                  "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    api = vibiso.load(TWO_STAGE).transmitted_forces(np.linspace(1, 300, 4), "machine.Fz")
+    api = vibiso.transmitted_forces(vibiso.load(TWO_STAGE), np.linspace(1, 300, 4), "machine.Fz")
     assert data["isolators"] == list(api.isolators)
     np.testing.assert_allclose(data["summed_magnitude"]["Fz"], api.summed_magnitude("Fz"),
                                rtol=1e-15)
@@ -158,6 +158,6 @@ def test_sweeps_in_chunks_give_the_same_numbers(monkeypatch, capsys):
     assert main(["transmitted", TWO_STAGE, "--input", "machine.Fz", "--freq", "1:300:8",
                  "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    api = vibiso.load(TWO_STAGE).transmitted_forces(np.linspace(1, 300, 8), "machine.Fz")
+    api = vibiso.transmitted_forces(vibiso.load(TWO_STAGE), np.linspace(1, 300, 8), "machine.Fz")
     np.testing.assert_array_equal(np.array(data["real"]) + 1j * np.array(data["imag"]),
                                   api.values)

@@ -50,7 +50,7 @@ def test_an_undefined_isolation_is_null(tmp_path):
         'input = { "machine.Fz" = 1.0, "raft.Fz" = -1.0 }\n')
     path = tmp_path / "model.toml"
     path.write_text(model)
-    (check,) = vibiso.load(path).check_forcing()
+    (check,) = vibiso.check_forcing(vibiso.load(path))
     assert math.isnan(check.isolation_db)
     stream = io.StringIO()
     write_json([check], stream)
@@ -62,7 +62,7 @@ def test_an_undefined_isolation_is_null(tmp_path):
 def test_csv_numbers_read_back_to_the_last_digit():
     system = vibiso.load(TWO_STAGE)
     freq = np.geomspace(0.3, 300, 9)
-    result = system.frf(freq, ["machine.Fz", "machine.My"], ["machine.z", "I1.mass.x"],
+    result = vibiso.frf(system, freq, ["machine.Fz", "machine.My"], ["machine.z", "I1.mass.x"],
                         kind="mobility")
     stream = io.StringIO()
     write_csv(result, stream)
@@ -86,7 +86,7 @@ def test_selected_outputs_keep_their_order_and_unknown_ones_are_named():
         to_json(result, outputs=["machine.zz"])
     with pytest.raises(VibisoError, match=r"outputs select among the outputs of a harmonic or "
                        r"random response, not of Modes"):
-        to_json(system.modes(), outputs=["machine.z"])
+        to_json(vibiso.solve_modes(system), outputs=["machine.z"])
 
 
 def test_a_type_without_a_writer_is_refused_by_name():
@@ -101,7 +101,7 @@ def test_every_harmonic_view_writes_through_the_one_generic_writer():
     system = vibiso.load(ROOT / "examples" / "paper_single_stage.toml")
     deck = vibiso.Foundation.springs([iso.name for iso in system.isolators], [1e8, 1e8, 1e8],
                                      0.05)
-    results = [system.frf([3.0], ["machine.Fz"], ["machine.z"]),
+    results = [vibiso.frf(system, [3.0], ["machine.Fz"], ["machine.z"]),
                vibiso.load_response(system, [3.0], np.eye(6)[:, 2]),
                vibiso.order_response(system, [600.0], vibiso.EngineOrder(2, "machine",
                                                                          force=[0, 0, 1])),

@@ -36,7 +36,8 @@ def test_csv_derivative_is_a_central_difference_of_the_frequencies(capsys):
     first = next(r for r in rows if r["quantity"] == "natural_hz" and r["item"] == "mode 2")
     beta = vibiso.ParametrisedModel.read(MODEL).parameters["beta"]
     h = 1e-4
-    up, down = (vibiso.load(MODEL, parameters={"beta": beta + s}).modes().frequencies_hz[1]
+    up, down = (vibiso.solve_modes(vibiso.load(MODEL,
+                                               parameters={"beta": beta + s})).frequencies_hz[1]
                 for s in (h, -h))
     assert float(first["derivative"]) == pytest.approx((up - down) / (2 * h), rel=1e-6)
 

@@ -6,6 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import vibiso
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -28,7 +30,7 @@ def test_readme_python_example_runs_and_says_what_it_shows(monkeypatch):
 def test_model_file_doc_moment_number(rafted):
     """docs/model-file.md: the rafted example passes 1.11 N m of a 1 N m moment."""
     assert "1.11 N m" in (ROOT / "docs" / "model-file.md").read_text()
-    moment = rafted.transmitted_forces([0.0], "machine.Mx").resultant()[0, 3]
+    moment = vibiso.transmitted_forces(rafted, [0.0], "machine.Mx").resultant()[0, 3]
     assert np.round(moment.real, 2) == pytest.approx(1.11)
 
 
@@ -39,14 +41,15 @@ def test_model_file_doc_formulations_compared(rafted):
     text = (ROOT / "docs" / "model-file.md").read_text()
     bushing = replace(rafted, isolators=tuple(
         iso if iso.grounded else replace(iso, formulation="bushing") for iso in rafted.isolators))
-    paper_hz, bushing_hz = rafted.modes().frequencies_hz, bushing.modes().frequencies_hz
+    paper_hz = vibiso.solve_modes(rafted).frequencies_hz
+    bushing_hz = vibiso.solve_modes(bushing).frequencies_hz
     changes = [round(100 * (b / p - 1), 1) + 0.0 for p, b in zip(paper_hz, bushing_hz)]
     for n, (p, b, change) in enumerate(zip(paper_hz, bushing_hz, changes)):
         assert f"| {n + 1} | {p:.2f} | {b:.2f} | {change:+.1f} % |" in text
     assert f"shift by up to {max(changes):.1f} %" in " ".join(text.split())
 
     def moment_x(system, label, component=3):
-        resultant = system.transmitted_forces([0.0], f"machine.{label}").resultant()[0]
+        resultant = vibiso.transmitted_forces(system, [0.0], f"machine.{label}").resultant()[0]
         return round(resultant[component].real, 2) + 0.0
 
     flat = " ".join(text.split())  # the prose, whatever its line breaks

@@ -23,17 +23,17 @@ def test_an_undamped_model_driven_at_a_natural_frequency_is_refused_on_every_pat
     """Issue 9: the modal path gave NaN there and the direct solve a rounding-sized number."""
     system = vibiso.load(EXAMPLES / "paper_single_stage.toml")
     assert not any(iso.loss_factor or np.any(iso.damping) for iso in system.isolators)
-    natural = system.modes().frequencies_hz
+    natural = vibiso.solve_modes(system).frequencies_hz
     for method in solvers.METHODS:
         with pytest.raises(vibiso.AnalysisError, match=r"undamped .* mode 6 .*infinite"):
-            system.frf([natural[5]], ["machine.Fy"], ["machine.y"], method=method)
+            vibiso.frf(system, [natural[5]], ["machine.Fy"], ["machine.y"], method=method)
     # the issue's repro: the printed natural frequency passed back
     with pytest.raises(vibiso.AnalysisError, match="mode 6"):
-        system.frf([20.078349490401106], ["machine.Fy"], ["machine.y"])
+        vibiso.frf(system, [20.078349490401106], ["machine.Fy"], ["machine.y"])
     # with damping the same frequency is finite, and every path agrees
     damped = dataclasses.replace(system, isolators=tuple(
         dataclasses.replace(i, loss_factor=0.05) for i in system.isolators))
-    values = [damped.frf([natural[5]], ["machine.Fy"], ["machine.y"], method=m).values
+    values = [vibiso.frf(damped, [natural[5]], ["machine.Fy"], ["machine.y"], method=m).values
               for m in ("modal", "direct", "sparse")]
     assert np.all(np.isfinite(values))
     np.testing.assert_allclose(values[0], values[1], rtol=1e-9)
@@ -42,7 +42,7 @@ def test_an_undamped_model_driven_at_a_natural_frequency_is_refused_on_every_pat
 
 def test_non_finite_load_amplitudes_are_refused(single_stage):
     with pytest.raises(vibiso.AnalysisError, match=r'"machine\.Fz": the amplitude must be finite'):
-        single_stage.transmitted_forces([10.0], {"machine.Fz": np.nan})
+        vibiso.transmitted_forces(single_stage, [10.0], {"machine.Fz": np.nan})
     with pytest.raises(vibiso.AnalysisError, match="must be finite"):
         solvers.solve(single_stage, np.array([10.0]),
                       np.full((single_stage.ndof, 1), np.inf), np.eye(single_stage.ndof))
@@ -54,8 +54,8 @@ def test_one_table_warning_per_analysis(rafted):
     tabled = dataclasses.replace(rafted, isolators=tuple(
         dataclasses.replace(i, table=t) for i, t in zip(rafted.isolators, tables)))
     freq = np.geomspace(1.0, 1000.0, 50)
-    for run in (lambda: tabled.transmitted_forces(freq, "machine.Fz"),
-                lambda: tabled.frf(freq, ["machine.Fz"], ["machine.z"]),
+    for run in (lambda: vibiso.transmitted_forces(tabled, freq, "machine.Fz"),
+                lambda: vibiso.frf(tabled, freq, ["machine.Fz"], ["machine.z"]),
                 lambda: load_response(tabled, freq, np.eye(tabled.ndof)[:, 2])):
         with warnings.catch_warnings(record=True) as seen:
             warnings.simplefilter("always")
@@ -70,8 +70,8 @@ def test_auto_leaves_the_modal_path_where_it_would_lose_digits(two_stage):
     freq = np.array([1e4, 1e5, 1e6])
     assert solvers.choose_method(two_stage) == "modal"
     assert solvers.choose_method(two_stage, freq) != "modal"
-    auto = two_stage.transmitted_forces(freq, "machine.Fz")
-    direct = two_stage.transmitted_forces(freq, "machine.Fz", method="direct")
+    auto = vibiso.transmitted_forces(two_stage, freq, "machine.Fz")
+    direct = vibiso.transmitted_forces(two_stage, freq, "machine.Fz", method="direct")
     assert auto.method != "modal"
     error = np.abs(auto.values - direct.values).max(axis=(1, 2))
     assert np.all(error <= 1e-12 * np.abs(direct.values).max(axis=(1, 2)))
@@ -100,9 +100,9 @@ def test_large_models_without_two_stage_mounts_take_the_sparse_path():
     assert solvers.choose_method(system) == "sparse"
     freq = np.array([0.5, 3.0, 17.0])
     outputs = ["B0.z", "B100.x", "B251.ry"]
-    sparse = system.frf(freq, ["B0.Fz", "B100.Fx"], outputs)
+    sparse = vibiso.frf(system, freq, ["B0.Fz", "B100.Fx"], outputs)
     assert sparse.method == "sparse"
-    direct = system.frf(freq, ["B0.Fz", "B100.Fx"], outputs, method="direct")
+    direct = vibiso.frf(system, freq, ["B0.Fz", "B100.Fx"], outputs, method="direct")
     error = np.abs(sparse.values - direct.values).max(axis=(1, 2))
     assert np.all(error <= 1e-9 * np.abs(direct.values).max(axis=(1, 2)))
 
@@ -133,7 +133,7 @@ def test_the_ground_map_sees_no_deflection_when_body_and_ground_move_together(fo
 def test_static_and_dynamic_isolator_forces_share_one_sign(two_stage):
     """At 0 Hz the dynamic response to the weight is the static equilibrium: both give
     the force on body_a, and the foundation's reaction is its opposite."""
-    (gravity,) = two_stage.static()
+    (gravity,) = vibiso.solve_static(two_stage)
     weight = np.zeros(two_stage.ndof)
     for n, body in enumerate(two_stage.bodies):
         weight[6 * n:6 * n + 3] = body.mass * two_stage.gravity
@@ -150,8 +150,8 @@ def test_static_and_dynamic_isolator_forces_share_one_sign(two_stage):
 
 def test_every_result_says_which_path(two_stage):
     freq = np.array([5.0, 50.0])
-    assert two_stage.modes().method == "dense"
-    assert two_stage.modes(n=4).method == "sparse shift-invert"
+    assert vibiso.solve_modes(two_stage).method == "dense"
+    assert vibiso.solve_modes(two_stage, n=4).method == "sparse shift-invert"
     for method in ("direct", "modal", "sparse"):
         assert load_response(two_stage, freq, np.eye(two_stage.ndof)[:, 2],
                              method=method).method == method

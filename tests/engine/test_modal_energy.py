@@ -8,7 +8,7 @@ from vibiso.engine.modes import effective_mass, strain_energy
 
 
 def test_effective_masses_sum_to_total_mass_and_rotary_inertia(paper_system):
-    modes = paper_system.modes()
+    modes = vibiso.solve_modes(paper_system)
     about = np.array([0.3, -0.2, 0.5])
     result = effective_mass(paper_system, modes, about=about)
     # independent totals: mass, and the inertia about `about` by the parallel-axis theorem
@@ -24,14 +24,14 @@ def test_effective_masses_sum_to_total_mass_and_rotary_inertia(paper_system):
 
 def test_vertical_mode_of_a_symmetric_machine_takes_the_vertical_mass(single_stage):
     """The single-stage z mode is pure z: all the vertical effective mass is in it."""
-    modes = single_stage.modes()
+    modes = vibiso.solve_modes(single_stage)
     k = modes.descriptions.index("z translation of machine")
     fractions = effective_mass(single_stage, modes).mass_fractions
     assert fractions[2, k] == pytest.approx(1.0, rel=1e-12)
 
 
 def test_strain_energy_shares_sum_to_one_and_to_the_eigenvalue(paper_system):
-    modes = paper_system.modes()
+    modes = vibiso.solve_modes(paper_system)
     shares = strain_energy(paper_system, modes)
     np.testing.assert_allclose(shares.sum(axis=0), 1.0, rtol=1e-12)
     assert np.all(shares >= -1e-14)
@@ -39,7 +39,7 @@ def test_strain_energy_shares_sum_to_one_and_to_the_eigenvalue(paper_system):
 
 def test_strain_energy_of_symmetric_mounts_is_shared_equally(single_stage):
     """In the pure z mode of the symmetric single stage every mount works equally."""
-    modes = single_stage.modes()
+    modes = vibiso.solve_modes(single_stage)
     k = modes.descriptions.index("z translation of machine")
     np.testing.assert_allclose(strain_energy(single_stage, modes)[:, k], 1 / 6, rtol=1e-10)
 
@@ -49,7 +49,7 @@ def test_rigid_body_modes_have_no_strain_energy():
     spring = vibiso.Isolator("k", "m", [0, 0, 0], [1e4, 0, 0, 0, 0, 0])
     system = vibiso.System((body,), (spring,))
     with pytest.warns(vibiso.RigidBodyModeWarning):
-        modes = system.modes()
+        modes = vibiso.solve_modes(system)
     shares = strain_energy(system, modes)
     assert shares[0, -1] == pytest.approx(1.0)
     np.testing.assert_array_equal(shares[0, :-1], 0.0)

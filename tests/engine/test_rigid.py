@@ -39,7 +39,7 @@ def _light_two_stage() -> vibiso.System:
 def _inverse_iteration(system, shift, start):
     """An eigenpair of (K, M) near ``shift`` by inverse iteration with a dense LU of
     the assembled ``K - shift M``: a second method, independent of vibiso's solver."""
-    mats = system.matrices
+    mats = vibiso.assemble(system)
     lu = scipy.linalg.lu_factor(mats.stiffness - shift * mats.mass)
     x = np.asarray(start, dtype=float)
     for _ in range(8):
@@ -60,16 +60,17 @@ def _stable_small_root(a, b, c):
 def test_light_two_stage_fundamental_is_not_taken_for_a_rigid_mode():
     system = _light_two_stage()  # a RigidBodyModeWarning would fail here (warnings are errors)
     assert not has_rigid_body_modes(system)
-    modes = system.modes()
+    modes = vibiso.solve_modes(system)
     assert modes.nrigid == 0 and modes.method == "dense square-root"
     assert modes.frequencies_hz[0] == pytest.approx(3.56, abs=0.005)
     for k in range(6):  # every machine mode against inverse iteration
         lam = (2 * np.pi * modes.frequencies_hz[k]) ** 2
         reference = _inverse_iteration(system, lam * (1 - 1e-3), modes.shapes[:, k])
         assert lam == pytest.approx(reference, rel=1e-10)
-    gravity = system.static()[0]
-    weight = system.matrices.mass @ np.tile(np.r_[system.gravity, 0, 0, 0], len(system.bodies))
-    np.testing.assert_allclose(system.matrices.stiffness @ gravity.displacements, weight,
+    gravity = vibiso.solve_static(system)[0]
+    weight = vibiso.assemble(system).mass @ np.tile(np.r_[system.gravity, 0, 0, 0],
+                                                    len(system.bodies))
+    np.testing.assert_allclose(vibiso.assemble(system).stiffness @ gravity.displacements, weight,
                                rtol=0, atol=1e-9 * system.total_mass * 9.81)
 
 
@@ -77,7 +78,7 @@ def test_light_two_stage_modal_frf_is_the_direct_solve():
     """The eigenpairs give ``sum phi phi^T / (w_k^2 - w^2)`` equal to the direct
     ``(K - w^2 M)^-1`` to 1e-9 (norm-wise at each frequency, as in test_solvers)."""
     system = _light_two_stage()
-    mats = system.matrices
+    mats = vibiso.assemble(system)
     pairs = solve_eigenpairs(system)
     for f in np.geomspace(0.5, 5000.0, 40):
         w2 = (2 * np.pi * f) ** 2
@@ -98,7 +99,7 @@ def test_light_mass_between_two_springs_closed_form():
     a, b, c = m0 * m1, -(k1 * m1 + (k1 + k2) * m0), k1 * k2
     small = _stable_small_root(a, b, c)
     big = c / (a * small)
-    modes = system.modes()
+    modes = vibiso.solve_modes(system)
     assert modes.method == "dense square-root"
     z = [k for k in range(len(modes)) if modes.kinetic_energy[[2, 8], k].sum() > 0.999]
     np.testing.assert_allclose((2 * np.pi * modes.frequencies_hz[z]) ** 2, [small, big],
@@ -120,7 +121,7 @@ def test_stiffness_from_1_to_1e12_keeps_its_0_0101_hz_mode():
     """Each direction is its own two-mass chain (both CoGs and springs at the origin)."""
     system = _soft_on_stiff()
     assert not has_rigid_body_modes(system)
-    modes = system.modes()
+    modes = vibiso.solve_modes(system)
     assert modes.nrigid == 0
     expected = []
     for m_block, m_machine in [(1000.0, 248.3)] * 3 + list(zip([100.0, 120.0, 140.0],
@@ -132,12 +133,12 @@ def test_stiffness_from_1_to_1e12_keeps_its_0_0101_hz_mode():
     np.testing.assert_allclose((2 * np.pi * modes.frequencies_hz) ** 2, sorted(expected),
                                rtol=1e-10)
     assert modes.frequencies_hz[0] == pytest.approx(0.0101, abs=5e-5)
-    system.static()  # solves: the stiffness is not singular
+    vibiso.solve_static(system)  # solves: the stiffness is not singular
 
 
 def test_stiffness_from_1_to_1e12_with_lever_arms_against_inverse_iteration():
     system = _soft_on_stiff(arm=(0.4, -0.3, 0.2))
-    modes = system.modes()
+    modes = vibiso.solve_modes(system)
     assert modes.nrigid == 0 and modes.frequencies_hz[0] > 0.005
     for k in range(6):
         lam = (2 * np.pi * modes.frequencies_hz[k]) ** 2
@@ -184,7 +185,7 @@ def test_rigid_body_modes_are_found(build, count, dense_group_dofs, monkeypatch)
     basis = rigid_body_modes(system)
     assert basis.shape == (system.ndof, count)
     assert has_rigid_body_modes(system) == (count > 0)
-    mats = system.matrices
+    mats = vibiso.assemble(system)
     np.testing.assert_allclose(basis.T @ mats.mass @ basis, np.eye(count), atol=1e-12)
     # they meet no stiffness: K Z = 0 on the scale of K
     assert np.abs(mats.stiffness @ basis).max(initial=0) <= 1e-12 * np.abs(mats.stiffness).max()
@@ -200,13 +201,13 @@ def test_rigid_modes_warn_and_the_elastic_mode_keeps_its_closed_form():
     system = _on_one_axial_spring()
     with pytest.warns(vibiso.RigidBodyModeWarning, match=r'5 rigid-body .* body "m" '
                                                          r"\(5 motions"):
-        modes = system.modes()
+        modes = vibiso.solve_modes(system)
     assert modes.nrigid == 5
     np.testing.assert_array_equal(modes.frequencies_hz[:5], 0.0)
     expected = np.sqrt(1e4 * (1 / 2.0 + 0.5**2 / 1.5)) / (2 * np.pi)
     assert modes.frequencies_hz[5] == pytest.approx(expected, rel=1e-12)
     with pytest.raises(vibiso.AnalysisError, match="rigid-body modes"):
-        system.static()
+        vibiso.solve_static(system)
 
 
 def test_groups_say_which_bodies_move_and_how():
@@ -228,14 +229,14 @@ def test_separate_groups_are_tested_on_their_own_scale():
     basis = rigid_body_modes(system)
     assert basis.shape[1] == 6 and np.abs(basis[:6]).max() == 0
     with pytest.warns(vibiso.RigidBodyModeWarning, match='body "light"'):
-        modes = system.modes()
+        modes = vibiso.solve_modes(system)
     expected = sorted([np.sqrt(1e12 / 1e5)] * 3 + [np.sqrt(1e12 / 1e4)] * 3)
     np.testing.assert_allclose(2 * np.pi * modes.frequencies_hz[6:], expected, rtol=1e-12)
 
 
 def test_stiffness_root_squares_to_the_stiffness(paper_system):
     root = stiffness_root(paper_system).toarray()
-    stiffness = paper_system.matrices.stiffness
+    stiffness = vibiso.assemble(paper_system).stiffness
     np.testing.assert_allclose(root.T @ root, stiffness, rtol=0,
                                atol=1e-13 * np.abs(stiffness).max())
 
@@ -260,7 +261,7 @@ def test_light_two_stage_default_frf_is_the_direct_solve():
     system = _light_two_stage()
     freq = np.geomspace(0.5, 5000.0, 200)
     loads = ["machine.Fx", "machine.Fz", "machine.My", "I1.mass.Fz"]
-    auto = system.frf(freq, loads, list(system.dof_labels))
-    direct = system.frf(freq, loads, list(system.dof_labels), method="direct")
+    auto = vibiso.frf(system, freq, loads, list(system.dof_labels))
+    direct = vibiso.frf(system, freq, loads, list(system.dof_labels), method="direct")
     error = np.abs(auto.values - direct.values).max(axis=(1, 2))
     assert np.all(error <= 1e-9 * np.abs(direct.values).max(axis=(1, 2)))

@@ -35,14 +35,14 @@ def _all_loads(system):
 
 def _compare(system, freq, method):
     loads = _all_loads(system)
-    a = system.frf(freq, loads, list(system.dof_labels), method=method)
-    b = system.frf(freq, loads, list(system.dof_labels), method="direct")
+    a = vibiso.frf(system, freq, loads, list(system.dof_labels), method=method)
+    b = vibiso.frf(system, freq, loads, list(system.dof_labels), method="direct")
     assert a.method == method
     _close(a.values, b.values)
     if any(iso.grounded for iso in system.isolators):
         load = {label: 1.0 + 0.5j * n for n, label in enumerate(loads[:3])}
-        ta = system.transmitted_forces(freq, load, method=method)
-        tb = system.transmitted_forces(freq, load, method="direct")
+        ta = vibiso.transmitted_forces(system, freq, load, method=method)
+        tb = vibiso.transmitted_forces(system, freq, load, method="direct")
         _close(ta.values, tb.values)
 
 
@@ -106,11 +106,12 @@ def test_the_paper_examples_choose_and_agree(two_stage, rafted):
 
 
 def test_results_say_which_path(two_stage):
-    result = _one_loss_factor(two_stage, 0.1).transmitted_forces([10.0], "machine.Fz")
+    result = vibiso.transmitted_forces(_one_loss_factor(two_stage, 0.1), [10.0], "machine.Fz")
     assert result.method == "modal"
-    assert two_stage.frf([1.0], ["machine.Fz"], ["machine.z"], method="direct").method == "direct"
+    assert vibiso.frf(two_stage, [1.0], ["machine.Fz"], ["machine.z"],
+                      method="direct").method == "direct"
     with pytest.raises(vibiso.AnalysisError, match=r'unknown method "fast"'):
-        two_stage.frf([1.0], ["machine.Fz"], ["machine.z"], method="fast")
+        vibiso.frf(two_stage, [1.0], ["machine.Fz"], ["machine.z"], method="fast")
 
 
 def test_a_path_that_does_not_apply_is_refused(two_stage):
@@ -118,24 +119,24 @@ def test_a_path_that_does_not_apply_is_refused(two_stage):
     tabled = dataclasses.replace(two_stage, isolators=tuple(
         dataclasses.replace(i, table=table) for i in two_stage.isolators))
     with pytest.raises(vibiso.AnalysisError, match="modal path needs"):
-        tabled.frf([1.0], ["machine.Fz"], ["machine.z"], method="modal")
+        vibiso.frf(tabled, [1.0], ["machine.Fz"], ["machine.z"], method="modal")
 
 
 def test_chosen_isolators_only(two_stage):
-    all_of_them = two_stage.transmitted_forces([5.0, 50.0], "machine.Fz")
-    two = two_stage.transmitted_forces([5.0, 50.0], "machine.Fz",
+    all_of_them = vibiso.transmitted_forces(two_stage, [5.0, 50.0], "machine.Fz")
+    two = vibiso.transmitted_forces(two_stage, [5.0, 50.0], "machine.Fz",
                                        isolators=["I3.lower", "I1.lower"])
     assert two.isolators == ("I3.lower", "I1.lower")
     np.testing.assert_allclose(two.values[:, 0], all_of_them.values[:, 2], rtol=1e-12)
     with pytest.raises(vibiso.AnalysisError, match=r'unknown grounded isolator "I1.upper"'):
-        two_stage.transmitted_forces([5.0], "machine.Fz", isolators=["I1.upper"])
+        vibiso.transmitted_forces(two_stage, [5.0], "machine.Fz", isolators=["I1.upper"])
 
 
 def test_sparse_lowest_modes_are_the_dense_ones(paper_system):
-    dense = paper_system.modes()
-    sparse = paper_system.modes(n=5)
+    dense = vibiso.solve_modes(paper_system)
+    sparse = vibiso.solve_modes(paper_system, n=5)
     np.testing.assert_allclose(sparse.frequencies_hz, dense.frequencies_hz[:5], rtol=1e-10)
-    mass = paper_system.matrices.mass
+    mass = vibiso.assemble(paper_system).mass
     np.testing.assert_allclose(sparse.shapes.T @ mass @ sparse.shapes, np.eye(5), atol=1e-10)
     # each sparse mode lies in the span of the dense modes of its frequency
     for k in range(5):
@@ -143,7 +144,7 @@ def test_sparse_lowest_modes_are_the_dense_ones(paper_system):
         basis = dense.shapes[:, same]
         residual = sparse.shapes[:, k] - basis @ (basis.T @ mass @ sparse.shapes[:, k])
         assert np.abs(residual).max() < 1e-8 * np.abs(sparse.shapes[:, k]).max()
-    below = paper_system.modes(fmax=15.0).frequencies_hz
+    below = vibiso.solve_modes(paper_system, fmax=15.0).frequencies_hz
     np.testing.assert_allclose(below, dense.frequencies_hz[dense.frequencies_hz <= 15.0],
                                rtol=1e-10)
 
@@ -171,8 +172,8 @@ def test_condensation_by_mount_type_matches_direct():
     # loads on the ordinary bodies only, so the by-type elimination is the one used
     freq = np.geomspace(1.0, 1000.0, 17)
     loads = ["machine.Fz", "machine.My", "raft.Fy"]
-    by_type = system.frf(freq, loads, list(system.dof_labels), method="condensed")
-    _close(by_type.values, system.frf(freq, loads, list(system.dof_labels),
+    by_type = vibiso.frf(system, freq, loads, list(system.dof_labels), method="condensed")
+    _close(by_type.values, vibiso.frf(system, freq, loads, list(system.dof_labels),
                                       method="direct").values)
 
 
@@ -181,7 +182,7 @@ def test_the_summary_is_the_full_result_reduced(rafted):
     from vibiso.analysis.response import transmitted_summary
 
     freq = np.geomspace(1, 300, 37)
-    full = rafted.transmitted_forces(freq, "machine.Mx")
+    full = vibiso.transmitted_forces(rafted, freq, "machine.Mx")
     summary = transmitted_summary(rafted, freq, "machine.Mx", about=[0.1, 0.0, -1.0], chunk=5)
     for n, name in enumerate(full.components):
         np.testing.assert_allclose(summary.summed_magnitude[:, n], full.summed_magnitude(name),
@@ -205,4 +206,4 @@ def test_a_numerically_singular_solve_names_the_frequency(method):
     system = load_dict(data, file="genset_on_raft.toml")
     name = system.bodies[0].name
     with pytest.raises(vibiso.AnalysisError, match=r"numerically singular at 0\.5 Hz"):
-        system.frf([0.5, 7.0], [f"{name}.Fz"], [f"{name}.z"], method=method)
+        vibiso.frf(system, [0.5, 7.0], [f"{name}.Fz"], [f"{name}.z"], method=method)

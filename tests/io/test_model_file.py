@@ -664,42 +664,42 @@ def with_loose_body() -> vibiso.System:
 def test_frf_unknown_input_suggests_nearest(machine: vibiso.System) -> None:
     with pytest.raises(AnalysisError,
                        match=r'unknown input "machine\.Fq" \(did you mean "machine\.F[xyz]"\?\)'):
-        machine.frf([1.0, 10.0], inputs=["machine.Fq"], outputs=["machine.z"])
+        vibiso.frf(machine, [1.0, 10.0], inputs=["machine.Fq"], outputs=["machine.z"])
 
 
 def test_frf_unknown_input_body_suggests_nearest(machine: vibiso.System) -> None:
     with pytest.raises(AnalysisError,
                        match=r'unknown input "machin\.Fz" \(did you mean "machine\.Fz"\?\)'):
-        machine.frf([1.0], inputs=["machin.Fz"], outputs=["machine.z"])
+        vibiso.frf(machine, [1.0], inputs=["machin.Fz"], outputs=["machine.z"])
 
 
 def test_frf_unknown_output_suggests_nearest(machine: vibiso.System) -> None:
     with pytest.raises(AnalysisError,
                        match=r'unknown output "machine\.zz" \(did you mean "machine\.z"\?\)'):
-        machine.frf([1.0], inputs=["machine.Fz"], outputs=["machine.zz"])
+        vibiso.frf(machine, [1.0], inputs=["machine.Fz"], outputs=["machine.zz"])
 
 
 def test_analysis_errors_are_value_errors(machine: vibiso.System) -> None:
     with pytest.raises(ValueError):
-        machine.frf([1.0], inputs=["machine.Fz"], outputs=["ground.z"])
+        vibiso.frf(machine, [1.0], inputs=["machine.Fz"], outputs=["ground.z"])
 
 
 @pytest.mark.parametrize("frequencies", [[0.0], [0.0, 1.0, 10.0]])
 def test_frf_at_0_hz_without_elastic_path_to_ground(with_loose_body, frequencies) -> None:
     with pytest.raises(AnalysisError, match="the response at 0 Hz is undefined: the model has "
                                             "rigid-body modes"):
-        with_loose_body.frf(frequencies, inputs=["machine.Fz"], outputs=["machine.z"])
+        vibiso.frf(with_loose_body, frequencies, inputs=["machine.Fz"], outputs=["machine.z"])
 
 
 def test_frf_away_from_0_hz_without_elastic_path_is_finite(with_loose_body) -> None:
-    values = with_loose_body.frf([1.0, 10.0], inputs=["machine.Fz"],
+    values = vibiso.frf(with_loose_body, [1.0, 10.0], inputs=["machine.Fz"],
                                  outputs=["machine.z"]).values
     assert np.all(np.isfinite(values))
 
 
 def test_modes_without_elastic_path_warn_and_return_zero_modes(with_loose_body) -> None:
     with pytest.warns(RigidBodyModeWarning, match=r"6 rigid-body \(zero-frequency\) mode"):
-        modes = with_loose_body.modes()
+        modes = vibiso.solve_modes(with_loose_body)
     assert len(modes) == 12
     np.testing.assert_array_equal(modes.frequencies_hz[:6], 0.0)
     assert np.all(modes.frequencies_hz[6:] > 0)

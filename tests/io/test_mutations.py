@@ -177,11 +177,11 @@ def _check(kind, path, content, tmp_path):
             assert _names_the_culprit(err, path.name), f"no culprit named: {err}"
             assert not [w for w in caught if not issubclass(w.category, VibisoWarning)]
             return "refused"
-        modes = system.modes()
+        modes = vibiso.solve_modes(system)
         assert _finite(modes.frequencies_hz, modes.shapes), "modes are not finite"
         rigid = any(issubclass(w.category, RigidBodyModeWarning) for w in caught)
         try:
-            static = system.static()
+            static = vibiso.solve_static(system)
         except AnalysisError as err:  # rigid-body modes, or stiffnesses beyond double precision
             assert rigid or SINGULAR in str(err), \
                 f"static refused a model without rigid-body modes: {err}"
@@ -189,7 +189,7 @@ def _check(kind, path, content, tmp_path):
             for case in static:
                 assert _finite(case.displacements, case.ground_reaction), "static not finite"
         try:
-            checks = system.check_forcing()
+            checks = vibiso.check_forcing(system)
         except AnalysisError as err:  # forces on the foundation need an isolator to it
             assert SINGULAR in str(err) or not any(iso.grounded for iso in system.isolators), \
                 str(err)
@@ -199,7 +199,7 @@ def _check(kind, path, content, tmp_path):
                            [f for _, f, _ in check.nearest]), "forcing check not finite"
         first = system.bodies[0].name
         try:
-            response = system.frf([0.5, 7.0, 110.0], [f"{first}.Fz"], [f"{first}.z"])
+            response = vibiso.frf(system, [0.5, 7.0, 110.0], [f"{first}.Fz"], [f"{first}.z"])
         except AnalysisError as err:  # a response at 0 Hz or of a free model is refused
             assert rigid or SINGULAR in str(err), str(err)
         else:

@@ -12,7 +12,7 @@ Two kinds of check, neither of which trusts the writer:
   exported SOL 103 deck of each example (the three paper examples and the
   genset) and of a model with products of inertia, bushings and offset
   attachments is solved and its natural frequencies are compared with
-  ``System.modes()`` to 1e-5 relative.  Without MYSTRAN those tests are
+  ``vibiso.solve_modes(System)`` to 1e-5 relative.  Without MYSTRAN those tests are
   skipped with the reason;
 - without any solver, the deck's matrices are assembled as the Nastran
   cards define them and their modes and SOL 111 receptances are compared
@@ -467,7 +467,7 @@ def test_deck_as_read_gives_vibiso_modes(name: str) -> None:
     system = SYSTEMS[name]
     mass, stiffness, _, _ = Assembled(to_bdf(system)).matrices()
     eigenvalues = np.sort(np.linalg.eigvals(np.linalg.solve(mass, stiffness)).real)
-    assert_allclose(np.sqrt(eigenvalues) / (2 * np.pi), system.modes().frequencies_hz,
+    assert_allclose(np.sqrt(eigenvalues) / (2 * np.pi), vibiso.solve_modes(system).frequencies_hz,
                     rtol=1e-9)
 
 
@@ -488,7 +488,7 @@ def test_sol_111_deck_as_read_gives_vibiso_frf() -> None:
     outputs = [f"{b.name}.{d}" for b in system.bodies for d in ("x", "y", "z", "rx", "ry", "rz")]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FrequencyTableWarning)  # 2 and 3000 Hz: held ends
-        want = system.frf(freq, inputs=inputs, outputs=outputs).values
+        want = vibiso.frf(system, freq, inputs=inputs, outputs=outputs).values
     darea = by_name(deck.cards, "DAREA")
     cog_cols = [6 * deck.free.index(k + 1) + d for k in range(len(system.bodies)) for d in range(6)]
     for n, f in enumerate(freq):
@@ -579,7 +579,7 @@ def nonzero(freq: np.ndarray) -> np.ndarray:
 def test_mystran_sol_103_frequencies(name: str, tmp_path: Path) -> None:
     system = SYSTEMS[name]
     got = read_f06_frequencies(run_mystran(to_bdf(system), tmp_path))
-    want = system.modes().frequencies_hz
+    want = vibiso.solve_modes(system).frequencies_hz
     assert len(got) == len(want)
     assert_allclose(nonzero(got), nonzero(want), rtol=1e-5)
 
@@ -593,7 +593,7 @@ def test_mystran_sees_the_inertia_sign(tmp_path: Path) -> None:
                for b in system.bodies]
     wrong = System(tuple(flipped), system.isolators)
     got = read_f06_frequencies(run_mystran(to_bdf(wrong), tmp_path))
-    want = system.modes().frequencies_hz
+    want = vibiso.solve_modes(system).frequencies_hz
     assert np.max(np.abs(got / want - 1)) > 1e-3
 
 

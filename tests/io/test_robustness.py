@@ -34,8 +34,8 @@ def _write(tmp_path: Path, content: bytes | str, name: str = "m.toml") -> Path:
 
 def test_utf8_bom_is_accepted(tmp_path):
     path = _write(tmp_path, b"\xef\xbb\xbf" + TEXT.encode("utf-8"))
-    np.testing.assert_array_equal(vibiso.load(path).modes().frequencies_hz,
-                                  vibiso.load(SINGLE).modes().frequencies_hz)
+    np.testing.assert_array_equal(vibiso.solve_modes(vibiso.load(path)).frequencies_hz,
+                                  vibiso.solve_modes(vibiso.load(SINGLE)).frequencies_hz)
 
 
 def test_latin1_comment_names_file_line_and_column(tmp_path):
@@ -105,8 +105,8 @@ def test_dict_takes_numpy_arrays_tuples_and_numpy_scalars():
     body["mass"] = np.float64(body["mass"])
     data["isolators"][0]["stiffness"] = np.diag(data["isolators"][0]["stiffness"])
     data["isolators"][1]["orientation"] = {"rotations_deg": (("x", np.float32(-30.0)),)}
-    np.testing.assert_allclose(vibiso.load(data).modes().frequencies_hz,
-                               vibiso.load(SINGLE).modes().frequencies_hz, rtol=1e-12)
+    np.testing.assert_allclose(vibiso.solve_modes(vibiso.load(data)).frequencies_hz,
+                               vibiso.solve_modes(vibiso.load(SINGLE)).frequencies_hz, rtol=1e-12)
 
 
 # --- geometry ---------------------------------------------------------------------------
@@ -177,9 +177,10 @@ def test_the_sum_of_stiffnesses_on_a_body_is_checked():
 def test_large_but_safe_values_give_finite_results(tmp_path):
     path = _write(tmp_path, TEXT.replace("1.0e7, 2.0e6, 2.5e6, 3.0e6, 4.0e6, 5.0e6",
                                          "1.0e87, 2.0e86, 2.5e86, 3.0e86, 4.0e86, 5.0e86"))
-    modes = vibiso.load(path).modes()
+    modes = vibiso.solve_modes(vibiso.load(path))
     np.testing.assert_allclose(modes.frequencies_hz,
-                               1e40 * vibiso.load(SINGLE).modes().frequencies_hz, rtol=1e-9)
+                               1e40 * vibiso.solve_modes(vibiso.load(SINGLE)).frequencies_hz,
+                               rtol=1e-9)
 
 
 # --- the command line: strict JSON and clear option errors ------------------------------

@@ -108,7 +108,7 @@ def test_transmissibility_is_one_where_the_bodies_ride_the_foundation(tmp_path, 
 
 def test_mode_records_hold_the_modes_to_the_formats_precision(rafted_file):
     system, *_, sets = rafted_file
-    modes = system.modes()
+    modes = vibiso.solve_modes(system)
     records = [d for d in sets if d["type"] == 55]
     assert [d["mode_n"] for d in records] == list(range(1, len(modes) + 1))
     nbodies = len(system.bodies)
@@ -125,7 +125,7 @@ def test_mode_records_hold_the_modes_to_the_formats_precision(rafted_file):
     np.testing.assert_allclose(shapes, modes.shapes, rtol=E13_5, atol=0)
     # the file's shapes are mass-normalised, as the modal mass 1 says (a property of the
     # model's mass matrix, to the precision the file keeps)
-    mass = system.matrices.mass
+    mass = vibiso.assemble(system).mass
     np.testing.assert_allclose(shapes.T @ mass @ shapes, np.eye(len(records)), atol=1e-4)
 
 

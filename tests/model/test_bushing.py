@@ -105,7 +105,7 @@ def test_free_pair_of_bodies_on_bushings_has_six_rigid_null_vectors(elements) ->
                           formulation="bushing")
                  for n, (a, b, axes, shape) in enumerate(elements)]
     system = System(bodies=bodies, isolators=tuple(isolators))
-    k = system.matrices.stiffness
+    k = vibiso.assemble(system).stiffness
     scale = np.abs(k).max()
     assert_allclose(k, k.T, rtol=0.0, atol=1e-12 * scale)
     eigenvalues = np.linalg.eigvalsh(0.5 * (k + k.T))
@@ -120,7 +120,7 @@ def test_free_pair_of_bodies_on_bushings_has_six_rigid_null_vectors(elements) ->
     paper = with_formulation(system, "paper")
     offsets = max(np.linalg.norm(a - b) for a, b, _, _ in elements)
     assume(offsets > 0.05)
-    assert np.abs(paper.matrices.stiffness @ basis).max() > 1e-6 * scale
+    assert np.abs(vibiso.assemble(paper).stiffness @ basis).max() > 1e-6 * scale
 
 
 # ---------------------------------------------------------------------------
@@ -129,8 +129,8 @@ def test_free_pair_of_bodies_on_bushings_has_six_rigid_null_vectors(elements) ->
 
 def assert_same_matrices(one: System, other: System) -> None:
     for name in ("mass", "stiffness", "structural", "damping"):
-        np.testing.assert_array_equal(getattr(one.matrices, name),
-                                      getattr(other.matrices, name), err_msg=name)
+        np.testing.assert_array_equal(getattr(vibiso.assemble(one), name),
+                                      getattr(vibiso.assemble(other), name), err_msg=name)
 
 
 @PROPERTY
@@ -149,7 +149,7 @@ def test_a_bushing_centre_away_from_coincident_points_changes_the_element() -> N
     paper = pair([0.0, 0.0, 0.1], [0.0, 0.0, 0.1], stiffness, np.eye(3), "paper")
     moved = pair([0.0, 0.0, 0.1], [0.0, 0.0, 0.1], stiffness, np.eye(3), "bushing",
                  [0.0, 0.0, 0.3])
-    assert not np.allclose(moved.matrices.stiffness, paper.matrices.stiffness)
+    assert not np.allclose(vibiso.assemble(moved).stiffness, vibiso.assemble(paper).stiffness)
 
 
 def test_two_stage_formulation_passes_through_and_changes_nothing() -> None:
@@ -204,7 +204,7 @@ def test_rafted_bushing_strain_energy_adds_up_to_each_mode(rafted_bushing) -> No
     shapes the isolators' ``d^T K_e d`` sum to ``w^2`` of the eigensolution."""
     from vibiso.engine.modes import strain_energy
 
-    modes = rafted_bushing.modes()
+    modes = vibiso.solve_modes(rafted_bushing)
     omega2 = (2 * np.pi * modes.frequencies_hz) ** 2
     raw = []
     for iso in rafted_bushing.isolators:
@@ -222,7 +222,7 @@ ABOUT = [np.zeros(3), np.array([0.4, -1.3, 2.1])]
 @pytest.mark.parametrize("label", LOAD_NAMES)
 def test_rafted_bushing_passes_every_static_load_whole(rafted_bushing, label) -> None:
     machine = rafted_bushing.body("machine")
-    forces = rafted_bushing.transmitted_forces([0.0], f"machine.{label}")
+    forces = vibiso.transmitted_forces(rafted_bushing, [0.0], f"machine.{label}")
     for about in ABOUT:
         assert_allclose(forces.resultant(about)[0].real, applied(label, machine.cog, about),
                         atol=1e-9)
@@ -233,7 +233,7 @@ def test_rafted_bushing_passes_every_static_load_whole(rafted_bushing, label) ->
 
 def test_rafted_paper_does_not(rafted) -> None:
     """The number docs/model-file.md quotes: 1.11 N m of a 1 N m moment about x."""
-    moment = rafted.transmitted_forces([0.0], "machine.Mx").resultant()[0].real
+    moment = vibiso.transmitted_forces(rafted, [0.0], "machine.Mx").resultant()[0].real
     assert round(moment[3], 2) == pytest.approx(1.11)
     assert "1.11 N m" in (EXAMPLES.parent / "docs" / "model-file.md").read_text()
 
@@ -260,10 +260,10 @@ def test_grounded_bushings_report_forces_where_they_act(label) -> None:
     ``L + w^2 M q``, at every frequency; the ground reaction too, statically."""
     system = grounded_offset("bushing")
     freq = np.array([0.0, 3.0, 11.0, 40.0])
-    forces = system.transmitted_forces(freq, f"machine.{label}")
-    q = system.frf(freq, [f"machine.{label}"], system.dof_labels).values[:, :, 0]
+    forces = vibiso.transmitted_forces(system, freq, f"machine.{label}")
+    q = vibiso.frf(system, freq, [f"machine.{label}"], system.dof_labels).values[:, :, 0]
     omega = 2 * np.pi * freq
-    inertia = (omega[:, None] ** 2) * (q @ system.matrices.mass.T)
+    inertia = (omega[:, None] ** 2) * (q @ vibiso.assemble(system).mass.T)
     body = system.body("machine")
     for about in ABOUT:
         expected = applied(label, body.cog, about) + np.array(
@@ -280,7 +280,7 @@ def test_grounded_bushings_report_forces_where_they_act(label) -> None:
 def test_grounded_paper_elements_with_offset_points_do_not_balance() -> None:
     """The check above has teeth: the paper's offset elements fail it."""
     system = grounded_offset("paper")
-    reaction = system.transmitted_forces([0.0], "machine.Mz").resultant()[0].real
+    reaction = vibiso.transmitted_forces(system, [0.0], "machine.Mz").resultant()[0].real
     assert np.abs(reaction - applied("Mz", system.body("machine").cog, np.zeros(3))).max() > 1e-3
 
 

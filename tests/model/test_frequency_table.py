@@ -36,16 +36,17 @@ def test_constant_table_reproduces_the_frequency_independent_results_exactly(two
         dataclasses.replace(iso, table=FrequencyTable.constant(0.1)) for iso in damped))
     # the same solver path for both: the table must change nothing, to the bit
     f = np.array([1.0])  # inside the one-point table: no extrapolation
-    a = plain.frf(f, ["machine.Fz", "machine.Mx"], list(plain.dof_labels), method="direct")
-    b = tabled.frf(f, ["machine.Fz", "machine.Mx"], list(plain.dof_labels), method="direct")
+    a = vibiso.frf(plain, f, ["machine.Fz", "machine.Mx"], list(plain.dof_labels), method="direct")
+    b = vibiso.frf(tabled, f, ["machine.Fz", "machine.Mx"], list(plain.dof_labels), method="direct")
     np.testing.assert_array_equal(a.values, b.values)
     wide = np.geomspace(0.5, 2000, 300)
     with pytest.warns(FrequencyTableWarning):
-        b = tabled.transmitted_forces(wide, "machine.Fz", method="direct")
-    a = plain.transmitted_forces(wide, "machine.Fz", method="direct")
+        b = vibiso.transmitted_forces(tabled, wide, "machine.Fz", method="direct")
+    a = vibiso.transmitted_forces(plain, wide, "machine.Fz", method="direct")
     # to rounding: a tabled force is K* applied to the deflection, a plain one a fixed map
     np.testing.assert_allclose(a.values, b.values, rtol=1e-13, atol=1e-16 * np.abs(a.values).max())
-    np.testing.assert_array_equal(plain.modes().frequencies_hz, tabled.modes().frequencies_hz)
+    np.testing.assert_array_equal(vibiso.solve_modes(plain).frequencies_hz,
+                                  vibiso.solve_modes(tabled).frequencies_hz)
 
 
 def test_frf_follows_the_table_stiffness_and_loss_factor():
@@ -54,9 +55,9 @@ def test_frf_follows_the_table_stiffness_and_loss_factor():
     w = 2 * np.pi * f
     eta = np.interp(f, TABLE_HZ, TABLE_LOSS)
     expected = 1 / (K * _table_ratio(f) * (1 + 1j * eta) - w**2 * M)
-    got = _oscillator(table).frf(f, ["m.Fz"], ["m.z"]).values[:, 0, 0]
+    got = vibiso.frf(_oscillator(table), f, ["m.Fz"], ["m.z"]).values[:, 0, 0]
     np.testing.assert_allclose(got, expected, rtol=1e-12)
-    forces = _oscillator(table).transmitted_forces(f, "m.Fz").component("Fz")[:, 0]
+    forces = vibiso.transmitted_forces(_oscillator(table), f, "m.Fz").component("Fz")[:, 0]
     np.testing.assert_allclose(forces, K * _table_ratio(f) * (1 + 1j * eta) * expected,
                                rtol=1e-12)
 
@@ -67,7 +68,7 @@ def test_a_rising_stiffness_shifts_the_resonance_where_the_table_says():
     static_fn = np.sqrt(K / M) / (2 * np.pi)
     dynamic_fn = brentq(lambda f: (2 * np.pi * f) ** 2 * M - K * _table_ratio(f), 5.0, 300.0)
     f = np.geomspace(10, 60, 20001)
-    h = np.abs(_oscillator(table).frf(f, ["m.Fz"], ["m.z"]).values[:, 0, 0])
+    h = np.abs(vibiso.frf(_oscillator(table), f, ["m.Fz"], ["m.z"]).values[:, 0, 0])
     peak = f[argrelmax(h)[0]]
     assert peak == pytest.approx([dynamic_fn], rel=1e-4)
     assert dynamic_fn > 1.1 * static_fn
@@ -77,7 +78,7 @@ def test_outside_the_table_the_end_values_are_held_with_one_warning():
     table = FrequencyTable(TABLE_HZ, TABLE_RATIO, TABLE_LOSS)
     f = np.array([0.0, 1.0, 2.0, 1000.0, 5000.0])
     with pytest.warns(FrequencyTableWarning, match=r"k: 4 of 5 frequencies are outside") as seen:
-        got = _oscillator(table).frf(f, ["m.Fz"], ["m.z"]).values[:, 0, 0]
+        got = vibiso.frf(_oscillator(table), f, ["m.Fz"], ["m.z"]).values[:, 0, 0]
     assert len(seen) == 1
     w = 2 * np.pi * f
     ratio = np.array([1.0, 1.0, 1.0, 2.6, 2.6])   # static at 0 Hz, then the ends
@@ -87,8 +88,8 @@ def test_outside_the_table_the_end_values_are_held_with_one_warning():
 
 def test_modes_at_a_reference_frequency():
     table = FrequencyTable(TABLE_HZ, TABLE_RATIO, TABLE_LOSS)
-    static = _oscillator(table).modes().frequencies_hz
-    at_80 = _oscillator(table).modes(reference_hz=80.0).frequencies_hz
+    static = vibiso.solve_modes(_oscillator(table)).frequencies_hz
+    at_80 = vibiso.solve_modes(_oscillator(table), reference_hz=80.0).frequencies_hz
     np.testing.assert_allclose(at_80, static * np.sqrt(2.0), rtol=1e-12)  # ratio 2 at 80 Hz
 
 

@@ -36,13 +36,13 @@ def test_curves_are_the_api_numbers_to_the_last_digit(report):
     assert _embedded(html, "grid-data") == f.tolist()  # the x of every curve (meta.x "grid")
     loads = [f"{b}.{n}" for b in data.main_bodies for n in ("Fx", "Fy", "Fz", "Mx", "My", "Mz")]
     dofs = [f"{b}.{d}" for b in data.main_bodies for d in ("x", "y", "z", "rx", "ry", "rz")]
-    frf = system.frf(f, loads, dofs)  # the call the report documents: every load, every DOF
+    frf = vibiso.frf(system, f, loads, dofs)  # the call the report documents: every load, every DOF
     seen = 0
     for fig in figures.values():
         for trace in fig["data"]:
             meta = trace.get("meta", {})
             if "component" in meta:
-                api = system.transmitted_forces(f, meta["input"]).summed_magnitude(
+                api = vibiso.transmitted_forces(system, f, meta["input"]).summed_magnitude(
                     meta["component"])
             elif "output" in meta:
                 api = np.abs(frf.select(meta["output"], meta["input"]))
@@ -121,7 +121,7 @@ def test_static_flags_and_forcing_warnings_reach_the_page(two_stage):
                            forcing=forcing)
     html = render_report(collect(system))
     # the lower springs carry the machine and their intermediate masses: > 20 kN
-    flagged = system.static()[0].flagged
+    flagged = vibiso.solve_static(system)[0].flagged
     assert [iso.name for iso in flagged] == [f"I{n}.lower" for n in range(1, 7)]
     assert "6 of 12 isolators flagged" in html
     assert html.count('<tr class="flagged">') == 6 + 1  # and the forcing row with a warning
@@ -201,10 +201,10 @@ def ring():
 def test_a_large_model_carries_the_default_modes_and_says_what_is_left_out(ring):
     system, data, html = ring
     assert system.ndof == 372 and len(data.modes) == 30  # six per ordinary body, at least 30
-    dense = np.linalg.eigvalsh(np.linalg.solve(np.linalg.cholesky(system.matrices.mass),
+    dense = np.linalg.eigvalsh(np.linalg.solve(np.linalg.cholesky(vibiso.assemble(system).mass),
                                                np.linalg.solve(np.linalg.cholesky(
-                                                   system.matrices.mass),
-                                                   system.matrices.stiffness).T))
+                                                   vibiso.assemble(system).mass),
+                                                   vibiso.assemble(system).stiffness).T))
     np.testing.assert_allclose(data.modes.frequencies_hz,  # the lowest 30, by a second solver
                                np.sqrt(np.clip(dense[:30], 0, None)) / (2 * np.pi), rtol=1e-7)
     geometry = _embedded(html, "view3d-data")
@@ -244,7 +244,7 @@ def test_a_large_model_summarises_intermediate_masses_and_mounts_by_group(ring):
                                              ({"max_frequency_hz": 12.0}, None)])
 def test_the_mode_limits_are_options(options, count):
     system = _many_mounts(8)  # 54 DOF: every mode by default
-    full = system.modes()
+    full = vibiso.solve_modes(system)
     assert len(collect(system).modes) == 54 and collect(system).left_out == ()
     data = collect(system, **options)
     expected = count if count else int((full.frequencies_hz <= 12.0).sum())

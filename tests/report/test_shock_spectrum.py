@@ -29,7 +29,7 @@ def test_each_case_has_its_srs_with_the_modes_marked():
     curve, marks = figure["data"]
     np.testing.assert_allclose(curve["y"], expected.acceleration_g)
     np.testing.assert_allclose(curve["x"], expected.frequencies_hz)
-    modes = base.modes().frequencies_hz
+    modes = vibiso.solve_modes(base).frequencies_hz
     np.testing.assert_allclose(marks["x"], modes[modes >= expected.frequencies_hz[0]])
     assert figure["layout"]["xaxis"]["type"] == "log"
     assert 'id="shock-0-srs"' in part.html and 'id="shock-1-srs"' in part.html

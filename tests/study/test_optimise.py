@@ -61,9 +61,9 @@ def test_the_closed_form_zeroes_the_coupling_stiffness(model):
     """The derived inclination makes the assembled K[y, rx] vanish (and 0 deg does not)."""
     low, high = closed_form_deg(*_geometry(model))
     for beta in (low, high):
-        K = model.system({"beta": beta}).matrices.stiffness
+        K = vibiso.assemble(model.system({"beta": beta})).stiffness
         assert abs(K[1, 3]) < 1e-9 * K[1, 1]
-    K0 = model.system({"beta": 0.0}).matrices.stiffness
+    K0 = vibiso.assemble(model.system({"beta": 0.0})).stiffness
     assert abs(K0[1, 3]) > 1e-2 * K0[1, 1]
 
 
@@ -99,7 +99,7 @@ def test_seeded_multistart_is_reproducible_and_never_worse(model):
 def test_the_optimum_written_out_loads_back_decoupled(model, tmp_path):
     result = optimise(model, read_study(STUDY))
     path = result.write(model, tmp_path / "best.toml")
-    modes = vibiso.load(path).modes()
+    modes = vibiso.solve_modes(vibiso.load(path))
     y = modes.dof_labels.index("machine.y")
     assert modes.kinetic_energy[y].max() >= 0.9999
 

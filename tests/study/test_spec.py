@@ -141,7 +141,7 @@ def test_cli_optimise_json_and_written_model(tmp_path, capsys):
     assert set(data["objective"]) == {"start", "optimum"}
     assert data["objective"]["optimum"] <= data["objective"]["start"]
     assert all(c["holds"] for c in data["constraints"].values())
-    modes = vibiso.load(out).modes()
+    modes = vibiso.solve_modes(vibiso.load(out))
     assert modes.kinetic_energy[modes.dof_labels.index("machine.y")].max() >= 0.9999
     # --set moves the start
     assert main(["optimise", str(MODEL), "--study", str(study), "--set", "beta=20",
@@ -190,7 +190,7 @@ def test_frequency_placement_terms_and_margins(model):
                                         "max_hz": 30.0}})
     e = evaluate(model, study, {"beta": 20.0})
     system = model.system({"beta": 20.0})
-    f = system.modes().frequencies_hz
+    f = vibiso.solve_modes(system).frequencies_hz
     forcing = system.forcing[0].frequency_hz
     assert forcing == 25.0                               # 1500 rpm, first order
     assert e.terms["frequencies"] == pytest.approx(-np.abs(np.log(f / forcing)).min())
@@ -198,8 +198,8 @@ def test_frequency_placement_terms_and_margins(model):
     assert e.constraints["min_hz"] == pytest.approx(f.min() / 3.0 - 1)
     assert e.constraints["max_hz"] == pytest.approx(1 - f.max() / 30.0)
     below = evaluate(model, read_study({"objective": {"frequencies": {"below": 10.0}}}))
-    assert below.terms["frequencies"] == pytest.approx(model.system().modes().frequencies_hz.max()
-                                                      / 10.0)
+    highest = vibiso.solve_modes(model.system()).frequencies_hz.max()
+    assert below.terms["frequencies"] == pytest.approx(highest / 10.0)
 
 
 def test_workers_without_dask_say_how_to_install(monkeypatch, capsys):
@@ -301,4 +301,4 @@ def test_the_chosen_parts_are_written_into_the_model_file(model, tmp_path, capsy
         assert np.array_equal(a.stiffness, b.stiffness)
         assert (a.rated_load, a.loss_factor, a.max_deflection) == (
             b.rated_load, b.loss_factor, b.max_deflection)
-    assert np.array_equal(written.matrices.stiffness, expected.matrices.stiffness)
+    assert np.array_equal(vibiso.assemble(written).stiffness, vibiso.assemble(expected).stiffness)

@@ -3,17 +3,18 @@ it excites, and how well the mounting isolates it."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
+from ..engine.modes import solve_modes
 from ..errors import ModelError
 from ..model import coerce
 from ..model.labels import LOAD_NAMES
-from .response import load_resultant, load_vector
+from .response import load_resultant, load_vector, transmitted_forces
 
 if TYPE_CHECKING:
     from ..engine.modes import Modes
@@ -123,21 +124,33 @@ def _excited(modes: Modes, load: NDArray[np.complex128]) -> NDArray[np.bool_]:
     return modal_force >= EXCITED_SHARE * max(modal_force.max(), 1e-300)
 
 
-def check_forcing(system: System, forcing: Forcing, modes: Modes | None = None) -> ForcingCheck:
-    """Check one forcing frequency: nearby excited modes and the isolation achieved.
+def check_forcing(system: System, forcing: Forcing | Sequence[Forcing] | None = None, *,
+                  modes: Modes | None = None) -> tuple[ForcingCheck, ...]:
+    """Check forcing frequencies: nearby excited modes and the isolation achieved.
 
     Parameters
     ----------
     system : System
-    forcing : Forcing
+    forcing : Forcing or sequence of Forcing, optional
+        What to check; by default every ``[[forcing]]`` entry of the model
+        (``system.forcing``).
     modes : Modes, optional
         The system's modes, if already computed.
 
     Returns
     -------
-    ForcingCheck
+    tuple of ForcingCheck
+        One per forcing entry, in order.
     """
-    modes = system.modes() if modes is None else modes
+    entries = system.forcing if forcing is None else (
+        (forcing,) if isinstance(forcing, Forcing) else tuple(forcing))
+    if not entries:
+        return ()
+    modes = solve_modes(system) if modes is None else modes
+    return tuple(_check_one(system, entry, modes) for entry in entries)
+
+
+def _check_one(system: System, forcing: Forcing, modes: Modes) -> ForcingCheck:
     excitation = forcing.excitation
     load = sum(amp * load_vector(system, label) for label, amp in excitation.items())
     freq = modes.frequencies_hz
@@ -151,7 +164,7 @@ def check_forcing(system: System, forcing: Forcing, modes: Modes | None = None) 
     resonant = [(int(k), float(freq[k]), float(ratio[k]), modes.descriptions[k])
                 for k in np.flatnonzero(inside)]
 
-    result = system.transmitted_forces([forcing.frequency_hz], excitation)
+    result = transmitted_forces(system, [forcing.frequency_hz], excitation)
     bodies = {label.rpartition(".")[0] for label in excitation}
     kinds = {label.rpartition(".")[2] for label in excitation}
     moments = kinds <= set(LOAD_NAMES[3:])

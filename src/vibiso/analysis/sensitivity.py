@@ -52,7 +52,9 @@ import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from ..engine import solvers
+from ..engine.assembly import assemble
 from ..engine.elements import element_maps
+from ..engine.modes import solve_modes
 from ..engine.tangent import (
     dynamic_action,
     element_dynamic_derivatives,
@@ -63,6 +65,7 @@ from ..engine.tangent import (
 from ..errors import AnalysisError, RepeatedModeWarning, did_you_mean
 from ..model.units import angular, hertz
 from .response import frequency_grid, load_vector, transmitted_forces
+from .static import solve_static
 
 if TYPE_CHECKING:
     from ..engine.tangent import SystemTangent
@@ -272,9 +275,9 @@ def _clusters(eigenvalues: NDArray[np.float64], nrigid: int, tolerance: float
 
 
 def _modal(system: System, dmass, dstiff, tolerance: float) -> dict:
-    modes = system.modes()
-    mass = system.matrices.mass
-    stiffness = system.matrices.stiffness
+    modes = solve_modes(system)
+    mass = assemble(system).mass
+    stiffness = assemble(system).stiffness
     phi = modes.shapes
     lam = np.zeros(len(modes.frequencies_hz))
     lam[modes.nrigid:] = angular(modes.frequencies_hz[modes.nrigid:]) ** 2
@@ -354,7 +357,7 @@ def _no_static(system: System, names: tuple[str, ...]) -> dict:
 
 
 def _static(system: System, tangent: SystemTangent, dlocal, dstiff) -> dict:
-    results = system.static()
+    results = solve_static(system)
     u = np.array([r.displacements for r in results])                 # (ncases, ndof)
     npar = len(tangent.parameters)
     cases = [(system.gravity, tangent.gravity, np.zeros((npar, system.ndof)))]
@@ -370,7 +373,7 @@ def _static(system: System, tangent: SystemTangent, dlocal, dstiff) -> dict:
         dforce[c] += dloads.T
     rhs = dforce - np.einsum("pij,cj->cip", dstiff, u)
     ncases, ndof = u.shape
-    du = scipy.linalg.solve(system.matrices.stiffness,
+    du = scipy.linalg.solve(assemble(system).stiffness,
                             rhs.transpose(1, 0, 2).reshape(ndof, -1), assume_a="sym")
     du = du.reshape(ndof, ncases, npar).transpose(1, 0, 2)
     deflections = np.array([[iso.deflection for iso in r.isolators] for r in results])

@@ -17,6 +17,7 @@ import scipy.linalg
 import scipy.sparse.linalg
 from numpy.typing import ArrayLike, NDArray
 
+from ..engine.assembly import assemble
 from ..engine.elements import element_maps
 from ..engine.solvers import SPARSE_LIMIT, SPLU_OPTIONS, check_static, sparse_stiffness
 from ..errors import AnalysisError, IllConditionedWarning, ModelError
@@ -172,23 +173,26 @@ def _load_vector(system: System, acceleration: NDArray[np.float64],
     return out
 
 
-def solve_static(system: System, gravity: ArrayLike = (0.0, 0.0, -GRAVITY),
-                 load_cases: Sequence[LoadCase] = ()) -> tuple[StaticResult, ...]:
+def solve_static(system: System, gravity: ArrayLike | None = None,
+                 load_cases: Sequence[LoadCase] | None = None) -> tuple[StaticResult, ...]:
     """Static equilibrium ``K u = f`` under gravity and each load case.
 
     Parameters
     ----------
     system : System
-    gravity : (3,) array_like
-        m/s^2; default standard gravity along -z.
-    load_cases : sequence of LoadCase
-        Solved after the gravity case, which is always first and named "gravity".
+    gravity : (3,) array_like, optional
+        m/s^2; by default the model's own (``system.gravity``, whose default is
+        :data:`~vibiso.model.units.GRAVITY` along -z).
+    load_cases : sequence of LoadCase, optional
+        Solved after the gravity case, which is always first and named "gravity";
+        by default the model's own ``[[load_cases]]`` (``system.load_cases``).
 
     Returns
     -------
     tuple of StaticResult
     """
-    gravity = coerce.as_vector(gravity, "gravity")
+    gravity = system.gravity if gravity is None else coerce.as_vector(gravity, "gravity")
+    load_cases = system.load_cases if load_cases is None else load_cases
     try:
         check_static(system, np.zeros(1))
     except AnalysisError:
@@ -247,7 +251,7 @@ def _solve_stiffness(system: System, rhs: NDArray[np.float64]
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", scipy.linalg.LinAlgWarning)
         try:
-            displacements = scipy.linalg.solve(system.matrices.stiffness, rhs, assume_a="sym")
+            displacements = scipy.linalg.solve(assemble(system).stiffness, rhs, assume_a="sym")
         except np.linalg.LinAlgError:
             raise singular from None
     if any(issubclass(w.category, scipy.linalg.LinAlgWarning) for w in caught):

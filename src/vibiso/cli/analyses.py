@@ -28,8 +28,10 @@ __all__ = ["register"]
 
 
 def _cmd_modes(args: argparse.Namespace) -> None:
+    from .. import solve_modes
+
     system = load_model(args)
-    modes = system.modes()
+    modes = solve_modes(system)
     if args.effective_mass:
         from ..engine.modes import effective_mass
 
@@ -57,10 +59,12 @@ def _cmd_modes(args: argparse.Namespace) -> None:
 
 
 def _cmd_frf(args: argparse.Namespace) -> None:
+    from .. import frf
+
     freq = frequencies(args.freq, args.log)
     system = load_model(args)
     within_reach(system, freq)
-    result = sweep(lambda f: system.frf(f, inputs=args.input, outputs=args.output,
+    result = sweep(lambda f: frf(system, f, inputs=args.input, outputs=args.output,
                                          kind=args.kind), freq, "frf")
     defined(result.values, freq, "frf")
     if emit(result, args):
@@ -76,6 +80,8 @@ def _cmd_frf(args: argparse.Namespace) -> None:
 
 
 def _cmd_transmitted(args: argparse.Namespace) -> None:
+    from .. import transmitted_forces
+
     freq = frequencies(args.freq, args.log)
     excitation = load_case(args.input)
     system = load_model(args)
@@ -100,7 +106,7 @@ def _cmd_transmitted(args: argparse.Namespace) -> None:
         return
     if args.about is not None:
         raise VibisoError("--about goes with --summary (the resultant's reference point)")
-    result = sweep(lambda f: system.transmitted_forces(f, excitation), freq, "transmitted")
+    result = sweep(lambda f: transmitted_forces(system, f, excitation), freq, "transmitted")
     defined(result.values, freq, "transmitted")
     if emit(result, args):
         return
@@ -120,7 +126,9 @@ def _case_text(excitation: dict[str, float]) -> str:
 
 
 def _cmd_static(args: argparse.Namespace) -> None:
-    results = load_model(args).static()
+    from .. import solve_static
+
+    results = solve_static(load_model(args))
     if emit(results, args, indent=1):
         return
     for r in results:
@@ -138,7 +146,9 @@ def _cmd_static(args: argparse.Namespace) -> None:
 
 
 def _cmd_forcing(args: argparse.Namespace) -> None:
-    checks = load_model(args).check_forcing()
+    from .. import check_forcing
+
+    checks = check_forcing(load_model(args))
     if emit(checks, args, indent=1):
         return
     if not checks:

@@ -57,7 +57,7 @@ def _body_report(system, name, frame, torque, tolerance):
 
 
 def _cmd_decoupling(args: argparse.Namespace) -> None:
-    from .. import frame_energy
+    from .. import frame_energy, solve_modes
 
     system = load_model(args)
     frame, torque = _frame(args.frame), _torque(args.torque_axis)
@@ -65,7 +65,7 @@ def _cmd_decoupling(args: argparse.Namespace) -> None:
                                            if not b.intermediate_of]
     reports = [(name, *_body_report(system, name, frame, torque, args.tolerance))
                for name in names]
-    modes = system.modes()
+    modes = solve_modes(system)
     energy = frame_energy(system, modes, frame=frame, torque_axis=torque)
     if args.json:
         print_json({

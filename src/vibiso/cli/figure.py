@@ -25,6 +25,8 @@ _PLOT_UNUSED = {"modes": ("input", "freq", "log", "kind", "component"),
 
 
 def _cmd_plot(args: argparse.Namespace) -> None:
+    from .. import frf, solve_modes, transmitted_forces
+
     suffix = Path(args.figure).suffix.lower()
     if suffix not in _FIGURE_FORMATS:
         raise VibisoError(f'-o: cannot tell the figure format from "{args.figure}"; the file '
@@ -44,7 +46,7 @@ def _cmd_plot(args: argparse.Namespace) -> None:
     first = system.bodies[0].name
     forcing_hz = [f.frequency_hz for f in system.forcing]
     if args.what == "modes":
-        modes = system.modes()
+        modes = solve_modes(system)
         if args.mode is None:
             fig = plot.plot_mode_grid(modes, dofs=args.output)
         elif not 1 <= args.mode <= len(modes):
@@ -53,15 +55,15 @@ def _cmd_plot(args: argparse.Namespace) -> None:
             fig = plot.plot_modes(modes, mode=args.mode - 1, dofs=args.output).figure
     else:
         freq = (frequencies(args.freq, args.log) if args.freq
-                else default_frequencies(system.modes().frequencies_hz, forcing_hz))
+                else default_frequencies(solve_modes(system).frequencies_hz, forcing_hz))
         within_reach(system, freq)
         inputs = args.input or [f"{first}.Fz"]
         if args.what == "frf":
-            result = system.frf(freq, inputs=inputs, outputs=args.output or [f"{first}.z"],
+            result = frf(system, freq, inputs=inputs, outputs=args.output or [f"{first}.z"],
                                 kind=args.kind or "receptance")
             fig = plot.plot_frf(result, forcing_hz=forcing_hz).figure
         else:
-            result = system.transmitted_forces(freq, dict.fromkeys(inputs, 1.0))
+            result = transmitted_forces(system, freq, dict.fromkeys(inputs, 1.0))
             fig = plot.plot_transmitted(result, component=args.component or "Fz",
                                         forcing_hz=forcing_hz).figure
     try:

@@ -31,7 +31,7 @@ from ..errors import AnalysisError, RepeatedModeWarning, RigidBodyModeWarning, d
 from ..model.geometry import point_transfer
 from ..model.labels import DOF_NAMES
 from ..model.units import hertz
-from .assembly import element_map
+from .assembly import assemble, element_map
 from .describe import describe_mode
 from .rigid import (
     LDL_OPTIONS,
@@ -227,7 +227,7 @@ def solve_modes(system: System, *, reference_hz: float | None = None, n: int | N
                                 f"{DENSE_LIMIT} DOFs; this model has {system.ndof}")
         pairs, mass = _sparse_modes(system, n, fmax)
     if pairs is None:
-        pairs, mass = solve_eigenpairs(system, reference_hz), system.matrices.mass
+        pairs, mass = solve_eigenpairs(system, reference_hz), assemble(system).mass
     sparse = pairs.method == "sparse shift-invert"
     eigenvalues, shapes = pairs.eigenvalues, pairs.shapes
     if not sparse and (n is not None or fmax is not None):
@@ -279,7 +279,7 @@ def solve_eigenpairs(system: System, reference_hz: float | None = None) -> Eigen
     -------
     Eigenpairs
     """
-    mats = system.matrices
+    mats = assemble(system)
     stiffness = mats.stiffness if reference_hz is None else mats.stiffness_at(reference_hz)
     rigid = rigid_motions(system)
     basis = rigid.basis
@@ -499,7 +499,7 @@ def effective_mass(system: System, modes: Modes, *,
     about : (3,) array_like, optional
         Reference point for the rotations; default the system's CoG.
     """
-    mats = system.matrices
+    mats = assemble(system)
     bodies = system.bodies
     if about is None:
         about = sum(b.mass * b.cog for b in bodies) / system.total_mass

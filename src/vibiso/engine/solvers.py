@@ -61,7 +61,7 @@ from numpy.typing import NDArray
 
 from ..errors import AnalysisError
 from ..model.units import angular, hertz
-from .assembly import sparse_matrices
+from .assembly import assemble, sparse_matrices
 from .condensed import (
     CHUNK_ENTRIES,
     condensable,
@@ -114,7 +114,7 @@ COMPLEX_BASIS_TOLERANCE = 1e-12
 
 def _modal_basis(system: System):
     """Real modes and the modal damping, if the damping is proportional."""
-    mats = system.matrices
+    mats = assemble(system)
     pairs = _eigenpairs(system)
     eigenvalues, shapes = pairs.eigenvalues, pairs.shapes
     out = {}
@@ -145,7 +145,7 @@ def choose_method(system: System, frequencies_hz: NDArray[np.float64] | None = N
             and not _resonant(system, frequencies_hz, NEAR_RESONANCE):
         if _cached(system, "modal") is not None:
             return "modal"
-        if not np.any(system.matrices.damping) and _cached(system, "complex") is not None:
+        if not np.any(assemble(system).damping) and _cached(system, "complex") is not None:
             return "complex-modal"
     if condenses:
         return "condensed"
@@ -232,7 +232,7 @@ def _cached(system: System, kind: str):
 
 
 def _complex_basis(system: System):
-    mats = system.matrices
+    mats = assemble(system)
     eigenvalues, shapes = scipy.linalg.eig(mats.stiffness + 1j * mats.structural, mats.mass)
     norms = np.sqrt(np.einsum("ik,ij,jk->k", shapes, mats.mass, shapes))
     if np.any(norms == 0):
@@ -313,7 +313,7 @@ def _singular_error(system: System, freq: NDArray[np.float64], chosen: str) -> A
     frequency at which the dynamic stiffness is (numerically) singular."""
     where = None
     if system.ndof <= SPARSE_LIMIT:
-        mats = system.matrices
+        mats = assemble(system)
         chunk = max(1, CHUNK_ENTRIES // system.ndof**2)
         for start in range(0, len(freq), chunk):
             part = freq[start:start + chunk]
@@ -346,7 +346,7 @@ def _dispatch(system, freq, loads, observe, chosen, tabled):
                                 "frequency table; use method='auto'")
         return _modal(basis, freq, loads, observe), chosen
     if chosen == "complex-modal":
-        basis = None if tabled or np.any(system.matrices.damping) else _cached(system, "complex")
+        basis = None if tabled or np.any(assemble(system).damping) else _cached(system, "complex")
         if basis is None:
             raise AnalysisError("the complex-modal path needs structural damping only, no "
                                 "frequency table and well-separated complex modes; use "
@@ -419,7 +419,7 @@ def _complex_modal(basis, freq, loads, observe):
 
 
 def _direct(system, freq, loads, observe):
-    mats = system.matrices
+    mats = assemble(system)
     omega = angular(freq)
     out = np.empty((len(freq), observe.shape[0], loads.shape[-1]), dtype=complex)
     chunk = max(1, CHUNK_ENTRIES // system.ndof**2)

@@ -47,6 +47,7 @@ from typing import IO
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..engine.modes import solve_modes
 from ..errors import AnalysisError, ModelError
 
 __all__ = ["LOAD_COMPONENTS", "OFF_DIAGONAL_TOLERANCE", "SOLS", "to_bdf", "write_bdf"]
@@ -188,7 +189,7 @@ def _default_frequencies(system) -> np.ndarray:
     a decade (a deck's FREQ1 cards stay short)."""
     from ..analysis.response import default_frequencies
 
-    return default_frequencies(system.modes().frequencies_hz,
+    return default_frequencies(solve_modes(system).frequencies_hz,
                                [f.frequency_hz for f in system.forcing], points_per_decade=50)
 
 

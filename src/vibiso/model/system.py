@@ -22,13 +22,10 @@ from .units import GRAVITY, angular
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
 
-    from ..analysis.forcing import Forcing, ForcingCheck
+    from ..analysis.forcing import Forcing
     from ..analysis.foundation.base import Foundation
-    from ..analysis.response import FrequencyResponse, TransmittedForces
     from ..analysis.shock.case import ShockCase
-    from ..analysis.static import LoadCase, StaticResult
-    from ..engine.assembly import Matrices
-    from ..engine.modes import Modes
+    from ..analysis.static import LoadCase
     from .frequency_table import FrequencyTable
     from .points import Point
 
@@ -389,55 +386,9 @@ class System:
         """The body called ``name``."""
         return self.bodies[self.body_index[name]]
 
-    @cached_property
-    def matrices(self) -> Matrices:
-        """The assembled mass, stiffness and damping matrices (computed once)."""
-        from ..engine.assembly import assemble
-        return assemble(self)
-
     @property
     def total_mass(self) -> float:
         return float(sum(b.mass for b in self.bodies))
-
-    def modes(self, *, reference_hz: float | None = None, n: int | None = None,
-              fmax: float | None = None) -> Modes:
-        """Undamped natural frequencies and mass-normalised mode shapes.
-
-        With ``reference_hz`` the isolators with a frequency table take their
-        stiffness at that frequency; by default every isolator its static one.
-        ``n`` and ``fmax`` ask for the lowest modes only (a sparse solver);
-        see :func:`vibiso.engine.modes.solve_modes`.
-        """
-        from ..engine.modes import solve_modes
-        return solve_modes(self, reference_hz=reference_hz, n=n, fmax=fmax)
-
-    def frf(self, frequencies_hz: ArrayLike, inputs: Sequence[str], outputs: Sequence[str],
-            *, kind: str = "receptance", method: str = "auto") -> FrequencyResponse:
-        """Frequency response between unit loads and DOFs; see
-        :func:`vibiso.analysis.response.frf`."""
-        from ..analysis.response import frf
-        return frf(self, frequencies_hz, inputs, outputs, kind=kind, method=method)
-
-    def static(self) -> tuple[StaticResult, ...]:
-        """Static equilibrium under gravity, then each load case; see
-        :func:`vibiso.analysis.static.solve_static`."""
-        from ..analysis.static import solve_static
-        return solve_static(self, self.gravity, self.load_cases)
-
-    def check_forcing(self) -> list[ForcingCheck]:
-        """Each forcing frequency against the modes; see
-        :func:`vibiso.analysis.forcing.check_forcing`."""
-        from ..analysis.forcing import check_forcing
-        modes = self.modes() if self.forcing else None
-        return [check_forcing(self, forcing, modes) for forcing in self.forcing]
-
-    def transmitted_forces(self, frequencies_hz: ArrayLike,
-                           inputs: str | Mapping[str, complex],
-                           isolators: Sequence[str] | None = None, *,
-                           method: str = "auto") -> TransmittedForces:
-        """Forces on the foundation; see :func:`vibiso.analysis.response.transmitted_forces`."""
-        from ..analysis.response import transmitted_forces
-        return transmitted_forces(self, frequencies_hz, inputs, isolators, method=method)
 
     def _repr_html_(self) -> str:
         """Bodies and isolators as HTML tables, for Jupyter."""

@@ -21,7 +21,7 @@ import numpy as np
 import scipy.sparse
 from numpy.typing import NDArray
 
-from .. import __version__
+from .. import __version__, check_forcing, solve_modes, solve_static
 from ..analysis.forcing import ForcingCheck
 from ..analysis.response import (
     FrequencyResponse,
@@ -185,9 +185,9 @@ def collect(system: System, *, source: str | Path | None = None,
                              f"{getattr(err, 'strerror', None) or err}", key="source") from None
     step = on_step or (lambda name: None)
     if max_modes >= system.ndof and max_frequency_hz is None:
-        modes = system.modes()
+        modes = solve_modes(system)
     else:
-        modes = system.modes(n=max_modes, fmax=max_frequency_hz)
+        modes = solve_modes(system, n=max_modes, fmax=max_frequency_hz)
     if not len(modes):
         raise AnalysisError(f"no mode is at or below max_frequency_hz = {max_frequency_hz:g} "
                             "Hz; give a higher one")
@@ -195,11 +195,11 @@ def collect(system: System, *, source: str | Path | None = None,
     energy = strain_energy(system, modes)
     step("modes")
     try:
-        static, static_error = system.static(), None
+        static, static_error = solve_static(system), None
     except AnalysisError as err:
         static, static_error = None, str(err)
     step("static")
-    forcing = system.check_forcing()
+    forcing = check_forcing(system)
     step("forcing")
     if frequencies_hz is None:
         frequencies_hz = default_frequencies(modes.frequencies_hz,
@@ -319,7 +319,7 @@ def _left_out(system: System, modes: Modes, bodies: tuple[str, ...], max_modes: 
                    f"{modes.frequencies_hz[-1]:.4g} Hz and below). More with "
                    "<code>vibiso report --max-modes N</code> or <code>--max-frequency HZ</code> "
                    "(<code>write_report(..., max_modes=, max_frequency_hz=)</code>); every "
-                   "mode from <code>system.modes()</code>.")
+                   "mode from <code>solve_modes(system)</code>.")
     ordinary = [b.name for b in system.bodies if b.intermediate_of is None]
     if len(bodies) < len(ordinary):
         out.append(f"Responses: the FRFs and forces on the foundation are drawn for the "

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .. import solve_modes
 from ..analysis.foundation import foundation_response, insertion_loss, rigid_insertion_loss
 from ..analysis.response import default_frequencies
 from ..errors import AnalysisError
@@ -31,7 +32,7 @@ _COLOURS = ("#3b6ea5", "#c0504d", "#4f9a4f", "#8064a2", "#e08a2c", "#4bacc6")
 
 
 def _grid(system: System, foundation) -> np.ndarray:
-    modes = system.modes()
+    modes = solve_modes(system)
     freq = default_frequencies(modes.frequencies_hz, [f.frequency_hz for f in system.forcing],
                                POINTS_PER_DECADE)
     if foundation.frequencies_hz is not None:  # a measured table: nothing is extrapolated

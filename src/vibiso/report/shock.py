@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .. import solve_modes
 from ..analysis.shock.case import direction_label, run_shock_cases
 from ..engine.modes import DENSE_LIMIT
 from ..model.units import GRAVITY
@@ -34,7 +35,7 @@ def section(system: System) -> Section | None:
     """The shock section, or None when the model has no ``[[shock]]`` cases."""
     if not system.shock:
         return None
-    modes = system.modes()  # the SRS figures' markers, and every case's basis
+    modes = solve_modes(system)  # the SRS figures' markers, and every case's basis
     results = run_shock_cases(system, modes=modes if system.ndof <= DENSE_LIMIT else None)
     modes_hz = modes.frequencies_hz
     cases, figures = [], {}

@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from ..analysis.decoupling import purity
 from ..analysis.forcing import check_forcing
+from ..analysis.static import solve_static
 from ..engine.modes import Modes, solve_modes
 from ..errors import VibisoError, VibisoWarning
 from .catalogue import apply_part
@@ -319,11 +320,12 @@ def _transmissibility(system: System, modes: Modes, spec: dict) -> dict[str, flo
         if "band" in spec:
             lo, hi = spec["band"]
             grid = np.geomspace(lo, hi, spec["points"])
-            out[forcing.name] = max(check_forcing(
-                system, dataclasses.replace(forcing, frequency_hz=float(f)), modes
-            ).transmissibility for f in grid)
+            checks = check_forcing(system, [dataclasses.replace(forcing, frequency_hz=float(f))
+                                            for f in grid], modes=modes)
+            out[forcing.name] = max(check.transmissibility for check in checks)
         else:
-            out[forcing.name] = check_forcing(system, forcing, modes).transmissibility
+            (check,) = check_forcing(system, forcing, modes=modes)
+            out[forcing.name] = check.transmissibility
     return out
 
 
@@ -332,7 +334,7 @@ def _static(system: System) -> tuple[float, float | None, float]:
     rated = {iso.name: iso.rated_load for iso in system.isolators if iso.rated_load}
     limits = {iso.name: iso.max_deflection for iso in system.isolators if iso.max_deflection}
     deflection, ratio, own = 0.0, None, math.inf
-    for case in system.static():
+    for case in solve_static(system):
         for iso in case.isolators:
             deflection = max(deflection, iso.translation)
             if iso.name in rated:

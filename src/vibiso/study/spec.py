@@ -23,6 +23,7 @@ from os import PathLike
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from ..engine.modes import solve_modes
 from ..errors import ModelError, VibisoError, did_you_mean
 
 if TYPE_CHECKING:
@@ -653,7 +654,7 @@ def check_study(study: Study, parameters: Mapping[str, float], system: System) -
         from ..analysis.decoupling import purity
 
         try:
-            purity(system, system.modes(), study.objective.decouple,
+            purity(system, solve_modes(system), study.objective.decouple,
                    frame=study.objective.frame, torque_axis=study.objective.torque_axis)
         except VibisoError as err:
             raise ModelError(str(err), file=study.file, key="objective.frame") from None

@@ -83,7 +83,7 @@ def _compare(system: vibiso.System, intrinsic: bool, label: str) -> list[Check]:
     if exudyn_version() is None:
         raise Skip("Exudyn is not installed (pip install exudyn)")
     theirs = _exudyn_frequencies(system, intrinsic)
-    ours = system.modes().frequencies_hz
+    ours = vibiso.solve_modes(system).frequencies_hz
     if len(theirs) != len(ours):
         return [Check(f"{label}: number of modes", float(len(theirs)), float(len(ours)), 0.0)]
     return [Check(f"{label}: mode {n}", float(t), float(o), 1e-6, "Hz")
@@ -118,7 +118,7 @@ def _mystran(name: str) -> list[Check]:
                 raise Skip(str(err)) from None
             raise
     theirs = mystran.read_f06_frequencies(text)
-    ours = system.modes().frequencies_hz
+    ours = vibiso.solve_modes(system).frequencies_hz
     if len(theirs) != len(ours):
         return [Check(f"{name}: number of modes", float(len(theirs)), float(len(ours)), 0.0)]
     return [Check(f"{name}: mode {n}", float(t), float(o), 1e-5, "Hz")

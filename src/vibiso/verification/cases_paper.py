@@ -25,18 +25,18 @@ def _printed(quantity, printed, value, unit="Hz"):
 
 
 def table6_lowest():
-    freq = example("paper_two_stage").modes().frequencies_hz
+    freq = vibiso.solve_modes(example("paper_two_stage")).frequencies_hz
     return [_printed(f"mode {n}", ref, freq[n - 1]) for n, ref in enumerate(TABLE6_LOWEST, 1)]
 
 
 def table6_groups():
-    groups = example("paper_two_stage").modes().frequencies_hz[6:].reshape(6, 6)
+    groups = vibiso.solve_modes(example("paper_two_stage")).frequencies_hz[6:].reshape(6, 6)
     return [_printed(f"mean of modes {7 + 6 * n}-{12 + 6 * n}", ref, groups[n].mean())
             for n, ref in enumerate(TABLE6_GROUP_MEANS)]
 
 
 def rafted_z_modes():
-    modes = example("paper_rafted").modes()
+    modes = vibiso.solve_modes(example("paper_rafted"))
     rows = [modes.dof_labels.index("machine.z"), modes.dof_labels.index("raft.z")]
     checks = []
     for target in (6.68, 16.87):
@@ -52,10 +52,10 @@ def roll_off():
     checks = []
     for name, slope in zip(SYSTEMS, (-40.0, -80.0, -80.0)):
         system = example(name)
-        f_max = system.modes().frequencies_hz.max()
+        f_max = vibiso.solve_modes(system).frequencies_hz.max()
         f = np.array([3.0, 30.0]) * f_max
         for load in ("machine.Fz", "machine.Mx"):
-            db = 20 * np.log10(system.transmitted_forces(f, load).summed_magnitude("Fz"))
+            db = 20 * np.log10(vibiso.transmitted_forces(system, f, load).summed_magnitude("Fz"))
             checks.append(Check(f"{name}, {load}: slope from 3 to 30 f_max", slope,
                                 float(db[1] - db[0]), 1.5 / abs(slope), "dB/decade"))
     return checks
@@ -65,11 +65,11 @@ def static_limits():
     checks = []
     for name in SYSTEMS:
         system = example(name)
-        force = system.transmitted_forces([0.0], "machine.Fz").summed_magnitude("Fz")[0]
+        force = vibiso.transmitted_forces(system, [0.0], "machine.Fz").summed_magnitude("Fz")[0]
         checks.append(Check(f"{name}: Figure 9 at 0 Hz, sum |F_z| for 1 N", 1.0, float(force),
                             1e-9, "N"))
     for name in SYSTEMS[:2]:
-        result = example(name).transmitted_forces([0.0], "machine.Mx")
+        result = vibiso.transmitted_forces(example(name), [0.0], "machine.Mx")
         resultant = result.resultant()[0]
         checks.append(Check(f"{name}: Figure 10 at 0 Hz, foundation moment M_x for 1 N m", 1.0,
                             float(resultant[3].real), 1e-9, "N m"))
@@ -172,7 +172,7 @@ def _rafted_k():
 def paper_matrices():
     checks = []
     for name, expected in zip(SYSTEMS, (_single_stage_k(), _two_stage_k(), _rafted_k())):
-        got = example(name).matrices.stiffness
+        got = vibiso.assemble(example(name)).stiffness
         scale = float(np.abs(expected).max())
         checks.append(Check(f"{name}: max |K_vibiso - K_paper| (N/m, N/rad, N m/rad)", 0.0,
                             float(np.abs(got - expected).max()), 1e-12, "", scale=scale))
@@ -183,7 +183,7 @@ def inclined_static():
     kp, kr, theta = 1e7, 2.5e6, np.radians(30)
     k_v = kp * np.cos(theta) ** 2 + kr * np.sin(theta) ** 2
     delta = 10000 * G / (6 * k_v)
-    (gravity,) = example("paper_single_stage").static()
+    (gravity,) = vibiso.solve_static(example("paper_single_stage"))
     iso = gravity.isolators[0]
     return [Check("machine sinks by W / (6 k_v)", -delta,
                   float(gravity.displacements[gravity.dof_labels.index("machine.z")]), 1e-10, "m"),
@@ -197,7 +197,7 @@ def weight_carried():
     checks = []
     for name in SYSTEMS:
         system = example(name)
-        (gravity,) = system.static()
+        (gravity,) = vibiso.solve_static(system)
         checks.append(Check(f"{name}: vertical ground reaction", -system.total_mass * G,
                             float(gravity.ground_reaction[2]), 1e-10, "N"))
     return checks
@@ -208,7 +208,7 @@ def lever_rule():
     body = vibiso.RigidBody("m", m, [50.0, 60.0, 70.0], cog=[c, 0, 0])
     isolators = tuple(vibiso.Isolator(f"I{n}", "m", [x, y, 0], [k, k, k, 0, 0, 0])
                       for n, (x, y) in enumerate([(-a, -1), (-a, 1), (a, -1), (a, 1)]))
-    (gravity,) = vibiso.System((body,), isolators).static()
+    (gravity,) = vibiso.solve_static(vibiso.System((body,), isolators))
     w = m * G
     return [Check("mount at x = -a", w * (a - c) / (4 * a), float(gravity.isolators[0].axial_load),
                   1e-10, "N"),
@@ -227,7 +227,7 @@ def two_stage_static():
                                        mass=m1, inertia=[0.1, 0.1, 0.1])
              for n, (x, y) in enumerate([(-1, -1), (-1, 1), (1, -1), (1, 1)])]
     system = vibiso.System((body, *[p[0] for p in parts]), tuple(s for p in parts for s in p[1:]))
-    (gravity,) = system.static()
+    (gravity,) = vibiso.solve_static(system)
     return [Check("upper spring carries M g / 4", m0 * G / 4,
                   float(gravity.isolator("I0.upper").axial_load), 1e-10, "N"),
             Check("lower spring carries (M / 4 + m) g", (m0 / 4 + m1) * G,
@@ -242,7 +242,7 @@ def one_spring():
     expected = sorted(np.sqrt(np.array([k[0], k[1], k[2]]) / mass).tolist()
                       + np.sqrt(np.array([k[3], k[4], k[5]]) / [inertia[2], inertia[0],
                                                                  inertia[1]]).tolist())
-    freq = system.modes().frequencies_hz
+    freq = vibiso.solve_modes(system).frequencies_hz
     return [Check(f"mode {n}", float(hertz(w)), float(f), 1e-12, "Hz")
             for n, (w, f) in enumerate(zip(expected, freq), start=1)]
 
@@ -257,7 +257,7 @@ def four_mounts():
     omega2 = [4 * kp / m, 4 * kq / m, 4 * kr / m, 4 * (kp * b**2 + krq) / ixx,
               4 * (kp * a**2 + krr) / iyy, 4 * (kq * b**2 + kr * a**2 + krp) / izz]
     expected = np.sort(hertz(np.sqrt(omega2)))
-    freq = system.modes().frequencies_hz
+    freq = vibiso.solve_modes(system).frequencies_hz
     return [Check(f"mode {n}", float(e), float(f), 1e-12, "Hz")
             for n, (e, f) in enumerate(zip(expected, freq), start=1)]
 
@@ -269,8 +269,8 @@ def effective_mass():
     checks = []
     for name in SYSTEMS:
         system = example(name)
-        modes = system.modes()
-        mass = system.matrices.mass
+        modes = vibiso.solve_modes(system)
+        mass = vibiso.assemble(system).mass
         influence, inertia = [], np.zeros((3, 3))
         for body in system.bodies:
             arm = body.cog - about

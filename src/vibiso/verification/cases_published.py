@@ -53,7 +53,7 @@ def _bounce_pitch(mass, j, front, rear, kf, kr):
 def _car_checks(mass, j, front, rear, kf, kr, length_unit):
     w2, nodes = _bounce_pitch(mass, j, front, rear, kf, kr)
     system = _car(mass, j, front, rear, kf, kr)
-    modes = system.modes()
+    modes = vibiso.solve_modes(system)
     found = mode_in(modes, ["car.z", "car.ry"])
     checks = []
     for n, (k, w, node) in enumerate(zip(found, w2, nodes), start=1):
@@ -86,7 +86,7 @@ def thomson_two_mass():
                  vibiso.Isolator("k2", "m2", [0, 0, 0.5], stiff, body_b="m1",
                                  point_b=[0, 0, 0.5]),
                  vibiso.Isolator("k3", "m2", [0, 0, 1.5], stiff))
-    modes = vibiso.System(bodies, isolators).modes()
+    modes = vibiso.solve_modes(vibiso.System(bodies, isolators))
     found = mode_in(modes, ["m1.z", "m2.z"])
     checks = []
     for n, (j, lam) in enumerate(zip(found, [(3 - np.sqrt(3)) / 2, (3 + np.sqrt(3)) / 2]),
@@ -120,8 +120,8 @@ def den_hartog_undamped_absorber():
     k1, small_m = big_m * wn**2, mu * big_m
     k2 = small_m * wn**2                       # tuned: omega_a = omega_n
     system = _absorber(big_m, k1, small_m, k2)
-    h = system.frf([fn], ["main.Fz"], ["main.z", "absorber.z"]).values[0, :, 0]
-    modes = system.modes()
+    h = vibiso.frf(system, [fn], ["main.Fz"], ["main.z", "absorber.z"]).values[0, :, 0]
+    modes = vibiso.solve_modes(system)
     found = mode_in(modes, ["main.z", "absorber.z"])
     ratios = [1 + mu / 2 - np.sqrt(mu + mu**2 / 4), 1 + mu / 2 + np.sqrt(mu + mu**2 / 4)]
     checks = [Check(f"(omega_{n} / omega_n)^2", float(r),
@@ -150,7 +150,7 @@ def den_hartog_damped_absorber():
     for zeta in (0.05, 0.4):                    # c = 2 zeta m omega_n: any damping
         system = _absorber(big_m, k1, small_m, k2, c2=2 * zeta * small_m * wn)
         freq = fn * np.sqrt(g2)
-        x1 = system.frf(freq, ["main.Fz"], ["main.z"]).values[:, 0, 0]
+        x1 = vibiso.frf(system, freq, ["main.Fz"], ["main.z"]).values[:, 0, 0]
         for name, value in zip("PQ", np.abs(x1) * k1):
             checks.append(Check(f"x1 / x_st at fixed point {name}, damping ratio {zeta}",
                                 float(height), float(value), 1e-9))
@@ -168,7 +168,7 @@ def viscous_peak():
         system = oscillator(m, k, c=2 * zeta * np.sqrt(k * m))
 
         def amplification(f, system=system):
-            return float(abs(system.frf([f], ["m.Fz"], ["m.z"]).values[0, 0, 0]) * k)
+            return float(abs(vibiso.frf(system, [f], ["m.Fz"], ["m.z"]).values[0, 0, 0]) * k)
 
         checks.append(Check(f"|x k / F| at r = 1, zeta = {zeta}", 1 / (2 * zeta),
                             amplification(fn), 1e-10))
@@ -191,7 +191,7 @@ def viscous_transmissibility():
     fn = hz(np.sqrt(k / m))
     system = oscillator(m, k, c=2 * zeta * np.sqrt(k * m))
     ratios = np.array([0.5, np.sqrt(2.0), 3.0, 10.0])
-    t = system.transmitted_forces(ratios * fn, "m.Fz").component("Fz")[:, 0]
+    t = vibiso.transmitted_forces(system, ratios * fn, "m.Fz").component("Fz")[:, 0]
     return [Check(f"|F_T / F| at r = {r:.4g}", float(_transmissibility(r, zeta)), float(abs(v)),
                   1e-10) for r, v in zip(ratios, t)]
 
@@ -200,9 +200,9 @@ def hysteretic():
     m, k, eta = 250.0, 1e6, 0.1
     fn = hz(np.sqrt(k / m))
     system = oscillator(m, k, eta=eta)
-    h = system.frf([fn], ["m.Fz"], ["m.z"]).values[0, 0, 0]
+    h = vibiso.frf(system, [fn], ["m.Fz"], ["m.z"]).values[0, 0, 0]
     ratios = np.array([2.0, 5.0])
-    t = system.transmitted_forces(ratios * fn, "m.Fz").component("Fz")[:, 0]
+    t = vibiso.transmitted_forces(system, ratios * fn, "m.Fz").component("Fz")[:, 0]
     checks = [Check("|x k / F| at resonance", 1 / eta, float(abs(h) * k), 1e-10),
               Check("phase of x / F at resonance", -90.0, float(np.degrees(np.angle(h))), 1e-10,
                     "deg")]
@@ -251,9 +251,9 @@ def static_deflection_rule():
                       for n, (x, y) in enumerate([(0.5, 0.4), (0.5, -0.4), (-0.5, 0.4),
                                                   (-0.5, -0.4)]))
     system = vibiso.System((body,), isolators)
-    modes = system.modes()
+    modes = vibiso.solve_modes(system)
     (bounce,) = mode_in(modes, ["m.z"])
-    (gravity,) = system.static()
+    (gravity,) = vibiso.solve_static(system)
     return [Check("static deflection", delta, float(-gravity.displacements[2]), 1e-10, "m"),
             Check("bounce frequency", float(hertz(np.sqrt(G / delta))),
                   float(modes.frequencies_hz[bounce]), 1e-10, "Hz")]
@@ -271,16 +271,17 @@ def torsion():
         return vibiso.Isolator(name, body, at, stiffness, body_b=body_b, point_b=at)
 
     disc = vibiso.RigidBody("disc", 50.0, [j1 / 2 + 1, j1 / 2 + 1, j1])
-    one = vibiso.System((disc,), (shaft("shaft", "disc", [0, 0, 0], kt),)).modes()
+    one = vibiso.solve_modes(vibiso.System((disc,), (shaft("shaft", "disc", [0, 0, 0], kt),)))
     (k,) = mode_in(one, ["disc.rz"])
     checks = [Check("disc on a clamped shaft: f = sqrt(G Ip / (L J)) / 2 pi",
                     float(hz(np.sqrt(kt / j1))), float(one.frequencies_hz[k]), 1e-10, "Hz")]
     # two discs: clamped - kt - J1 - kt2 - J2
     kt2 = 0.6 * kt
     second = vibiso.RigidBody("disc2", 20.0, [j2 / 2 + 1, j2 / 2 + 1, j2], cog=[0, 0, 1.0])
-    two = vibiso.System((disc, second), (shaft("shaft1", "disc", [0, 0, -0.5], kt),
+    two = vibiso.solve_modes(vibiso.System((disc, second), (shaft("shaft1", "disc", [0, 0, -0.5],
+                                                                  kt),
                                          shaft("shaft2", "disc2", [0, 0, 0.5], kt2,
-                                               body_b="disc"))).modes()
+                                               body_b="disc"))))
     a, b = j1 * j2, -((kt + kt2) * j2 + kt2 * j1)
     c = kt * kt2
     w2 = sorted((-b - s * np.sqrt(b * b - 4 * a * c)) / (2 * a) for s in (1, -1))
@@ -297,7 +298,7 @@ def rocking():
     body = vibiso.RigidBody("m", m, [500.0, iyy, 700.0])
     isolators = tuple(vibiso.Isolator(f"I{n}", "m", [x, y, h], [kz, kx, kx, 0, 0, 0])
                       for n, (x, y) in enumerate([(b, 0.5), (b, -0.5), (-b, 0.5), (-b, -0.5)]))
-    modes = vibiso.System((body,), isolators).modes()
+    modes = vibiso.solve_modes(vibiso.System((body,), isolators))
     # a mount point moves x + theta h along x and z - theta x along z (right-hand rule)
     kk = 4 * np.array([[kx, kx * h], [kx * h, kx * h * h + kz * b * b]])
     w2 = np.linalg.eigvals(np.linalg.solve(np.diag([m, iyy]), kk)).real
@@ -370,9 +371,9 @@ def two_stage_uniaxial():
     w = angular(f)
     c1, c2 = k1 * (1 + 1j * eta1), k2 * (1 + 1j * eta2)
     expected = np.abs(c1 * c2 / ((c1 - w**2 * m0) * (c1 + c2 - w**2 * m1) - c1**2))
-    got = np.abs(system.transmitted_forces(f, "m0.Fz").component("Fz")[:, 0])
+    got = np.abs(vibiso.transmitted_forces(system, f, "m0.Fz").component("Fz")[:, 0])
     high = np.array([2000.0, 20000.0])
-    t = np.abs(system.transmitted_forces(high, "m0.Fz").component("Fz")[:, 0])
+    t = np.abs(vibiso.transmitted_forces(system, high, "m0.Fz").component("Fz")[:, 0])
     return [Check(f"|F_T / F| at {fr:g} Hz", float(e), float(g), 1e-10)
             for fr, e, g in zip(f, expected, got)] + [
         Check("slope 2-20 kHz", -80.0, float(20 * np.log10(t[1] / t[0])), 1e-3, "dB/decade")]

@@ -112,7 +112,7 @@ def _planar_moment_height(a, phi_deg, p, q):
 
 
 def test_global_frame_is_the_modes_kinetic_energy(single_stage):
-    modes = single_stage.modes()
+    modes = vibiso.solve_modes(single_stage)
     energy = vibiso.frame_energy(single_stage, modes)
     assert energy.frame == "global" and energy.method == modes.method
     np.testing.assert_array_equal(energy.kinetic_energy, modes.kinetic_energy)
@@ -129,23 +129,23 @@ def test_principal_frame_of_a_turned_model_is_the_unturned_global_energy():
     turn = compose_rotations([("z", 7.0), ("x", -4.0), ("y", 3.0)])
     turned = _rotated(base, turn)
     assert np.abs(turned.bodies[0].inertia - np.diag(np.diag(turned.bodies[0].inertia))).max() > 1
-    expected = base.modes().kinetic_energy
-    energy = vibiso.frame_energy(turned, turned.modes(), frame="principal")
+    expected = vibiso.solve_modes(base).kinetic_energy
+    energy = vibiso.frame_energy(turned, vibiso.solve_modes(turned), frame="principal")
     np.testing.assert_allclose(energy.kinetic_energy, expected, atol=1e-9)
     np.testing.assert_allclose(energy.axes[0], turn, atol=1e-12)
     # the same frame given by hand, as three vectors (rows)
-    user = vibiso.frame_energy(turned, turned.modes(), frame=turn.T)
+    user = vibiso.frame_energy(turned, vibiso.solve_modes(turned), frame=turn.T)
     np.testing.assert_allclose(user.kinetic_energy, expected, atol=1e-9)
     assert user.frame == "user"
     # in the global frame the products of inertia share energy between rotations
-    plain = turned.modes().kinetic_energy
+    plain = vibiso.solve_modes(turned).kinetic_energy
     assert np.abs(plain - expected).max() > 1e-3
 
 
 @PROPERTY
 @given(systems(max_bodies=2, max_two_stage=1))
 def test_energy_sums_to_one_in_every_frame(system):
-    modes = system.modes()
+    modes = vibiso.solve_modes(system)
     for frame in ("global", "principal", "tra", [[1, 1, 0], [0, 1, 1], [1, 0, 3]]):
         energy = vibiso.frame_energy(system, modes, frame=frame, torque_axis=[1, 0.2, 0.1])
         np.testing.assert_allclose(energy.kinetic_energy.sum(axis=0), 1.0, atol=1e-9)
@@ -183,7 +183,7 @@ def test_a_decoupled_tra_mode_is_pure_roll_in_the_tra_frame():
         Isolator("mount", "engine", [0, 0, 0], stiffness, axes=np.eye(3)),))
     tra = vibiso.torque_roll_axis(system, "x", "engine")
     np.testing.assert_allclose(tra.direction, roll, atol=1e-14)
-    modes = system.modes()
+    modes = vibiso.solve_modes(system)
     pure = vibiso.purity(system, modes, ["engine.rx"], frame="tra", torque_axis="x")
     assert pure.values[0] == pytest.approx(1.0, abs=1e-12)
     assert modes.frequencies_hz[pure.modes[0]] == pytest.approx(np.sqrt(3e4) / (2 * np.pi))
@@ -202,9 +202,9 @@ def test_a_decoupled_tra_mode_is_pure_roll_in_the_tra_frame():
 def test_purity_of_the_coupled_pair_against_a_two_dof_solution(single_stage):
     """The paper's machine: z is decoupled, y and rx form a pair; their purity from the
     2-DOF problem [[Kyy, Kyrx], [Kyrx, Krxrx]] / diag(m, Ixx) solved here."""
-    modes = single_stage.modes()
+    modes = vibiso.solve_modes(single_stage)
     result = vibiso.purity(single_stage, modes, ["machine.y", "machine.rx", "machine.z"])
-    k = single_stage.matrices.stiffness[np.ix_([1, 3], [1, 3])]
+    k = vibiso.assemble(single_stage).stiffness[np.ix_([1, 3], [1, 3])]
     m = np.diag([single_stage.bodies[0].mass, single_stage.bodies[0].inertia[0, 0]])
     values, vectors = np.linalg.eig(np.linalg.solve(m, k))
     shares = (np.diag(m)[:, None] * vectors**2) / (np.diag(m) @ vectors**2)
@@ -218,13 +218,13 @@ def test_purity_of_the_coupled_pair_against_a_two_dof_solution(single_stage):
 
 def test_purity_is_one_for_every_dof_of_a_decoupled_box_layout():
     system = _box_layout([100.0, 180.0, 240.0])
-    result = vibiso.purity(system, system.modes(), [f"body.{d}" for d in DOF_NAMES])
+    result = vibiso.purity(system, vibiso.solve_modes(system), [f"body.{d}" for d in DOF_NAMES])
     np.testing.assert_allclose(result.values, 1.0, atol=1e-12)
     assert sorted(result.modes) == list(range(6))
 
 
 def test_purity_and_energy_errors(single_stage):
-    modes = single_stage.modes()
+    modes = vibiso.solve_modes(single_stage)
     with pytest.raises(AnalysisError, match=r"unknown DOF 'machine\.yy'.*machine\.y"):
         vibiso.purity(single_stage, modes, ["machine.yy"])
     with pytest.raises(AnalysisError, match="at least one DOF"):
@@ -239,7 +239,7 @@ def test_purity_and_energy_errors(single_stage):
     with pytest.raises(AnalysisError, match="zero vector has no direction"):
         vibiso.purity(single_stage, modes, "machine.y", frame="tra", torque_axis=[0, 0, 0])
     with pytest.raises(AnalysisError, match="no modes to judge"):
-        vibiso.purity(single_stage, single_stage.modes(fmax=1.0), "machine.y")
+        vibiso.purity(single_stage, vibiso.solve_modes(single_stage, fmax=1.0), "machine.y")
 
 
 # ------------------------------------------------------------- user frames
@@ -408,7 +408,7 @@ def test_force_along_a_force_line_gives_pure_translation(single_stage):
     """The definition, checked by solving K u = load directly: a force along each
     translation axis through its force line rotates nothing, and one through the CoG does."""
     centre = vibiso.elastic_centre(single_stage, "machine")
-    k = single_stage.matrices.stiffness
+    k = vibiso.assemble(single_stage).stiffness
     for i in range(3):
         d, point = centre.translation_axes[:, i], centre.force_lines[:, i]
         arm = point - centre.cog
@@ -523,7 +523,8 @@ def test_tra_decoupling_of_a_four_point_layout():
     system = layout(psi)
     check = vibiso.check_decoupling(system, "engine", frame="tra", torque_axis="x")
     assert "rx" in check.decoupled_dofs
-    pure = vibiso.purity(system, system.modes(), "engine.rx", frame="tra", torque_axis="x")
+    pure = vibiso.purity(system, vibiso.solve_modes(system), "engine.rx", frame="tra",
+                         torque_axis="x")
     assert pure.values[0] == pytest.approx(1.0, abs=1e-10)
     off = vibiso.check_decoupling(layout(psi + 3.0), "engine", frame="tra", torque_axis="x")
     assert "rx" not in off.decoupled_dofs
@@ -565,7 +566,7 @@ def test_docs_worked_example(monkeypatch):
     assert f"residual of {np.abs(centre.residual).max():.3f} m" in flat
     assert check.decoupled_dofs == ("z", "rz")
     assert f"`y-rx` {check.coupling[1, 3]:.3f} and `x-ry` {check.coupling[0, 4]:.3f}" in flat
-    modes = system.modes()
+    modes = vibiso.solve_modes(system)
     assert f"`pure.values` is {pure.values[0]:.3f} for both" in flat
     assert pure.values[1] == pytest.approx(pure.values[0], abs=1e-12)
     assert (f"mode {pure.modes[0] + 1} ({modes.frequencies_hz[pure.modes[0]]:.2f} Hz) is "
@@ -590,7 +591,7 @@ def test_docs_worked_example(monkeypatch):
                     @ DEFAULT_AXES) for iso in system.isolators))
         focal = vibiso.check_decoupling(moved, "machine")
         assert abs(focal.coupling[1, 3]) < 1e-12 and {"y", "rx"} <= set(focal.decoupled_dofs)
-        values = vibiso.purity(moved, moved.modes(), ["machine.y", "machine.rx"]).values
+        values = vibiso.purity(moved, vibiso.solve_modes(moved), ["machine.y", "machine.rx"]).values
         np.testing.assert_allclose(values, 1.0, atol=1e-12)
     # the genset
     genset = vibiso.load(root / "examples" / "genset_on_raft.toml")
@@ -636,7 +637,7 @@ def test_cli_text_and_json(capsys):
     assert body["decoupled_dofs"] == ["z", "rz"]
     assert body["elastic_centre"]["point"][2] == pytest.approx(-0.7644, abs=1e-4)
     assert body["torque_roll_axis"]["direction"] == pytest.approx([0, 0, 1])
-    np.testing.assert_allclose(data["kinetic_energy"], system.modes().kinetic_energy)
+    np.testing.assert_allclose(data["kinetic_energy"], vibiso.solve_modes(system).kinetic_energy)
     status, out, _ = _run(capsys, "decoupling", model, "--frame", "0,1,0,-1,0,0,0,0,1",
                           "--json")
     data = json.loads(out)
@@ -759,7 +760,7 @@ def test_pitch_is_the_screw_of_an_asymmetric_mounting():
     system = System(bodies=(body,), isolators=tuple(isolators))
     centre = vibiso.elastic_centre(system, "b")
     assert not centre.exact and np.abs(centre.force_pitch).min() > 1e-4
-    k = system.matrices.stiffness
+    k = vibiso.assemble(system).stiffness
     crr = np.linalg.inv(k)[3:, 3:]
     for d, line, pitch in zip(centre.translation_axes.T, centre.force_lines.T,
                               centre.force_pitch):

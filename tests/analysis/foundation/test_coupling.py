@@ -51,7 +51,7 @@ def test_stiff_foundation_reproduces_rigid_transmitted_forces(paper_system, dofs
     biggest = max(np.abs(iso.stiffness).max() for iso in system.isolators)
     springs = Foundation.springs(_grounded(system), [1e6 * biggest] * dofs, loss_factor=0.05)
     coupled = foundation_response(system, springs, FREQ, "machine.Fz")
-    rigid = system.transmitted_forces(FREQ, "machine.Fz")
+    rigid = vibiso.transmitted_forces(system, FREQ, "machine.Fz")
     scale = np.abs(rigid.values[..., :dofs]).max(axis=(1, 2), keepdims=True)
     np.testing.assert_allclose(coupled.forces / scale, rigid.values[..., :dofs] / scale,
                                atol=1e-5, rtol=0)
@@ -61,7 +61,7 @@ def test_stiff_foundation_reproduces_rigid_transmitted_forces(paper_system, dofs
 
 def test_results_converge_to_rigid_as_the_receptance_shrinks(rafted):
     """The error against the rigid foundation falls in proportion to the receptance."""
-    rigid = rafted.transmitted_forces(FREQ, "machine.Fz").values[..., :3]
+    rigid = vibiso.transmitted_forces(rafted, FREQ, "machine.Fz").values[..., :3]
     names = _grounded(rafted)
     biggest = max(np.abs(iso.stiffness).max() for iso in rafted.isolators)
     errors = []
@@ -77,7 +77,7 @@ def test_zero_receptance_is_exactly_the_rigid_foundation(two_stage):
     zero = Foundation(points=names, dofs=3, frequencies_hz=[0.1, 200.0],
                       receptance=np.zeros((2, 3 * len(names), 3 * len(names))))
     coupled = foundation_response(two_stage, zero, FREQ, {"machine.Fy": 1.0, "machine.Mz": 2j})
-    rigid = two_stage.transmitted_forces(FREQ, {"machine.Fy": 1.0, "machine.Mz": 2j})
+    rigid = vibiso.transmitted_forces(two_stage, FREQ, {"machine.Fy": 1.0, "machine.Mz": 2j})
     np.testing.assert_allclose(coupled.forces, rigid.values[..., :3], rtol=1e-10,
                                atol=1e-12 * np.abs(rigid.values).max())
     assert np.all(coupled.total_power == 0)
@@ -164,7 +164,7 @@ def test_block_on_springs_as_receptance_equals_block_as_body(formulation):
     block_only = vibiso.System((block,), tuple(lower))
     loads = [f"block.{name}" for name in ("Fx", "Fy", "Fz", "Mx", "My", "Mz")]
     dofs = [f"block.{name}" for name in ("x", "y", "z", "rx", "ry", "rz")]
-    h = block_only.frf(FREQ, loads, dofs).values  # (nfreq, 6, 6) at the block's CoG
+    h = vibiso.frf(block_only, FREQ, loads, dofs).values  # (nfreq, 6, 6) at the block's CoG
     transfer = np.vstack([point_transfer(p - block.cog) for p in corners])
     receptance = transfer @ h @ transfer.T
     on_top = vibiso.System((machine,), tuple(
@@ -173,7 +173,8 @@ def test_block_on_springs_as_receptance_equals_block_as_body(formulation):
                             receptance=receptance)
     load = {"machine.Fz": 1.0, "machine.My": 0.3, "machine.Fx": 0.2j}
     coupled = foundation_response(on_top, foundation, FREQ, load)
-    reference = whole.frf(FREQ, list(load), whole.dof_labels).values @ np.array(list(load.values()))
+    reference = vibiso.frf(whole, FREQ, list(load),
+                           whole.dof_labels).values @ np.array(list(load.values()))
     np.testing.assert_allclose(coupled.displacements, reference[:, :6], rtol=1e-9,
                                atol=1e-9 * np.abs(reference).max())
     block_points = np.einsum("pab,fb->fpa", transfer.reshape(4, 6, 6), reference[:, 6:])

@@ -65,7 +65,7 @@ def _direct_coupled(system, foundation, freq, load):
     omega = 2 * np.pi * freq
     k, nc, ndof = foundation.dofs, foundation.size, system.ndof
     recept = foundation.receptance_at(freq)
-    z_qq = system.matrices.dynamic_stiffness(omega)
+    z_qq = vibiso.assemble(system).dynamic_stiffness(omega)
     z_qu = np.zeros((len(freq), ndof, nc), dtype=complex)
     z_uq = np.zeros((len(freq), nc, ndof), dtype=complex)
     z_uu = np.zeros((len(freq), nc, nc), dtype=complex)
@@ -144,7 +144,7 @@ def _block_receptance(freq, dofs):
     """The rigid block on its springs, seen at the four corners: rank 6."""
     block_only = vibiso.System((BLOCK,), _springs_under("block"))
     names = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
-    h = block_only.frf(freq, [f"block.{n}" for n in names],
+    h = vibiso.frf(block_only, freq, [f"block.{n}" for n in names],
                        [f"block.{d}" for d in ("x", "y", "z", "rx", "ry", "rz")]).values
     transfer = np.vstack([point_transfer(p - BLOCK.cog)[:dofs] for p in CORNERS])
     return transfer @ h @ transfer.T
@@ -184,7 +184,7 @@ def test_bolted_machine_on_a_block_moves_as_one_rigid_body_with_it(dofs):
     applied = np.array([0.2j, 0, 1.0, 0, 0.3, 0])
     at_cog = point_transfer(MACHINE.cog - both.cog).T @ applied  # the load moved to the CoG
     names = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
-    h = combined.frf(freq, [f"both.{n}" for n in names],
+    h = vibiso.frf(combined, freq, [f"both.{n}" for n in names],
                      [f"both.{d}" for d in ("x", "y", "z", "rx", "ry", "rz")]).values
     q_both = h @ at_cog
     q_machine = q_both @ point_transfer(MACHINE.cog - both.cog).T

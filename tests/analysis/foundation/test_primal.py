@@ -64,7 +64,7 @@ def test_primal_form_with_zero_receptance_is_the_rigid_ground(p2):
     zero = Foundation(points=names, dofs=3, frequencies_hz=[0.5, 2000.0],
                       receptance=np.zeros((2, 3 * len(names), 3 * len(names))))
     coupled = foundation_response(p2, zero, FREQ, "M1.Fz")
-    rigid = p2.transmitted_forces(FREQ, "M1.Fz", method="direct")
+    rigid = vibiso.transmitted_forces(p2, FREQ, "M1.Fz", method="direct")
     assert coupled.method == "condensed"
     _close(coupled.forces, rigid.values[..., :3])
     assert isinstance(coupled, vibiso.FoundationResponse)

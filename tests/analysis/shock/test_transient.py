@@ -78,7 +78,7 @@ def test_half_sine_matches_the_analytic_shock_spectrum(fn_t):
 
 
 def _energy(system, result):
-    M, Kmat = system.matrices.mass, system.matrices.stiffness
+    M, Kmat = vibiso.assemble(system).mass, vibiso.assemble(system).stiffness
     z, v = result.relative_displacement, result.relative_velocity
     return 0.5 * np.einsum("ni,ij,nj->n", v, M, v) + 0.5 * np.einsum("ni,ij,nj->n", z, Kmat, z)
 
@@ -124,7 +124,7 @@ def test_modal_and_direct_agree_on_random_two_stage_models(system, eta):
 
 def _agree(system, direction):
     pulse = Pulse("haversine", 10, 0.02)
-    fmax = system.modes().frequencies_hz.max()
+    fmax = vibiso.solve_modes(system).frequencies_hz.max()
     common = {"end_s": 0.3, "time_step_s": min(1 / (20 * fmax), 1e-3)}
     modal = shock_response(system, pulse, direction, method="modal", **common)
     direct = shock_response(system, pulse, direction, method="direct", **common)
@@ -145,7 +145,8 @@ def test_direct_matches_an_ode_solver_with_non_classical_damping():
     pulse = Pulse("sawtooth", 8, 0.015)
     result = shock_response(system, pulse, "z", end_s=0.2, time_step_s=2e-5)
     assert result.method == "direct"
-    M, Kmat, C = (system.matrices.mass, system.matrices.stiffness, system.matrices.damping)
+    M, Kmat, C = (vibiso.assemble(system).mass, vibiso.assemble(system).stiffness,
+                  vibiso.assemble(system).damping)
     r = np.tile([0, 0, 1, 0, 0, 0], len(system.bodies)).astype(float)
     n = system.ndof
 
@@ -293,7 +294,7 @@ def test_rotation_strains_offset_mounts_as_the_absolute_equations_say():
 
     pull = sum(elements.element_map(system, iso).local.T @ iso.stiffness @ elements.ground_map(iso)
                @ point_transfer(iso.point_b - about) @ e for iso in mounts)
-    M, Kmat = system.matrices.mass, system.matrices.stiffness
+    M, Kmat = vibiso.assemble(system).mass, vibiso.assemble(system).stiffness
 
     def rhs(t, x):
         return np.concatenate([x[6:], np.linalg.solve(M, -Kmat @ x[:6] - pull * travel(t))])
@@ -323,12 +324,13 @@ def test_a_truncated_basis_with_the_static_correction_approaches_the_full_one():
     pulse = Pulse("haversine", 2, 0.3)
     common = {"end_s": 0.6, "time_step_s": 5e-4}
     full = shock_response(system, pulse, [0.2, 0.1, 1.0], **common)
-    part = shock_response(system, pulse, [0.2, 0.1, 1.0], modes=system.modes(n=8), **common)
+    part = shock_response(system, pulse, [0.2, 0.1, 1.0], modes=vibiso.solve_modes(system, n=8),
+                          **common)
     assert part.method == "modal (8 of 12 modes, static correction)"
     for name in ("relative_displacement", "deflections", "forces", "absolute_acceleration"):
         assert _relative(getattr(part, name), getattr(full, name)) < 1e-3, name
     with pytest.raises(AnalysisError, match="expected the Modes of this system"):
-        shock_response(_sdof(), pulse, "z", modes=system.modes(n=8))
+        shock_response(_sdof(), pulse, "z", modes=vibiso.solve_modes(system, n=8))
 
 
 def test_a_large_model_takes_its_lowest_modes_and_says_when_they_stop_short(monkeypatch):
@@ -343,7 +345,7 @@ def test_a_large_model_takes_its_lowest_modes_and_says_when_they_stop_short(monk
     full = shock_response(system, slow, "z", end_s=1.0, time_step_s=1e-3)
     monkeypatch.setattr(transient, "DENSE_LIMIT", 6)
     part = shock_response(system, slow, "z", end_s=1.0, time_step_s=1e-3)
-    kept = int(np.sum(system.modes().frequencies_hz <= 10.0))
+    kept = int(np.sum(vibiso.solve_modes(system).frequencies_hz <= 10.0))
     assert part.method == f"modal ({kept} of 12 modes, static correction)" and kept < 12
     assert _relative(part.relative_displacement, full.relative_displacement) < 5e-3
     with pytest.warns(vibiso.ShockBasisWarning, match="the 12 lowest modes"):

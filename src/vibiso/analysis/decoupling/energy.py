@@ -141,7 +141,7 @@ def frame_energy(system: System, modes: Modes, *, frame: str | ArrayLike = "glob
     """
     if tuple(modes.dof_labels) != tuple(system.dof_labels):
         raise AnalysisError("modes: these are not the modes of this system (their DOF labels "
-                            "differ); pass system.modes()")
+                            "differ); pass solve_modes(system)")
     name = frame if isinstance(frame, str) else "user"
     axes = np.empty((len(system.bodies), 3, 3))
     for n, body in enumerate(system.bodies):

@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ...engine.assembly import assemble
 from ...errors import AnalysisError, did_you_mean
 from ...model.geometry import point_transfer
 
@@ -116,7 +117,7 @@ def rigid_matrices(system: System, body: str | None) -> tuple[str, NDArray[np.fl
     isolators to the ground; those between two bodies are strained only when
     their points differ).  Both in global axes.
     """
-    mats = system.matrices
+    mats = assemble(system)
     if body is None:
         about = sum(b.mass * b.cog for b in system.bodies) / system.total_mass
         rigid = np.vstack([point_transfer(b.cog - about) for b in system.bodies])

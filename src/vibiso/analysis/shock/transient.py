@@ -46,7 +46,7 @@ import scipy.sparse.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from ...engine import elements
-from ...engine.assembly import sparse_matrices
+from ...engine.assembly import assemble, sparse_matrices
 from ...engine.modes import DENSE_LIMIT, Modes, solve_modes
 from ...errors import AnalysisError, ModelError, ShockBasisWarning, did_you_mean
 from ...model import coerce
@@ -359,7 +359,7 @@ def shock_response(system: System, excitation: Pulse | Record,
         modes = solve_modes(system)
     phi, omega = modes.shapes, angular(modes.frequencies_hz)
     complete = phi.shape[1] == system.ndof
-    mats = system.matrices if system.ndof <= DENSE_LIMIT else sparse_matrices(system)
+    mats = assemble(system) if system.ndof <= DENSE_LIMIT else sparse_matrices(system)
     inv_root = np.where(omega > 0, 1 / np.sqrt(np.where(omega > 0, omega, 1.0)), 0.0)
     hysteretic = inv_root[:, None] * (phi.T @ (mats.structural @ phi)) * inv_root[None, :]
     D = phi.T @ (mats.damping @ phi) + hysteretic
