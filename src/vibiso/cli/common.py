@@ -10,9 +10,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..errors import VibisoError
+from ..errors import ModelError, VibisoError
 from ..model.coerce import LARGEST
-from ..model.units import angular
 
 if TYPE_CHECKING:
     from ..model.system import System
@@ -58,13 +57,17 @@ def hz(f: float) -> str:
 
 
 def within_reach(system, freq: np.ndarray, option: str = "--freq") -> None:
-    """Refuse a grid whose inertia forces (2 pi f)^2 m would overflow the solve."""
-    largest = max(max(body.mass, float(np.abs(body.inertia).max())) for body in system.bodies)
+    """Refuse a grid whose inertia forces (2 pi f)^2 m would overflow the solve: the
+    model's own check of a forcing frequency, in the option's terms."""
+    from ..model.system import check_inertia_force, largest_inertia
+
     top = float(freq.max())
-    if angular(top) ** 2 * largest > LARGEST:
+    try:
+        check_inertia_force(system, top)
+    except ModelError:
         raise VibisoError(f"{option}: at {top:g} Hz the inertia force (2 pi f)^2 x the largest "
-                          f"mass or inertia ({largest:g}) exceeds {LARGEST:g}, beyond what "
-                          "vibiso computes with; give a lower STOP")
+                          f"mass or inertia ({largest_inertia(system):g}) exceeds {LARGEST:g}, "
+                          "beyond what vibiso computes with; give a lower STOP") from None
 
 
 def finite(value):

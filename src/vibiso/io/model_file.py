@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import dataclasses
 import re
-import sys
-import tomllib
 from collections.abc import Mapping
 from os import PathLike
 from pathlib import Path
@@ -26,6 +24,7 @@ from ..model.frequency_table import FrequencyTable
 from ..model.system import LOAD_NAMES, Isolator, RigidBody, System, check_references, isolator_axes
 from .schema import ForcingEntry, FrequencyTableEntry, IsolatorEntry, ModelFile, PointLoadEntry
 from .shock_build import build_shock
+from .toml_file import read_toml
 
 if TYPE_CHECKING:
     from ..analysis.forcing import Forcing
@@ -66,77 +65,7 @@ def read_model_file(source: str | PathLike[str] | Mapping[str, Any]
                          f"the model as a dict, got {type(source).__name__}")
     if not str(source).strip():
         raise ModelError('expected the path of a TOML model file, got an empty path ("")')
-    path = Path(source)
-    try:
-        raw = path.read_bytes()
-    except OSError as err:
-        raise ModelError(f"cannot read the model file: {err.strerror}", file=str(path)) from None
-    text = _decode(raw, str(path))
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        message = str(err)
-        # tomllib gives no line for a construct left open at the end; name the last one.
-        last = len(text.rstrip().splitlines())
-        message = message.replace("(at end of document)",
-                                  f"(at end of document, after line {last})")
-        raise ModelError(f"TOML syntax error: {message}", file=str(path)) from None
-    except RecursionError:
-        raise ModelError(f"TOML: arrays or tables nested too deeply to read (line "
-                         f"{_deepest_line(text)}); a model file's deepest value is a matrix, "
-                         "a list of lists", file=str(path)) from None
-    except ValueError as err:
-        # Python refuses to parse an integer of more than sys.get_int_max_str_digits() digits.
-        raise ModelError(f"TOML: {_long_integer(text, err)}", file=str(path)) from None
-    return data, str(path)
-
-
-#: Byte-order marks of encodings that are not UTF-8, for a message that names them.
-_OTHER_BOMS = ((b"\xff\xfe\x00\x00", "UTF-32"), (b"\x00\x00\xfe\xff", "UTF-32"),
-               (b"\xff\xfe", "UTF-16"), (b"\xfe\xff", "UTF-16"))
-
-
-def _decode(raw: bytes, file: str) -> str:
-    """The file's text: UTF-8, with or without the byte-order mark Notepad and Excel write."""
-    if raw.startswith(b"\xef\xbb\xbf"):
-        raw = raw[3:]
-    for bom, name in _OTHER_BOMS:
-        if raw.startswith(bom):
-            raise ModelError(f"the file is {name} text; a model file must be UTF-8 (save it "
-                             'with the encoding "UTF-8")', file=file)
-    try:
-        return raw.decode("utf-8")
-    except UnicodeDecodeError as err:
-        line = raw.count(b"\n", 0, err.start) + 1
-        column = err.start - (raw.rfind(b"\n", 0, err.start) + 1) + 1
-        raise ModelError(f"not UTF-8 text: byte 0x{raw[err.start]:02x} at line {line}, column "
-                         f"{column} is not valid UTF-8 (a Latin-1 or Windows-1252 character, "
-                         "or not a text file); save the model file as UTF-8",
-                         file=file) from None
-
-
-def _deepest_line(text: str) -> int:
-    """The line where brackets are nested deepest."""
-    depth = best = 0
-    where = 1
-    for number, line in enumerate(text.splitlines(), start=1):
-        for char in line:
-            depth += (char in "[{") - (char in "]}")
-            if depth > best:
-                best, where = depth, number
-    return where
-
-
-def _long_integer(text: str, err: ValueError) -> str:
-    """The message for an integer too long to read, with its line when it can be found."""
-    limit = sys.get_int_max_str_digits()
-    for number, line in enumerate(text.splitlines(), start=1):
-        if re.search(rf"\d{{{limit + 1},}}", line.replace("_", "")):
-            key = line.split("=", 1)[0].strip() if "=" in line else None
-            where = f'line {number}' + (f' (key "{key}")' if key else "")
-            return (f"{where}: an integer of more than {limit} digits; a number must be "
-                    "finite in double precision (below about 1.8e308)")
-    return f"cannot read a value: {err}"
+    return read_toml(source, "model file"), str(Path(source))
 
 
 def load_dict(data: Mapping[str, Any], file: str | None = None) -> System:

@@ -425,9 +425,7 @@ def _check_scale(system: System) -> None:
     if not _within_scale(system):
         _check_each_scale(system)
     check = coerce.check_magnitude
-    heaviest = max(max(body.mass, float(np.abs(body.inertia).max())) for body in system.bodies)
     for n, forcing in enumerate(system.forcing):
-        omega = angular(forcing.frequency_hz)
         try:
             if not any(forcing.excitation.values()):
                 zero = "amplitude 0" if forcing.amplitude == 0 else "every amplitude 0"
@@ -435,12 +433,24 @@ def _check_scale(system: System) -> None:
                                  "its isolation is undefined; give a non-zero amplitude (N or "
                                  "N m), or remove the entry",
                                  key="amplitude" if forcing.amplitude == 0 else "input")
-            check(omega ** 2 * heaviest, "the inertia force (2 pi frequency_hz)^2 x the "
-                  "largest mass or inertia", "frequency_hz")
+            check_inertia_force(system, forcing.frequency_hz)
             for label, value in forcing.excitation.items():
                 check(abs(value), f"the load {label} x amplitude", "amplitude")
         except ModelError as err:
             raise err.located(element=f'forcing[{n}] "{forcing.name}"') from None
+
+
+def check_inertia_force(system: System, frequency_hz: float, key: str = "frequency_hz") -> None:
+    """Refuse a frequency whose inertia force (2 pi f)^2 x the largest mass or inertia
+    of any body would overflow a solve (a ModelError at ``key``)."""
+    coerce.check_magnitude(angular(frequency_hz) ** 2 * largest_inertia(system),
+                           "the inertia force (2 pi frequency_hz)^2 x the largest mass or "
+                           "inertia", key)
+
+
+def largest_inertia(system: System) -> float:
+    """The largest mass or inertia entry of any body, which (2 pi f)^2 multiplies."""
+    return max(max(body.mass, float(np.abs(body.inertia).max())) for body in system.bodies)
 
 
 #: What :func:`_within_scale` allows: far enough below :data:`~vibiso.model.coerce.LARGEST`
