@@ -16,26 +16,31 @@ from ..analysis.foundation.measured import FRF_KINDS
 from ..errors import ModelError, did_you_mean
 from .foundation_csv import read_foundation_csv
 from .foundation_uff import read_foundation_uff, uff_available
-from .schema import FoundationEntry
+from .schema import (
+    FOUNDATION_ENTRIES,
+    CsvFoundationEntry,
+    FoundationEntry,
+    SpringsFoundationEntry,
+    UffFoundationEntry,
+)
 
 if TYPE_CHECKING:
     from ..model.system import System
 
 __all__ = ["build_foundation", "FOUNDATION_TYPES"]
 
-#: The keys each foundation type takes, besides ``type``; the first ones listed are required.
+#: The keys each foundation type takes, besides ``type``; the first ones listed are
+#: required (the schema's classes, :data:`vibiso.io.schema.FOUNDATION_ENTRIES`, check them).
 FOUNDATION_TYPES = {
-    "springs": (("stiffness",), ("loss_factor", "points", "positions")),
-    "infinite_plate": (("thickness", "youngs_modulus", "density"),
-                       ("poisson_ratio", "normal", "coupled", "points", "positions")),
-    "csv": (("file",), ("kind", "positions", "dofs")),
-    "uff": (("file", "nodes"), ("kind", "positions", "dofs")),
-}
+    kind: (tuple(k for k, f in entry.model_fields.items() if k != "type" and f.is_required()),
+           tuple(k for k, f in entry.model_fields.items() if not f.is_required()))
+    for kind, entry in FOUNDATION_ENTRIES.items()}
 
 
 def build_foundation(entry: FoundationEntry, system: System, base: Path,
                      file: str | None = None) -> Foundation | None:
-    """The Foundation of a ``[foundation]`` table, or a located ModelError.
+    """The Foundation of a ``[foundation]`` table (its keys checked by the schema), or a
+    located ModelError.
 
     Parameters
     ----------
@@ -72,21 +77,8 @@ def build_foundation(entry: FoundationEntry, system: System, base: Path,
 
 
 def _build(entry: FoundationEntry, system: System, base: Path) -> Foundation | None:
-    if entry.type not in FOUNDATION_TYPES:
-        raise ModelError(f'unknown type "{entry.type}"{did_you_mean(entry.type, FOUNDATION_TYPES)};'
-                         f" use one of {', '.join(FOUNDATION_TYPES)}", key="type")
-    required, optional = FOUNDATION_TYPES[entry.type]
-    given = {k for k, v in entry.model_dump().items() if v is not None and k != "type"}
-    for key in required:
-        if key not in given:
-            raise ModelError(f'missing required key for type = "{entry.type}"; it needs '
-                             f"{', '.join(required)}", key=key)
-    extra = sorted(given - set(required) - set(optional))
-    if extra:
-        raise ModelError(f'not a key of type = "{entry.type}"; it takes '
-                         f"{', '.join((*required, *optional))}", key=extra[0])
     positions = entry.positions
-    if entry.type in ("csv", "uff"):
+    if isinstance(entry, (CsvFoundationEntry, UffFoundationEntry)):
         return _from_file(entry, base)
     if positions is not None and entry.points is not None:
         raise ModelError("give points (isolator names) or positions (point name = [x, y, z]), "
@@ -99,7 +91,7 @@ def _build(entry: FoundationEntry, system: System, base: Path) -> Foundation | N
         if not points:
             raise ModelError("the model has no grounded isolator to stand on the foundation; "
                              "give points or positions", key="points")
-    if entry.type == "springs":
+    if isinstance(entry, SpringsFoundationEntry):
         return Foundation.springs(points, entry.stiffness, _or(entry.loss_factor, 0.0),
                                   positions=coordinates)
     if entry.coupled and coordinates is None:
@@ -116,14 +108,14 @@ def _build(entry: FoundationEntry, system: System, base: Path) -> Foundation | N
                                      coupled=bool(entry.coupled), positions=coordinates)
 
 
-def _from_file(entry: FoundationEntry, base: Path) -> Foundation | None:
+def _from_file(entry: CsvFoundationEntry | UffFoundationEntry, base: Path) -> Foundation | None:
     if entry.kind is not None and entry.kind not in FRF_KINDS:
         raise ModelError(f'unknown kind "{entry.kind}"{did_you_mean(entry.kind, FRF_KINDS)}; '
                          f"use one of {', '.join(FRF_KINDS)}", key="kind")
     if entry.dofs is not None and entry.dofs not in (3, 6):
         raise ModelError(f"expected 3 or 6 DOFs per point, got {entry.dofs}", key="dofs")
     path = base / entry.file
-    if entry.type == "csv":
+    if isinstance(entry, CsvFoundationEntry):
         return read_foundation_csv(path, entry.kind or "receptance", entry.positions,
                                    entry.dofs)
     try:

@@ -15,14 +15,23 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from pydantic import BaseModel, ValidationError
+from pydantic import ValidationError
 
 from ..errors import AnalysisError, ModelError, did_you_mean
 from ..model import coerce
 from ..model.builders import two_stage_isolator
 from ..model.frequency_table import FrequencyTable
 from ..model.system import LOAD_NAMES, Isolator, RigidBody, System, check_references, isolator_axes
-from .schema import ForcingEntry, FrequencyTableEntry, IsolatorEntry, ModelFile, PointLoadEntry
+from . import schema_errors
+from .schema import (
+    FOUNDATION_ENTRIES,
+    ForcingEntry,
+    FrequencyTableEntry,
+    IsolatorEntry,
+    ModelFile,
+    PointLoadEntry,
+    PulseShockEntry,
+)
 from .shock_build import build_shock
 from .toml_file import read_toml
 
@@ -156,10 +165,14 @@ def _located_error(message: str, loc: list[Any], data: Any, file: str | None) ->
     return ModelError(message, file=file, element=element, key=key)
 
 
+#: The lists whose entries errors name by index and name (``shock[0] "s"``).
+_NAMED = ("bodies", "isolators", "points", "shock")
+
+
 def _location(loc: list[Any], data: Any) -> tuple[str | None, str | None]:
     """``(element, key)`` for a path into the model: ``isolators[3] "I4"``, ``stiffness[2]``."""
     element = None
-    if (len(loc) >= 2 and loc[0] in ("bodies", "isolators") and isinstance(loc[1], int)
+    if (len(loc) >= 2 and loc[0] in _NAMED and isinstance(loc[1], int)
             and isinstance(data, Mapping)):
         entries = data.get(loc[0])
         entry = entries[loc[1]] if isinstance(entries, (list, tuple)) and loc[1] < len(
@@ -427,9 +440,7 @@ def _check_names(model: ModelFile) -> None:
 def _schema_error(err: ValidationError, data: Mapping[str, Any], file: str | None) -> ModelError:
     """The first schema violation as a ModelError with element and key."""
     errors = err.errors()
-    # A misspelt key is both unknown and (the right one) missing: the unknown key's
-    # message suggests the right one, so it goes first.
-    first = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
+    first = schema_errors.first_error(err)
     union = [e for e in errors if any(part in _UNION for part in e["loc"])]
     if first in union:
         # A forcing's input is a label or a table: pydantic reports both branches, tagged
@@ -441,46 +452,49 @@ def _schema_error(err: ValidationError, data: Mapping[str, Any], file: str | Non
             return ModelError('expected a load label such as "machine.Fz", or a table of '
                               'labels and numbers such as { "machine.Fz" = 1.0 }, got '
                               f"{first['input']!r}", file=file, element=element, key=key)
-    loc = list(first["loc"])
-    element, key = _location(loc, data)
-    if element is not None:
-        loc = loc[2:]
+    tagged = list(first["loc"])
+    loc = schema_errors.plain_loc(tagged, ModelFile)
     kind = first["type"]
-    if kind == "extra_forbidden":
-        allowed = _allowed_keys(first["loc"])
-        message = (f"unknown key{did_you_mean(str(loc[-1]), allowed)}; allowed keys: "
-                   f"{', '.join(allowed)}")
-    elif kind == "missing":
-        message = "missing required key"
-    elif kind == "float_type" and any(part in _UNION for part in errors[0]["loc"]):
+    if kind == "float_type" and any(part in _UNION for part in errors[0]["loc"]):
         message = f"expected a number (an amplitude), got {first['input']!r}"
-    elif kind in ("model_type", "dict_type"):
-        message = f"expected a table (key = value pairs), got {first['input']!r}"
-    elif kind == "too_short":
-        message = (f"needs at least {first['ctx']['min_length']} entry, "
-                   f"got {len(first['input'])}")
+    elif loc[:1] == ["foundation"] or (loc[:1] == ["shock"] and kind.startswith("union_tag")):
+        message, loc = _branch_error(first, tagged, loc)
+    elif loc[:1] == ["shock"] and kind == "extra_forbidden" and "record" in tagged \
+            and loc[-1] in PulseShockEntry.model_fields:
+        message = f"{loc[-1]} describe a pulse; a record's file holds its acceleration"
+    elif loc[:1] == ["shock"] and kind == "missing" and "pulse" in tagged:
+        message = f"a pulse needs {loc[-1]}"
     else:
-        message = f"{first['msg'][0].lower()}{first['msg'][1:]}, got {first['input']!r}"
+        message = schema_errors.message(first, ModelFile)
+    element, key = _location(loc, data)
     return ModelError(message, file=file, element=element, key=key)
+
+
+def _branch_error(error: dict[str, Any], tagged: list[Any], loc: list[Any]
+                  ) -> tuple[str, list[Any]]:
+    """The message and location of a mistake in ``[foundation]``'s type or keys, or in
+    whether a ``[[shock]]`` case is a pulse or a record."""
+    kind = error["type"]
+    if loc[0] == "shock":
+        return "give a pulse (its shape) or a record (a CSV file), one of them", [*loc, "pulse"]
+    if kind == "union_tag_not_found":
+        return "missing required key", [*loc, "type"]
+    if kind == "union_tag_invalid":
+        tag = error["ctx"]["tag"]
+        return (f'unknown type "{tag}"{did_you_mean(tag, FOUNDATION_ENTRIES)}; use one of '
+                f"{', '.join(FOUNDATION_ENTRIES)}"), [*loc, "type"]
+    type_ = tagged[1]
+    fields = {name: f for name, f in FOUNDATION_ENTRIES[type_].model_fields.items()
+              if name != "type"}
+    required = [name for name, f in fields.items() if f.is_required()]
+    if kind == "missing":
+        return (f'missing required key for type = "{type_}"; it needs '
+                f"{', '.join(required)}"), loc
+    others = {name for entry in FOUNDATION_ENTRIES.values() for name in entry.model_fields}
+    if kind == "extra_forbidden" and loc[-1] in others:
+        return f'not a key of type = "{type_}"; it takes {", ".join(fields)}', loc
+    return schema_errors.message(error, ModelFile), loc
 
 
 #: The tags pydantic puts in an error's location for the branches of a union.
 _UNION = ("str", "dict[str,float]")
-
-
-def _allowed_keys(loc: tuple[Any, ...]) -> list[str]:
-    """The keys allowed where ``loc`` points, walking the schema classes."""
-    schema: type[BaseModel] = ModelFile
-    for part in loc[:-1]:
-        if isinstance(part, int):
-            continue
-        annotation = schema.model_fields[part].annotation
-        inner = [t for t in getattr(annotation, "__args__", (annotation,))
-                 if isinstance(t, type) and issubclass(t, BaseModel)]
-        for arg in getattr(annotation, "__args__", ()):
-            inner += [t for t in getattr(arg, "__args__", ())
-                      if isinstance(t, type) and issubclass(t, BaseModel)]
-        if not inner:
-            break
-        schema = inner[0]
-    return list(schema.model_fields)

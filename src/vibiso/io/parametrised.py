@@ -66,12 +66,21 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from pydantic import BaseModel
+from pydantic import BaseModel, Discriminator
 
 from ..errors import ModelError, did_you_mean
 from .expressions import FUNCTIONS, Expression, parse_expression
 from .model_file import load_dict, read_model_file
-from .schema import FoundationEntry, FrequencyTableEntry, ModelFile, OrientationEntry
+from .schema import (
+    CsvFoundationEntry,
+    FrequencyTableEntry,
+    ModelFile,
+    OrientationEntry,
+    PlateFoundationEntry,
+    SpringsFoundationEntry,
+    UffFoundationEntry,
+)
+from .schema_errors import branches
 
 if TYPE_CHECKING:
     from ..engine.tangent import SystemTangent
@@ -83,9 +92,10 @@ __all__ = ["ParametrisedModel", "ExpressionSite", "load"]
 #: rotations_deg step (``["x", 30.0]``: only the angle may be an expression) and the
 #: foundation's point names.
 _ROTATION_STEPS = (OrientationEntry, "rotations_deg")
-_NAMES = (FoundationEntry, "points")
+_NAMES = ((SpringsFoundationEntry, "points"), (PlateFoundationEntry, "points"))
 #: The keys that name a file, relative to the model file.
-_FILES = ((FrequencyTableEntry, "file"), (FoundationEntry, "file"))
+_FILES = ((FrequencyTableEntry, "file"), (CsvFoundationEntry, "file"),
+          (UffFoundationEntry, "file"))
 
 
 def load(source: str | PathLike[str] | Mapping[str, Any],
@@ -357,7 +367,7 @@ def _strings(data: Mapping[str, Any]) -> list[tuple[tuple[str | int, ...], str]]
                 return
             for key, item in value.items():
                 field = annotation.model_fields.get(key) if isinstance(key, str) else None
-                if field is None or (annotation, key) in (_NAMES, *_FILES):
+                if field is None or (annotation, key) in (*_NAMES, *_FILES):
                     continue
                 if annotation is ModelFile and key == "parameters":
                     continue
@@ -369,6 +379,14 @@ def _strings(data: Mapping[str, Any]) -> list[tuple[tuple[str | int, ...], str]]
                 walk(item, field.annotation, (*path, key))
             return
         origin = typing.get_origin(annotation)
+        if origin is typing.Annotated:  # a tagged union: the branch the value's tag picks
+            inner, *meta = typing.get_args(annotation)
+            tags = [m.discriminator(value) for m in meta if isinstance(m, Discriminator)]
+            if tags:
+                inner = next((cls for tag, cls in branches(inner) if tag == tags[0]), None)
+            if inner is not None:
+                walk(value, inner, path)
+            return
         if origin in (typing.Union, types.UnionType):
             for arg in typing.get_args(annotation):
                 if _fits(value, arg):
@@ -397,6 +415,8 @@ def _strings(data: Mapping[str, Any]) -> list[tuple[tuple[str | int, ...], str]]
 
 def _fits(value: Any, annotation: Any) -> bool:
     """Whether ``value`` has the shape of one branch of a union (for the walk only)."""
+    if typing.get_origin(annotation) is typing.Annotated:
+        return isinstance(value, Mapping)  # a tagged union of tables
     origin = typing.get_origin(annotation) or annotation
     if isinstance(origin, type) and issubclass(origin, BaseModel):
         return isinstance(value, Mapping)

@@ -8,15 +8,18 @@ valid inertia and orientation) is checked once, by the core types in
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Callable, Mapping
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag
 
 from ..model.units import GRAVITY
 
 __all__ = ["ModelFile", "BodyEntry", "IsolatorEntry", "OrientationEntry", "AxesEntry",
            "IntermediateEntry", "LoadCaseEntry", "ForcingEntry", "FrequencyTableEntry",
-           "FoundationEntry", "PointLoadEntry", "PointEntry", "ShockEntry"]
+           "FoundationEntry", "PointLoadEntry", "PointEntry", "ShockEntry",
+           "FOUNDATION_ENTRIES", "SpringsFoundationEntry", "PlateFoundationEntry",
+           "CsvFoundationEntry", "UffFoundationEntry", "PulseShockEntry", "RecordShockEntry"]
 
 
 class _Entry(BaseModel):
@@ -106,22 +109,68 @@ class ForcingEntry(_Entry):
     band: list[Any] | None = None
 
 
-class FoundationEntry(_Entry):
-    type: str
+class _FoundationEntry(_Entry):
+    """A ``[foundation]`` table: its ``type`` picks the class, whose keys alone it takes."""
+
+
+class SpringsFoundationEntry(_FoundationEntry):
+    type: Literal["springs"]
+    stiffness: list[Any]
+    loss_factor: float | None = None
     points: list[Any] | None = None
     positions: dict[str, Any] | None = None
-    stiffness: list[Any] | None = None
-    loss_factor: float | None = None
-    thickness: float | None = None
-    youngs_modulus: float | None = None
-    density: float | None = None
+
+
+class PlateFoundationEntry(_FoundationEntry):
+    type: Literal["infinite_plate"]
+    thickness: float
+    youngs_modulus: float
+    density: float
     poisson_ratio: float | None = None
     normal: list[Any] | None = None
     coupled: bool | None = None
-    file: str | None = None
+    points: list[Any] | None = None
+    positions: dict[str, Any] | None = None
+
+
+class CsvFoundationEntry(_FoundationEntry):
+    type: Literal["csv"]
+    file: str
     kind: str | None = None
-    nodes: dict[str, str] | None = None
+    positions: dict[str, Any] | None = None
     dofs: int | None = None
+
+
+class UffFoundationEntry(_FoundationEntry):
+    type: Literal["uff"]
+    file: str
+    nodes: dict[str, str]
+    kind: str | None = None
+    positions: dict[str, Any] | None = None
+    dofs: int | None = None
+
+
+#: The ``[foundation]`` classes by ``type``.
+FOUNDATION_ENTRIES: dict[str, type[_FoundationEntry]] = {
+    "springs": SpringsFoundationEntry, "infinite_plate": PlateFoundationEntry,
+    "csv": CsvFoundationEntry, "uff": UffFoundationEntry}
+
+
+def _key_of(key: str) -> Callable[[Any], Any]:
+    """A union's discriminator: the value of ``key`` in a table (or on a parsed entry)."""
+    def tag(value: Any) -> Any:
+        found = value.get(key) if isinstance(value, Mapping) else getattr(value, key, None)
+        return found if isinstance(found, str) else None if found is None else repr(found)
+    return tag
+
+
+#: A ``[foundation]`` table, one of :data:`FOUNDATION_ENTRIES` by its ``type``.
+FoundationEntry = Annotated[
+    Annotated[SpringsFoundationEntry, Tag("springs")]
+    | Annotated[PlateFoundationEntry, Tag("infinite_plate")]
+    | Annotated[CsvFoundationEntry, Tag("csv")]
+    | Annotated[UffFoundationEntry, Tag("uff")],
+    Discriminator(_key_of("type"))]
 
 
 class ModelFile(_Entry):
@@ -148,20 +197,45 @@ class PointEntry(_Entry):
     sway_space: float | list[Any] | None = None
 
 
-class ShockEntry(_Entry):
+class _ShockEntry(_Entry):
     name: str
-    pulse: str | None = None
-    record: str | None = None
-    peak_g: float | None = None
-    duration_s: float | None = None
-    rise_s: float | None = None
-    fall_s: float | None = None
-    second_peak_g: float | None = None
-    second_duration_s: float | None = None
     direction: str | list[Any] = "z"
     about: list[Any] | None = None
     end_s: float | None = None
     time_step_s: float | None = None
+
+
+class PulseShockEntry(_ShockEntry):
+    """A ``[[shock]]`` case that is a pulse: its shape and its own keys."""
+
+    pulse: str
+    peak_g: float
+    duration_s: float
+    rise_s: float | None = None
+    fall_s: float | None = None
+    second_peak_g: float | None = None
+    second_duration_s: float | None = None
+
+
+class RecordShockEntry(_ShockEntry):
+    """A ``[[shock]]`` case that is a record: a CSV file of its acceleration."""
+
+    record: str
+
+
+def _shock_kind(value: Any) -> str | None:
+    """``"pulse"`` or ``"record"``, whichever key the case has; None for both or neither."""
+    if isinstance(value, Mapping):
+        keys = {"pulse", "record"} & set(value)
+    else:
+        keys = {"pulse" if isinstance(value, PulseShockEntry) else "record"}
+    return keys.pop() if len(keys) == 1 else None
+
+
+#: A ``[[shock]]`` case: a pulse or a record, by the key it has.
+ShockEntry = Annotated[Annotated[PulseShockEntry, Tag("pulse")]
+                       | Annotated[RecordShockEntry, Tag("record")],
+                       Discriminator(_shock_kind)]
 
 
 ModelFile.model_rebuild()

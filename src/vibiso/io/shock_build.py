@@ -101,24 +101,18 @@ def build_shock(model: ModelFile, system: System, base: Path) -> System:
 
 
 def _case(entry: ShockEntry, base: Path) -> ShockCase:
+    """The case of a ``[[shock]]`` entry, a pulse or a record (the schema has checked
+    which keys each takes)."""
     from ..analysis.shock.case import ShockCase
     from ..analysis.shock.pulses import Pulse
+    from .schema import RecordShockEntry
     from .shock_record import read_record
 
-    given = [key for key in PULSE_KEYS if getattr(entry, key) is not None]
-    if (entry.pulse is None) == (entry.record is None):
-        raise ModelError("give a pulse (its shape) or a record (a CSV file), one of them",
-                         key="pulse")
-    if entry.record is not None:
-        if given:
-            raise ModelError(f"{', '.join(given)} describe a pulse; a record's file holds its "
-                             "acceleration", key=given[0])
+    if isinstance(entry, RecordShockEntry):
         path = Path(entry.record)
         excitation = read_record(path if path.is_absolute() else base / path)
     else:
-        for key in ("peak_g", "duration_s"):
-            if getattr(entry, key) is None:
-                raise ModelError(f"a pulse needs {key}", key=key)
+        given = [key for key in PULSE_KEYS if getattr(entry, key) is not None]
         try:
             excitation = Pulse(entry.pulse, **{key: getattr(entry, key) for key in given})
         except ModelError as err:

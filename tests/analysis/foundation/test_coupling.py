@@ -513,8 +513,8 @@ def test_model_file_foundation_errors(table, message):
 
 
 def test_model_file_doc_lists_every_foundation_key():
-    from vibiso.io.schema import FoundationEntry
+    from vibiso.io.schema import FOUNDATION_ENTRIES
     text = (ROOT / "docs" / "model-file.md").read_text()
     assert "`[foundation]`" in text
-    for key in FoundationEntry.model_fields:
+    for key in {key for entry in FOUNDATION_ENTRIES.values() for key in entry.model_fields}:
         assert f"`{key}" in text, key
