@@ -33,7 +33,7 @@ from .schema import (
     PulseShockEntry,
 )
 from .shock_build import build_shock
-from .toml_file import read_toml
+from .toml_file import plain, read_toml
 
 if TYPE_CHECKING:
     from ..analysis.forcing import Forcing
@@ -88,7 +88,7 @@ def load_dict(data: Mapping[str, Any], file: str | None = None) -> System:
         The file it came from, for error messages; files it names (frequency
         tables) are found relative to it, else to the working directory.
     """
-    data = _plain(data, file)
+    data = plain(data, file, lambda loc: _location(loc, data))
     try:
         parsed = ModelFile.model_validate(data)
     except ValidationError as err:
@@ -106,63 +106,6 @@ def load_dict(data: Mapping[str, Any], file: str | None = None) -> System:
         foundation = build_foundation(parsed.foundation, system, base, file)
         system = dataclasses.replace(system, foundation=foundation)
     return system
-
-
-#: Lists nest no deeper than this in a model (a table of rows is 2 deep).
-MAX_DEPTH = 8
-#: Values that :func:`_plain` passes on as they are (exact types: a subclass, such as
-#: numpy's float64, is converted).  An int is not one: it is checked for its size.
-_SCALARS = frozenset({float, str, bool})
-
-
-def _plain(data: Mapping[str, Any], file: str | None) -> dict[str, Any]:
-    """The model as plain dicts, lists, str, bool, int and float, checked for size.
-
-    A Python user passes numpy arrays, tuples and numpy scalars where the file
-    has arrays and numbers: they become lists and Python numbers here, so the
-    schema sees what a TOML file would give.  An integer beyond the range of a
-    float, and lists nested past :data:`MAX_DEPTH`, are refused with their key.
-    """
-    def walk(value: Any, loc: list[Any], depth: int) -> Any:
-        # depth: how many of loc's parts are integers (list indices), as the limit counts.
-        if isinstance(value, Mapping):
-            return {key: item if type(item) in _SCALARS
-                    else walk(item, [*loc, key], depth + isinstance(key, int))
-                    for key, item in value.items()}
-        if isinstance(value, np.ndarray):
-            value = value.tolist()
-        if isinstance(value, (list, tuple)):
-            if depth >= MAX_DEPTH:
-                raise _located_error(f"lists nested more than {MAX_DEPTH} deep; the deepest "
-                                     "value in a model is a matrix, a list of lists",
-                                     loc, data, file)
-            return [item if type(item) in _SCALARS else walk(item, [*loc, n], depth + 1)
-                    for n, item in enumerate(value)]
-        if isinstance(value, np.generic):
-            value = value.item()
-        if isinstance(value, int) and not isinstance(value, bool):
-            try:
-                float(value)
-            except OverflowError:
-                raise _located_error(f"an integer of {len(str(abs(value)))} digits is too "
-                                     "large; a number must be finite in double precision "
-                                     "(below about 1.8e308)", loc, data, file) from None
-        return value
-
-    if not isinstance(data, Mapping):
-        raise ModelError(f"expected a table (a dict of keys), got {type(data).__name__}",
-                         file=file)
-    try:
-        return walk(data, [], 0)
-    except RecursionError:
-        raise ModelError("tables nested too deeply (or a list that contains itself); the "
-                         "deepest value in a model is a matrix, a list of lists",
-                         file=file) from None
-
-
-def _located_error(message: str, loc: list[Any], data: Any, file: str | None) -> ModelError:
-    element, key = _location(loc, data)
-    return ModelError(message, file=file, element=element, key=key)
 
 
 #: The lists whose entries errors name by index and name (``shock[0] "s"``).

@@ -11,13 +11,16 @@ from __future__ import annotations
 import re
 import sys
 import tomllib
+from collections.abc import Callable, Mapping
 from os import PathLike
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from ..errors import ModelError
 
-__all__ = ["read_toml", "decode"]
+__all__ = ["read_toml", "decode", "plain", "MAX_DEPTH"]
 
 
 def read_toml(path: str | PathLike[str], what: str = "model file") -> dict[str, Any]:
@@ -115,3 +118,76 @@ def _long_integer(text: str, err: ValueError) -> str:
             return (f"{where}: an integer of more than {limit} digits; a number must be "
                     "finite in double precision (below about 1.8e308)")
     return f"cannot read a value: {err}"
+
+
+#: Lists nest no deeper than this in a model or study (a table of rows is 2 deep).
+MAX_DEPTH = 8
+#: Values that :func:`plain` passes on as they are (exact types: a subclass, such as
+#: numpy's float64, is converted).  An int is not one: it is checked for its size.
+_SCALARS = frozenset({float, str, bool})
+
+
+def _key(loc: list[Any]) -> tuple[str | None, str | None]:
+    key = "".join(f"[{part}]" if isinstance(part, int) else f".{part}" for part in loc)
+    return None, key.lstrip(".") or None
+
+
+def plain(data: Mapping[str, Any], file: str | None,
+          locate: Callable[[list[Any]], tuple[str | None, str | None]] = _key,
+          what: str = "model") -> dict[str, Any]:
+    """A file's content (or the same as a dict) as plain dicts, lists, str, bool, int
+    and float, checked for size.
+
+    A Python user passes numpy arrays, tuples and numpy scalars where the file
+    has arrays and numbers: they become lists and Python numbers here, so the
+    schema sees what a TOML file would give.  An integer beyond the range of a
+    float, and lists nested past :data:`MAX_DEPTH`, are refused with their key.
+
+    Parameters
+    ----------
+    data : mapping
+    file : str or None
+        For messages.
+    locate : callable, optional
+        ``(element, key)`` of a path into ``data``, for messages; default the key path.
+    what : str
+        ``"model"`` or ``"study"``, for messages.
+    """
+    def error(message: str, loc: list[Any]) -> ModelError:
+        element, key = locate(loc)
+        return ModelError(message, file=file, element=element, key=key)
+
+    def walk(value: Any, loc: list[Any], depth: int) -> Any:
+        # depth: how many of loc's parts are integers (list indices), as the limit counts.
+        if isinstance(value, Mapping):
+            return {key: item if type(item) in _SCALARS
+                    else walk(item, [*loc, key], depth + isinstance(key, int))
+                    for key, item in value.items()}
+        if isinstance(value, np.ndarray):
+            value = value.tolist()
+        if isinstance(value, (list, tuple)):
+            if depth >= MAX_DEPTH:
+                raise error(f"lists nested more than {MAX_DEPTH} deep; the deepest value in "
+                            f"a {what} is a matrix, a list of lists", loc)
+            return [item if type(item) in _SCALARS else walk(item, [*loc, n], depth + 1)
+                    for n, item in enumerate(value)]
+        if isinstance(value, np.generic):
+            value = value.item()
+        if isinstance(value, int) and not isinstance(value, bool):
+            try:
+                float(value)
+            except OverflowError:
+                raise error(f"an integer of {len(str(abs(value)))} digits is too large; a "
+                            "number must be finite in double precision (below about 1.8e308)",
+                            loc) from None
+        return value
+
+    if not isinstance(data, Mapping):
+        raise ModelError(f"expected a table (a dict of keys), got {type(data).__name__}",
+                         file=file)
+    try:
+        return walk(data, [], 0)
+    except RecursionError:
+        raise ModelError("tables nested too deeply (or a list that contains itself); the "
+                         f"deepest value in a {what} is a matrix, a list of lists",
+                         file=file) from None
