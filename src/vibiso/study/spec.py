@@ -7,7 +7,9 @@ A study file is TOML (``docs/studies.md`` documents every key)::
     [objective]
     decouple = ["machine.y", "machine.rx"]
 
-:func:`read_study` checks its structure (unknown keys, types, reversed bounds) and
+:func:`read_study` checks its structure (unknown keys, types: the schema
+:mod:`vibiso.io.study_schema`), the :class:`Study` what its values mean together
+(reversed bounds), and
 :func:`check_study` checks it against a model (parameter names, starts inside their
 bounds, DOF labels, isolator names): every mistake is a
 :class:`~vibiso.errors.ModelError` naming the study file and the key.
@@ -15,9 +17,7 @@ bounds, DOF labels, isolator names): every mistake is a
 
 from __future__ import annotations
 
-import math
-import tomllib
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from os import PathLike
 from pathlib import Path
@@ -25,26 +25,24 @@ from typing import TYPE_CHECKING, Any
 
 from ..engine.modes import solve_modes
 from ..errors import ModelError, VibisoError, did_you_mean
+from ..io.catalogue import read_catalogue
+from ..io.study_schema import (
+    OBJECTIVE_TERMS,
+    OPTIMISE_METHODS,
+    SAMPLING_METHODS,
+    ChoiceEntry,
+    StudyFile,
+    parse_study,
+)
+from ..io.toml_file import read_toml
 
 if TYPE_CHECKING:
+    from ..io.catalogue import Catalogue
     from ..model.system import System
-    from .catalogue import Catalogue
 
 __all__ = ["Study", "Variable", "CatalogueChoice", "Objective", "Constraints", "OptimiseOptions",
            "ToleranceSpec", "ParetoSpec", "read_study", "check_study", "OBJECTIVE_TERMS",
            "OPTIMISE_METHODS", "SAMPLING_METHODS"]
-
-#: The objective's terms, each minimised (a weighted sum when there are several).
-OBJECTIVE_TERMS = ("decouple", "frequencies", "transmitted", "deflection")
-#: ``[optimise] method``: scipy.optimize's local methods and its global search.
-OPTIMISE_METHODS = ("SLSQP", "trust-constr", "differential_evolution")
-#: ``[tolerance] method``: scrambled Sobol or Halton points (scipy.stats.qmc) or plain
-#: pseudo-random Monte Carlo.
-SAMPLING_METHODS = ("sobol", "halton", "random")
-_DISTRIBUTIONS = ("normal", "uniform")
-_TOP_KEYS = ("variables", "choices", "objective", "constraints", "optimise", "pareto", "sweep",
-             "tolerance")
-
 
 @dataclass(frozen=True)
 class Variable:
@@ -62,6 +60,16 @@ class Variable:
     lower: float
     upper: float
     start: float | None = None
+
+    def __post_init__(self) -> None:
+        key = f"variables.{self.name}"
+        if not self.lower < self.upper:
+            raise ModelError(f"bounds reversed or empty: lower = {self.lower:g} must be below "
+                             f"upper = {self.upper:g}", key=key)
+        if self.start is not None and not self.lower <= self.start <= self.upper:
+            raise ModelError(f"the start {self.start:g} is outside its bounds [{self.lower:g}, "
+                             f"{self.upper:g}]; give a start inside them, or widen them",
+                             key=f"{key}.start")
 
 
 @dataclass(frozen=True)
@@ -119,6 +127,18 @@ class Objective:
     frame: Any = "global"
     torque_axis: Any = None
 
+    def __post_init__(self) -> None:
+        if self.frequencies is not None:
+            if len(self.frequencies) != 1:
+                raise ModelError("give one of below = Hz, above = Hz or clear = true",
+                                 key="objective.frequencies")
+            if self.frequencies.get("clear", True) is not True:
+                raise ModelError("expected true", key="objective.frequencies.clear")
+        band = (self.transmitted or {}).get("band")
+        if band is not None and not band[1] > band[0]:
+            raise ModelError(f"expected a number > {band[0]:g}, got {band[1]!r}",
+                             key="objective.transmitted.band")
+
     @property
     def terms(self) -> tuple[str, ...]:
         """The terms given, in :data:`OBJECTIVE_TERMS` order."""
@@ -152,6 +172,13 @@ class Constraints:
     max_hz: float | None = None
     clear_of_forcing: float | None = None
     min_purity: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.min_purity is not None and self.min_purity > 1:
+            raise ModelError("a purity is at most 1", key="constraints.min_purity")
+        if self.min_hz is not None and self.max_hz is not None and self.min_hz >= self.max_hz:
+            raise ModelError(f"bounds reversed: min_hz = {self.min_hz:g} must be below max_hz = "
+                             f"{self.max_hz:g}", key="constraints.min_hz")
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -244,6 +271,15 @@ class ToleranceSpec:
     position: float = 0.0
     percentiles: tuple[float, ...] = (5.0, 50.0, 95.0)
 
+    def __post_init__(self) -> None:
+        samples = self.samples
+        if self.method == "sobol" and samples & (samples - 1):
+            raise ModelError(f"a Sobol sequence takes a power of 2 samples (e.g. "
+                             f"{1 << samples.bit_length()}), got {samples}; or use method = "
+                             '"halton" or "random"', key="tolerance.samples")
+        if max(self.percentiles) > 100:
+            raise ModelError("a percentile is at most 100", key="tolerance.percentiles")
+
 
 @dataclass(frozen=True)
 class Study:
@@ -274,6 +310,17 @@ class Study:
     tolerance: ToleranceSpec | None = None
     file: str | None = None
 
+    def __post_init__(self) -> None:
+        if self.pareto is None:
+            return
+        if len(self.pareto.objectives) != 2:
+            raise ModelError("expected two objective terms", key="pareto.objectives")
+        terms = self.objective.terms
+        for name in self.pareto.objectives:
+            if name not in terms:
+                raise ModelError(f'"{name}" is not a term of [objective] (it has '
+                                 f"{', '.join(terms) or 'none'})", key="pareto.objectives")
+
     @property
     def variable_names(self) -> tuple[str, ...]:
         return tuple(v.name for v in self.variables)
@@ -282,64 +329,13 @@ class Study:
 # --------------------------------------------------------------------------- reading
 
 
-class _Reader:
-    """Checks one study file's values, each error naming the file and the key."""
-
-    def __init__(self, file: str | None, base: Path) -> None:
-        self.file = file
-        self.base = base
-
-    def error(self, key: str, message: str) -> ModelError:
-        return ModelError(message, file=self.file, key=key)
-
-    def table(self, value: object, key: str) -> Mapping[str, Any]:
-        if not isinstance(value, Mapping):
-            raise self.error(key, f"expected a table (key = value pairs), got {value!r}")
-        return value
-
-    def keys(self, value: Mapping[str, Any], key: str | None, allowed: Sequence[str]) -> None:
-        for name in value:
-            if name not in allowed:
-                where = f"{key}.{name}" if key else str(name)
-                raise self.error(where, f"unknown key{did_you_mean(str(name), allowed)}; "
-                                 f"allowed keys: {', '.join(allowed)}")
-
-    def number(self, value: object, key: str, *, minimum: float | None = None,
-               above: float | None = None) -> float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise self.error(key, f"expected a number, got {value!r}")
-        number = float(value)
-        if not math.isfinite(number):
-            raise self.error(key, f"expected a finite number, got {value!r}")
-        if minimum is not None and number < minimum:
-            raise self.error(key, f"expected a number >= {minimum:g}, got {value!r}")
-        if above is not None and number <= above:
-            raise self.error(key, f"expected a number > {above:g}, got {value!r}")
-        return number
-
-    def whole(self, value: object, key: str, minimum: int = 1) -> int:
-        if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-            raise self.error(key, f"expected a whole number >= {minimum}, got {value!r}")
-        return int(value)
-
-    def labels(self, value: object, key: str) -> tuple[str, ...]:
-        if isinstance(value, str):
-            value = [value]
-        if not isinstance(value, list) or not value or not all(
-                isinstance(v, str) and v for v in value):
-            raise self.error(key, f'expected a list of names such as ["machine.y"], got {value!r}')
-        return tuple(value)
-
-    def choice(self, value: object, key: str, allowed: Sequence[str]) -> str:
-        if value not in allowed:
-            hint = did_you_mean(value, allowed) if isinstance(value, str) else ""
-            raise self.error(key, f"expected one of {', '.join(allowed)}, got {value!r}{hint}")
-        return str(value)
-
-
 def read_study(source: str | PathLike[str] | Mapping[str, Any], *,
                file: str | None = None) -> Study:
     """Read a study file (TOML) or the same content as a dict.
+
+    The file is read by the one TOML reader (:func:`vibiso.io.toml_file.read_toml`)
+    and checked against its schema (:mod:`vibiso.io.study_schema`); the
+    :class:`Study` built from it checks what its values mean together.
 
     Parameters
     ----------
@@ -361,248 +357,75 @@ def read_study(source: str | PathLike[str] | Mapping[str, Any], *,
     if isinstance(source, Mapping):
         data: Mapping[str, Any] = source
     else:
-        if not isinstance(source, (str, PathLike)):
-            raise ModelError(f"expected the path of a study file or its content as a dict, got "
-                             f"{type(source).__name__}")
-        path = Path(source)
-        file = str(path)
-        try:
-            text = path.read_text(encoding="utf-8-sig")
-        except (OSError, UnicodeDecodeError) as err:
-            raise ModelError(f"cannot read the study file: {getattr(err, 'strerror', None) or err}",
-                             file=file) from None
-        try:
-            data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as err:
-            raise ModelError(f"TOML syntax error: {err}", file=file) from None
+        data = read_toml(source, "study file")
+        file = str(Path(source))
+    parsed = parse_study(data, file)
     base = Path(file).parent if file else Path.cwd()
-    r = _Reader(file, base)
-    r.keys(data, None, _TOP_KEYS)
-    variables = _variables(r, data.get("variables", {}))
-    choices = _choices(r, data.get("choices", []))
-    objective = _objective(r, data.get("objective", {}))
-    constraints = _constraints(r, data.get("constraints", {}))
-    optimise = _optimise(r, data.get("optimise", {}))
-    pareto = _pareto(r, data["pareto"], objective) if "pareto" in data else None
-    sweep = _sweep(r, data.get("sweep", {}))
-    tolerance = _tolerance(r, data["tolerance"]) if "tolerance" in data else None
-    return Study(variables=variables, choices=choices, objective=objective,
-                 constraints=constraints, optimise=optimise, pareto=pareto, sweep=sweep,
-                 tolerance=tolerance, file=file)
+    try:
+        return _study(parsed, base, file)
+    except ModelError as err:
+        raise err.located(file=file) from None
 
 
-def _variables(r: _Reader, value: object) -> tuple[Variable, ...]:
-    out = []
-    for name, entry in r.table(value, "variables").items():
-        key = f"variables.{name}"
-        entry = r.table(entry, key)
-        r.keys(entry, key, ("lower", "upper", "start"))
-        for bound in ("lower", "upper"):
-            if bound not in entry:
-                raise r.error(f"{key}.{bound}", "missing: a variable needs lower and upper bounds")
-        lower = r.number(entry["lower"], f"{key}.lower")
-        upper = r.number(entry["upper"], f"{key}.upper")
-        if not lower < upper:
-            raise r.error(key, f"bounds reversed or empty: lower = {lower:g} must be below "
-                          f"upper = {upper:g}")
-        start = None
-        if "start" in entry:
-            start = r.number(entry["start"], f"{key}.start")
-            _inside(r, key + ".start", start, lower, upper)
-        out.append(Variable(str(name), lower, upper, start))
-    return tuple(out)
+def _study(parsed: StudyFile, base: Path, file: str | None) -> Study:
+    variables = tuple(Variable(str(name), v.lower, v.upper, v.start)
+                      for name, v in parsed.variables.items())
+    objective = parsed.objective
+    frequencies = objective.frequencies
+    transmitted: dict[str, Any] | None = None
+    if objective.transmitted == "forcing":
+        transmitted = {"at": "forcing"}
+    elif objective.transmitted is not None:
+        entry = objective.transmitted
+        transmitted = {"band": (entry.band[0], entry.band[1]), "points": entry.points}
+    sweep = {}
+    for name, values in parsed.sweep.items():
+        if isinstance(values, list):
+            sweep[str(name)] = tuple(values)
+            continue
+        start, stop, num = values.start, values.stop, values.num
+        step = (stop - start) / (num - 1) if num > 1 else 0.0
+        sweep[str(name)] = tuple(start + k * step for k in range(num - 1)) + (
+            (stop,) if num > 1 else (start,))
+    tolerance = parsed.tolerance
+    return Study(
+        variables=variables,
+        choices=tuple(_choice(n, entry, base, file) for n, entry in enumerate(parsed.choices)),
+        objective=Objective(
+            decouple=objective.decouple,
+            frequencies=None if frequencies is None else frequencies.model_dump(
+                exclude_none=True),
+            transmitted=transmitted, deflection=objective.deflection,
+            weights=objective.weights.model_dump(exclude_none=True), frame=objective.frame,
+            torque_axis=objective.torque_axis),
+        constraints=Constraints(**parsed.constraints.model_dump()),
+        optimise=OptimiseOptions(**parsed.optimise.model_dump()),
+        pareto=None if parsed.pareto is None else ParetoSpec(
+            parsed.pareto.objectives, parsed.pareto.points),  # type: ignore[arg-type]
+        sweep=sweep,
+        tolerance=None if tolerance is None else ToleranceSpec(
+            samples=tolerance.samples, seed=tolerance.seed, method=tolerance.method,
+            distribution=tolerance.distribution,
+            percentiles=tuple(tolerance.percentiles),
+            **{name: getattr(tolerance, name).model_dump()[unit]
+               for name, unit in _SCATTER if getattr(tolerance, name) is not None}),
+        file=file)
 
 
-def _inside(r: _Reader, key: str, start: float, lower: float, upper: float) -> None:
-    if not lower <= start <= upper:
-        raise r.error(key, f"the start {start:g} is outside its bounds [{lower:g}, {upper:g}]; "
-                      "give a start inside them, or widen them")
+#: ``[tolerance]``'s scatter keys and the unit key of each.
+_SCATTER = (("stiffness", "cov"), ("mass", "cov"), ("cog", "std"), ("position", "std"))
 
 
-def _choices(r: _Reader, value: object) -> tuple[CatalogueChoice, ...]:
-    from .catalogue import read_catalogue
-
-    if not isinstance(value, list):
-        raise r.error("choices", "expected an array of tables ([[choices]])")
-    out = []
-    for n, entry in enumerate(value):
-        key = f"choices[{n}]"
-        entry = r.table(entry, key)
-        r.keys(entry, key, ("name", "isolators", "catalogue", "parts"))
-        for needed in ("isolators", "catalogue"):
-            if needed not in entry:
-                raise r.error(f"{key}.{needed}", "missing: a choice names its isolators and "
-                              "its catalogue file")
-        isolators = r.labels(entry["isolators"], f"{key}.isolators")
-        if not isinstance(entry["catalogue"], str):
-            raise r.error(f"{key}.catalogue", "expected the path of a catalogue CSV file")
-        catalogue = read_catalogue(r.base / entry["catalogue"])
-        if "parts" in entry:
-            parts = r.labels(entry["parts"], f"{key}.parts")
-            catalogue = catalogue.subset(parts, key=f"{key}.parts", file=r.file)
-        name = entry.get("name", f"choice {n + 1}")
-        if not isinstance(name, str):
-            raise r.error(f"{key}.name", f"expected a name, got {name!r}")
-        out.append(CatalogueChoice(name, isolators, catalogue))
-    return tuple(out)
-
-
-def _objective(r: _Reader, value: object) -> Objective:
-    value = r.table(value, "objective")
-    r.keys(value, "objective", (*OBJECTIVE_TERMS, "weights", "frame", "torque_axis"))
-    decouple = r.labels(value["decouple"], "objective.decouple") if "decouple" in value else ()
-    frequencies = None
-    if "frequencies" in value:
-        entry = r.table(value["frequencies"], "objective.frequencies")
-        r.keys(entry, "objective.frequencies", ("below", "above", "clear"))
-        if len(entry) != 1:
-            raise r.error("objective.frequencies", "give one of below = Hz, above = Hz or "
-                          "clear = true")
-        (kind, limit), = entry.items()
-        if kind == "clear":
-            if limit is not True:
-                raise r.error("objective.frequencies.clear", "expected true")
-            frequencies = {"clear": True}
-        else:
-            frequencies = {kind: r.number(limit, f"objective.frequencies.{kind}", above=0.0)}
-    transmitted = None
-    if "transmitted" in value:
-        entry = value["transmitted"]
-        if entry == "forcing":
-            transmitted = {"at": "forcing"}
-        else:
-            entry = r.table(entry, "objective.transmitted")
-            r.keys(entry, "objective.transmitted", ("band", "points"))
-            band = entry.get("band")
-            if not (isinstance(band, list) and len(band) == 2):
-                raise r.error("objective.transmitted.band", 'expected [low, high] in Hz (or '
-                              'transmitted = "forcing")')
-            lo = r.number(band[0], "objective.transmitted.band", above=0.0)
-            hi = r.number(band[1], "objective.transmitted.band", above=lo)
-            points = r.whole(entry.get("points", 50), "objective.transmitted.points", 2)
-            transmitted = {"band": (lo, hi), "points": points}
-    deflection = value.get("deflection", False)
-    if not isinstance(deflection, bool):
-        raise r.error("objective.deflection", f"expected true or false, got {deflection!r}")
-    weights = {}
-    for name, w in r.table(value.get("weights", {}), "objective.weights").items():
-        if name not in OBJECTIVE_TERMS:
-            raise r.error(f"objective.weights.{name}", f"unknown term"
-                          f"{did_you_mean(name, OBJECTIVE_TERMS)}; the terms are "
-                          f"{', '.join(OBJECTIVE_TERMS)}")
-        weights[name] = r.number(w, f"objective.weights.{name}", minimum=0.0)
-    frame = value.get("frame", "global")
-    if not isinstance(frame, (str, list)):
-        raise r.error("objective.frame", 'expected "global", "principal", "tra" or a frame\'s '
-                      f"axes (three rows), got {frame!r}")
-    torque = value.get("torque_axis")
-    if torque is not None and not isinstance(torque, (str, list)):
-        raise r.error("objective.torque_axis", f'expected "x", "y", "z" or a direction, got '
-                      f"{torque!r}")
-    return Objective(decouple, frequencies, transmitted, deflection, weights, frame, torque)
-
-
-def _constraints(r: _Reader, value: object) -> Constraints:
-    value = r.table(value, "constraints")
-    allowed = ("rated_load", "max_deflection", "min_hz", "max_hz", "clear_of_forcing",
-               "min_purity")
-    r.keys(value, "constraints", allowed)
-    rated = value.get("rated_load", False)
-    if not isinstance(rated, bool):
-        raise r.error("constraints.rated_load", f"expected true or false, got {rated!r}")
-    deflection = value.get("max_deflection")
-    if deflection is not None and not isinstance(deflection, bool):
-        deflection = r.number(deflection, "constraints.max_deflection", above=0.0)
-    out = {name: r.number(value[name], f"constraints.{name}", above=0.0)
-           for name in ("min_hz", "max_hz", "clear_of_forcing", "min_purity") if name in value}
-    if "min_purity" in out and out["min_purity"] > 1:
-        raise r.error("constraints.min_purity", "a purity is at most 1")
-    if "min_hz" in out and "max_hz" in out and out["min_hz"] >= out["max_hz"]:
-        raise r.error("constraints.min_hz", f"bounds reversed: min_hz = {out['min_hz']:g} must "
-                      f"be below max_hz = {out['max_hz']:g}")
-    return Constraints(rated_load=rated, max_deflection=deflection, **out)
-
-
-def _optimise(r: _Reader, value: object) -> OptimiseOptions:
-    value = r.table(value, "optimise")
-    r.keys(value, "optimise", ("method", "starts", "seed", "maxiter", "tolerance", "gradients"))
-    method = (r.choice(value["method"], "optimise.method", OPTIMISE_METHODS)
-              if "method" in value else None)
-    return OptimiseOptions(
-        method=method, starts=r.whole(value.get("starts", 1), "optimise.starts"),
-        seed=r.whole(value.get("seed", 0), "optimise.seed", 0),
-        maxiter=r.whole(value.get("maxiter", 200), "optimise.maxiter"),
-        tolerance=r.number(value.get("tolerance", 1e-12), "optimise.tolerance", above=0.0),
-        gradients=r.choice(value.get("gradients", "auto"), "optimise.gradients",
-                           ("auto", "differences")))
-
-
-def _pareto(r: _Reader, value: object, objective: Objective) -> ParetoSpec:
-    value = r.table(value, "pareto")
-    r.keys(value, "pareto", ("objectives", "points"))
-    names = r.labels(value.get("objectives"), "pareto.objectives")
-    if len(names) != 2:
-        raise r.error("pareto.objectives", "expected two objective terms")
-    for name in names:
-        if name not in objective.terms:
-            raise r.error("pareto.objectives", f'"{name}" is not a term of [objective] (it has '
-                          f"{', '.join(objective.terms) or 'none'})")
-    return ParetoSpec((names[0], names[1]), r.whole(value.get("points", 5), "pareto.points", 2))
-
-
-def _sweep(r: _Reader, value: object) -> dict[str, tuple[float, ...]]:
-    out = {}
-    for name, entry in r.table(value, "sweep").items():
-        key = f"sweep.{name}"
-        if isinstance(entry, list):
-            values = tuple(r.number(v, key) for v in entry)
-            if not values:
-                raise r.error(key, "expected at least one value")
-        else:
-            entry = r.table(entry, key)
-            r.keys(entry, key, ("start", "stop", "num"))
-            for needed in ("start", "stop", "num"):
-                if needed not in entry:
-                    raise r.error(f"{key}.{needed}", "missing: a range is start, stop, num")
-            start, stop = r.number(entry["start"], f"{key}.start"), r.number(entry["stop"],
-                                                                             f"{key}.stop")
-            num = r.whole(entry["num"], f"{key}.num")
-            step = (stop - start) / (num - 1) if num > 1 else 0.0
-            values = tuple(start + k * step for k in range(num - 1)) + (
-                (stop,) if num > 1 else (start,))
-        out[str(name)] = values
-    return out
-
-
-def _tolerance(r: _Reader, value: object) -> ToleranceSpec:
-    value = r.table(value, "tolerance")
-    r.keys(value, "tolerance", ("samples", "seed", "method", "distribution", "stiffness",
-                                "mass", "cog", "position", "percentiles"))
-    scatter = {}
-    for name, unit in (("stiffness", "cov"), ("mass", "cov"), ("cog", "std"),
-                       ("position", "std")):
-        if name in value:
-            entry = r.table(value[name], f"tolerance.{name}")
-            r.keys(entry, f"tolerance.{name}", (unit,))
-            if unit not in entry:
-                raise r.error(f"tolerance.{name}.{unit}", "missing")
-            scatter[name] = r.number(entry[unit], f"tolerance.{name}.{unit}", minimum=0.0)
-    method = r.choice(value.get("method", "sobol"), "tolerance.method", SAMPLING_METHODS)
-    samples = r.whole(value.get("samples", 256), "tolerance.samples", 2)
-    if method == "sobol" and samples & (samples - 1):
-        raise r.error("tolerance.samples", f"a Sobol sequence takes a power of 2 samples "
-                      f"(e.g. {1 << samples.bit_length()}), got {samples}; or use method = "
-                      '"halton" or "random"')
-    percentiles = value.get("percentiles", [5.0, 50.0, 95.0])
-    if not isinstance(percentiles, list) or not percentiles:
-        raise r.error("tolerance.percentiles", "expected a list of percentiles, 0 to 100")
-    ps = tuple(r.number(p, "tolerance.percentiles", minimum=0.0) for p in percentiles)
-    if max(ps) > 100:
-        raise r.error("tolerance.percentiles", "a percentile is at most 100")
-    return ToleranceSpec(
-        samples=samples, seed=r.whole(value.get("seed", 0), "tolerance.seed", 0), method=method,
-        distribution=r.choice(value.get("distribution", "normal"), "tolerance.distribution",
-                              _DISTRIBUTIONS), percentiles=ps, **scatter)
+def _choice(n: int, entry: ChoiceEntry, base: Path, file: str | None) -> CatalogueChoice:
+    try:
+        catalogue = read_catalogue(base / entry.catalogue)
+    except ModelError as err:  # in the catalogue file: that file, then what is wrong there
+        raise ModelError(f"{err.file}: {err.message}", file=file,
+                         key=f"choices[{n}].catalogue") from None
+    if entry.parts is not None:
+        catalogue = catalogue.subset(entry.parts, key=f"choices[{n}].parts", file=file)
+    name = f"choice {n + 1}" if entry.name is None else entry.name
+    return CatalogueChoice(name, entry.isolators, catalogue)
 
 
 # --------------------------------------------------------------------------- against a model
