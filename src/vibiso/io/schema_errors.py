@@ -20,7 +20,7 @@ from ..errors import did_you_mean
 __all__ = ["first_error", "message", "allowed_keys", "branches", "plain_loc"]
 
 
-def first_error(err: ValidationError) -> dict[str, Any]:
+def first_error(err: ValidationError) -> Any:
     """The error to report: a misspelt key is both unknown and (the right one) missing,
     and the unknown key's message suggests the right one, so it goes first."""
     errors = err.errors()
@@ -78,7 +78,7 @@ def allowed_keys(loc: Iterable[Any], root: type[BaseModel]) -> list[str]:
     return list(_walk(list(loc)[:-1], root)[0].model_fields)
 
 
-def message(error: dict[str, Any], root: type[BaseModel]) -> str:
+def message(error: Any, root: type[BaseModel]) -> str:
     """The message for one pydantic error, without its location."""
     kind = error["type"]
     loc = error["loc"]

@@ -97,7 +97,7 @@ class FrequenciesEntry(_Entry):
 
 class TransmittedEntry(_Entry):
     band: Annotated[list[Positive], Field(min_length=2, max_length=2)]
-    points: int = Field(50, ge=2)
+    points: Annotated[int, Field(ge=2)] = 50
 
 
 class WeightsEntry(_Entry):
@@ -134,16 +134,16 @@ class ConstraintsEntry(_Entry):
 
 class OptimiseEntry(_Entry):
     method: Literal["SLSQP", "trust-constr", "differential_evolution"] | None = None
-    starts: int = Field(1, ge=1)
-    seed: int = Field(0, ge=0)
-    maxiter: int = Field(200, ge=1)
+    starts: Annotated[int, Field(ge=1)] = 1
+    seed: Annotated[int, Field(ge=0)] = 0
+    maxiter: Annotated[int, Field(ge=1)] = 200
     tolerance: Positive = 1e-12
     gradients: Literal["auto", "differences"] = "auto"
 
 
 class ParetoEntry(_Entry):
     objectives: Names
-    points: int = Field(5, ge=2)
+    points: Annotated[int, Field(ge=2)] = 5
 
 
 class RangeEntry(_Entry):
@@ -170,8 +170,8 @@ class StdEntry(_Entry):
 
 
 class ToleranceEntry(_Entry):
-    samples: int = Field(256, ge=2)
-    seed: int = Field(0, ge=0)
+    samples: Annotated[int, Field(ge=2)] = 256
+    seed: Annotated[int, Field(ge=0)] = 0
     method: Literal["sobol", "halton", "random"] = "sobol"
     distribution: Literal["normal", "uniform"] = "normal"
     stiffness: CovEntry | None = None
@@ -239,7 +239,8 @@ def _error(err: ValidationError, file: str | None) -> ModelError:
         loc = loc[:-1]
         fitting = [e for e in siblings if not e["type"].endswith("_type")]
         message = (schema_errors.message(fitting[0], StudyFile) if fitting else
-                   f"expected {' or '.join(dict.fromkeys(kinds))}, got {first['input']!r}")
+                   f"expected {' or '.join(dict.fromkeys(map(str, kinds)))}, got "
+                   f"{first['input']!r}")
     elif first["type"] == "value_error" and loc and isinstance(loc[-1], int):
         loc = loc[:-1]  # a name in a list of names: the list's key
     key = "".join(f"[{part}]" if isinstance(part, int) else f".{part}" for part in loc)
