@@ -9,23 +9,31 @@ from __future__ import annotations
 
 import dataclasses
 import re
-import sys
-import tomllib
 from collections.abc import Mapping
 from os import PathLike
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from pydantic import BaseModel, ValidationError
+from pydantic import ValidationError
 
 from ..errors import AnalysisError, ModelError, did_you_mean
 from ..model import coerce
 from ..model.builders import two_stage_isolator
 from ..model.frequency_table import FrequencyTable
 from ..model.system import LOAD_NAMES, Isolator, RigidBody, System, check_references, isolator_axes
-from .schema import ForcingEntry, FrequencyTableEntry, IsolatorEntry, ModelFile, PointLoadEntry
+from . import schema_errors
+from .schema import (
+    FOUNDATION_ENTRIES,
+    ForcingEntry,
+    FrequencyTableEntry,
+    IsolatorEntry,
+    ModelFile,
+    PointLoadEntry,
+    PulseShockEntry,
+)
 from .shock_build import build_shock
+from .toml_file import plain, read_toml
 
 if TYPE_CHECKING:
     from ..analysis.forcing import Forcing
@@ -66,77 +74,7 @@ def read_model_file(source: str | PathLike[str] | Mapping[str, Any]
                          f"the model as a dict, got {type(source).__name__}")
     if not str(source).strip():
         raise ModelError('expected the path of a TOML model file, got an empty path ("")')
-    path = Path(source)
-    try:
-        raw = path.read_bytes()
-    except OSError as err:
-        raise ModelError(f"cannot read the model file: {err.strerror}", file=str(path)) from None
-    text = _decode(raw, str(path))
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        message = str(err)
-        # tomllib gives no line for a construct left open at the end; name the last one.
-        last = len(text.rstrip().splitlines())
-        message = message.replace("(at end of document)",
-                                  f"(at end of document, after line {last})")
-        raise ModelError(f"TOML syntax error: {message}", file=str(path)) from None
-    except RecursionError:
-        raise ModelError(f"TOML: arrays or tables nested too deeply to read (line "
-                         f"{_deepest_line(text)}); a model file's deepest value is a matrix, "
-                         "a list of lists", file=str(path)) from None
-    except ValueError as err:
-        # Python refuses to parse an integer of more than sys.get_int_max_str_digits() digits.
-        raise ModelError(f"TOML: {_long_integer(text, err)}", file=str(path)) from None
-    return data, str(path)
-
-
-#: Byte-order marks of encodings that are not UTF-8, for a message that names them.
-_OTHER_BOMS = ((b"\xff\xfe\x00\x00", "UTF-32"), (b"\x00\x00\xfe\xff", "UTF-32"),
-               (b"\xff\xfe", "UTF-16"), (b"\xfe\xff", "UTF-16"))
-
-
-def _decode(raw: bytes, file: str) -> str:
-    """The file's text: UTF-8, with or without the byte-order mark Notepad and Excel write."""
-    if raw.startswith(b"\xef\xbb\xbf"):
-        raw = raw[3:]
-    for bom, name in _OTHER_BOMS:
-        if raw.startswith(bom):
-            raise ModelError(f"the file is {name} text; a model file must be UTF-8 (save it "
-                             'with the encoding "UTF-8")', file=file)
-    try:
-        return raw.decode("utf-8")
-    except UnicodeDecodeError as err:
-        line = raw.count(b"\n", 0, err.start) + 1
-        column = err.start - (raw.rfind(b"\n", 0, err.start) + 1) + 1
-        raise ModelError(f"not UTF-8 text: byte 0x{raw[err.start]:02x} at line {line}, column "
-                         f"{column} is not valid UTF-8 (a Latin-1 or Windows-1252 character, "
-                         "or not a text file); save the model file as UTF-8",
-                         file=file) from None
-
-
-def _deepest_line(text: str) -> int:
-    """The line where brackets are nested deepest."""
-    depth = best = 0
-    where = 1
-    for number, line in enumerate(text.splitlines(), start=1):
-        for char in line:
-            depth += (char in "[{") - (char in "]}")
-            if depth > best:
-                best, where = depth, number
-    return where
-
-
-def _long_integer(text: str, err: ValueError) -> str:
-    """The message for an integer too long to read, with its line when it can be found."""
-    limit = sys.get_int_max_str_digits()
-    for number, line in enumerate(text.splitlines(), start=1):
-        if re.search(rf"\d{{{limit + 1},}}", line.replace("_", "")):
-            key = line.split("=", 1)[0].strip() if "=" in line else None
-            where = f'line {number}' + (f' (key "{key}")' if key else "")
-            return (f"{where}: an integer of more than {limit} digits; a number must be "
-                    "finite in double precision (below about 1.8e308)")
-    return f"cannot read a value: {err}"
+    return read_toml(source, "model file"), str(Path(source))
 
 
 def load_dict(data: Mapping[str, Any], file: str | None = None) -> System:
@@ -150,7 +88,7 @@ def load_dict(data: Mapping[str, Any], file: str | None = None) -> System:
         The file it came from, for error messages; files it names (frequency
         tables) are found relative to it, else to the working directory.
     """
-    data = _plain(data, file)
+    data = plain(data, file, lambda loc: _location(loc, data))
     try:
         parsed = ModelFile.model_validate(data)
     except ValidationError as err:
@@ -170,67 +108,14 @@ def load_dict(data: Mapping[str, Any], file: str | None = None) -> System:
     return system
 
 
-#: Lists nest no deeper than this in a model (a table of rows is 2 deep).
-MAX_DEPTH = 8
-#: Values that :func:`_plain` passes on as they are (exact types: a subclass, such as
-#: numpy's float64, is converted).  An int is not one: it is checked for its size.
-_SCALARS = frozenset({float, str, bool})
-
-
-def _plain(data: Mapping[str, Any], file: str | None) -> dict[str, Any]:
-    """The model as plain dicts, lists, str, bool, int and float, checked for size.
-
-    A Python user passes numpy arrays, tuples and numpy scalars where the file
-    has arrays and numbers: they become lists and Python numbers here, so the
-    schema sees what a TOML file would give.  An integer beyond the range of a
-    float, and lists nested past :data:`MAX_DEPTH`, are refused with their key.
-    """
-    def walk(value: Any, loc: list[Any], depth: int) -> Any:
-        # depth: how many of loc's parts are integers (list indices), as the limit counts.
-        if isinstance(value, Mapping):
-            return {key: item if type(item) in _SCALARS
-                    else walk(item, [*loc, key], depth + isinstance(key, int))
-                    for key, item in value.items()}
-        if isinstance(value, np.ndarray):
-            value = value.tolist()
-        if isinstance(value, (list, tuple)):
-            if depth >= MAX_DEPTH:
-                raise _located_error(f"lists nested more than {MAX_DEPTH} deep; the deepest "
-                                     "value in a model is a matrix, a list of lists",
-                                     loc, data, file)
-            return [item if type(item) in _SCALARS else walk(item, [*loc, n], depth + 1)
-                    for n, item in enumerate(value)]
-        if isinstance(value, np.generic):
-            value = value.item()
-        if isinstance(value, int) and not isinstance(value, bool):
-            try:
-                float(value)
-            except OverflowError:
-                raise _located_error(f"an integer of {len(str(abs(value)))} digits is too "
-                                     "large; a number must be finite in double precision "
-                                     "(below about 1.8e308)", loc, data, file) from None
-        return value
-
-    if not isinstance(data, Mapping):
-        raise ModelError(f"expected a table (a dict of keys), got {type(data).__name__}",
-                         file=file)
-    try:
-        return walk(data, [], 0)
-    except RecursionError:
-        raise ModelError("tables nested too deeply (or a list that contains itself); the "
-                         "deepest value in a model is a matrix, a list of lists",
-                         file=file) from None
-
-
-def _located_error(message: str, loc: list[Any], data: Any, file: str | None) -> ModelError:
-    element, key = _location(loc, data)
-    return ModelError(message, file=file, element=element, key=key)
+#: The lists whose entries errors name by index and name (``shock[0] "s"``).
+_NAMED = ("bodies", "isolators", "points", "shock")
 
 
 def _location(loc: list[Any], data: Any) -> tuple[str | None, str | None]:
     """``(element, key)`` for a path into the model: ``isolators[3] "I4"``, ``stiffness[2]``."""
     element = None
-    if (len(loc) >= 2 and loc[0] in ("bodies", "isolators") and isinstance(loc[1], int)
+    if (len(loc) >= 2 and loc[0] in _NAMED and isinstance(loc[1], int)
             and isinstance(data, Mapping)):
         entries = data.get(loc[0])
         entry = entries[loc[1]] if isinstance(entries, (list, tuple)) and loc[1] < len(
@@ -498,9 +383,7 @@ def _check_names(model: ModelFile) -> None:
 def _schema_error(err: ValidationError, data: Mapping[str, Any], file: str | None) -> ModelError:
     """The first schema violation as a ModelError with element and key."""
     errors = err.errors()
-    # A misspelt key is both unknown and (the right one) missing: the unknown key's
-    # message suggests the right one, so it goes first.
-    first = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
+    first = schema_errors.first_error(err)
     union = [e for e in errors if any(part in _UNION for part in e["loc"])]
     if first in union:
         # A forcing's input is a label or a table: pydantic reports both branches, tagged
@@ -512,46 +395,49 @@ def _schema_error(err: ValidationError, data: Mapping[str, Any], file: str | Non
             return ModelError('expected a load label such as "machine.Fz", or a table of '
                               'labels and numbers such as { "machine.Fz" = 1.0 }, got '
                               f"{first['input']!r}", file=file, element=element, key=key)
-    loc = list(first["loc"])
-    element, key = _location(loc, data)
-    if element is not None:
-        loc = loc[2:]
+    tagged = list(first["loc"])
+    loc = schema_errors.plain_loc(tagged, ModelFile)
     kind = first["type"]
-    if kind == "extra_forbidden":
-        allowed = _allowed_keys(first["loc"])
-        message = (f"unknown key{did_you_mean(str(loc[-1]), allowed)}; allowed keys: "
-                   f"{', '.join(allowed)}")
-    elif kind == "missing":
-        message = "missing required key"
-    elif kind == "float_type" and any(part in _UNION for part in errors[0]["loc"]):
+    if kind == "float_type" and any(part in _UNION for part in errors[0]["loc"]):
         message = f"expected a number (an amplitude), got {first['input']!r}"
-    elif kind in ("model_type", "dict_type"):
-        message = f"expected a table (key = value pairs), got {first['input']!r}"
-    elif kind == "too_short":
-        message = (f"needs at least {first['ctx']['min_length']} entry, "
-                   f"got {len(first['input'])}")
+    elif loc[:1] == ["foundation"] or (loc[:1] == ["shock"] and kind.startswith("union_tag")):
+        message, loc = _branch_error(first, tagged, loc)
+    elif loc[:1] == ["shock"] and kind == "extra_forbidden" and "record" in tagged \
+            and loc[-1] in PulseShockEntry.model_fields:
+        message = f"{loc[-1]} describe a pulse; a record's file holds its acceleration"
+    elif loc[:1] == ["shock"] and kind == "missing" and "pulse" in tagged:
+        message = f"a pulse needs {loc[-1]}"
     else:
-        message = f"{first['msg'][0].lower()}{first['msg'][1:]}, got {first['input']!r}"
+        message = schema_errors.message(first, ModelFile)
+    element, key = _location(loc, data)
     return ModelError(message, file=file, element=element, key=key)
+
+
+def _branch_error(error: dict[str, Any], tagged: list[Any], loc: list[Any]
+                  ) -> tuple[str, list[Any]]:
+    """The message and location of a mistake in ``[foundation]``'s type or keys, or in
+    whether a ``[[shock]]`` case is a pulse or a record."""
+    kind = error["type"]
+    if loc[0] == "shock":
+        return "give a pulse (its shape) or a record (a CSV file), one of them", [*loc, "pulse"]
+    if kind == "union_tag_not_found":
+        return "missing required key", [*loc, "type"]
+    if kind == "union_tag_invalid":
+        tag = error["ctx"]["tag"]
+        return (f'unknown type "{tag}"{did_you_mean(tag, FOUNDATION_ENTRIES)}; use one of '
+                f"{', '.join(FOUNDATION_ENTRIES)}"), [*loc, "type"]
+    type_ = tagged[1]
+    fields = {name: f for name, f in FOUNDATION_ENTRIES[type_].model_fields.items()
+              if name != "type"}
+    required = [name for name, f in fields.items() if f.is_required()]
+    if kind == "missing":
+        return (f'missing required key for type = "{type_}"; it needs '
+                f"{', '.join(required)}"), loc
+    others = {name for entry in FOUNDATION_ENTRIES.values() for name in entry.model_fields}
+    if kind == "extra_forbidden" and loc[-1] in others:
+        return f'not a key of type = "{type_}"; it takes {", ".join(fields)}', loc
+    return schema_errors.message(error, ModelFile), loc
 
 
 #: The tags pydantic puts in an error's location for the branches of a union.
 _UNION = ("str", "dict[str,float]")
-
-
-def _allowed_keys(loc: tuple[Any, ...]) -> list[str]:
-    """The keys allowed where ``loc`` points, walking the schema classes."""
-    schema: type[BaseModel] = ModelFile
-    for part in loc[:-1]:
-        if isinstance(part, int):
-            continue
-        annotation = schema.model_fields[part].annotation
-        inner = [t for t in getattr(annotation, "__args__", (annotation,))
-                 if isinstance(t, type) and issubclass(t, BaseModel)]
-        for arg in getattr(annotation, "__args__", ()):
-            inner += [t for t in getattr(arg, "__args__", ())
-                      if isinstance(t, type) and issubclass(t, BaseModel)]
-        if not inner:
-            break
-        schema = inner[0]
-    return list(schema.model_fields)
