@@ -93,6 +93,7 @@ if TYPE_CHECKING:  # the same names, imported on first use by __getattr__ below
     from .engine.elements import ElementMap
     from .engine.modes import EffectiveMass, Modes, effective_mass, solve_modes
     from .engine.tangent import SystemTangent
+    from .io.catalogue import Catalogue, CataloguePart, read_catalogue
     from .io.design_spectrum_csv import read_design_spectra
     from .io.expressions import Expression
     from .io.parametrised import ExpressionSite, ParametrisedModel, load
@@ -101,11 +102,6 @@ if TYPE_CHECKING:  # the same names, imported on first use by __getattr__ below
     from .model.frequency_table import FrequencyTable
     from .model.points import Point
     from .model.system import GROUND, Isolator, RigidBody, System, isolator_axes
-    from .study.catalogue import (
-        Catalogue,
-        CataloguePart,
-        read_catalogue,
-    )
     from .study.evaluate import (
         DesignModel,
         Evaluation,
@@ -214,9 +210,9 @@ _LAZY = {
     "ToleranceSpec": ".study.spec",
     "read_study": ".study.spec",
     "check_study": ".study.spec",
-    "Catalogue": ".study.catalogue",
-    "CataloguePart": ".study.catalogue",
-    "read_catalogue": ".study.catalogue",
+    "Catalogue": ".io.catalogue",
+    "CataloguePart": ".io.catalogue",
+    "read_catalogue": ".io.catalogue",
     "DesignModel": ".study.evaluate",
     "Evaluation": ".study.evaluate",
     "Perturbation": ".study.evaluate",

@@ -13,7 +13,8 @@ import pytest
 import vibiso
 from vibiso import ModelError
 from vibiso.cli import main
-from vibiso.study import optimise, read_catalogue, read_study, run_sweep
+from vibiso.io.catalogue import read_catalogue
+from vibiso.study import optimise, read_study, run_sweep
 from vibiso.study.evaluate import evaluate
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -7,7 +7,6 @@ in-process or on a Dask cluster (:mod:`vibiso.study.runner`). See ``docs/studies
 
 from __future__ import annotations
 
-from .catalogue import Catalogue, CataloguePart, read_catalogue
 from .evaluate import DesignModel, Evaluation, Perturbation, evaluate
 from .optimise import LocalSolve, OptimisationResult, optimise
 from .runner import Runner
@@ -27,7 +26,6 @@ from .sweep import SweepResult, run_sweep
 from .tolerance import Statistics, ToleranceResult, run_tolerance
 
 __all__ = ["Study", "Variable", "CatalogueChoice", "Objective", "Constraints", "OptimiseOptions",
-           "ParetoSpec", "ToleranceSpec", "read_study", "check_study", "Catalogue",
-           "CataloguePart", "read_catalogue", "DesignModel", "Evaluation", "Perturbation",
-           "evaluate", "Runner", "SweepResult", "run_sweep", "OptimisationResult", "LocalSolve",
-           "optimise", "ToleranceResult", "Statistics", "run_tolerance"]
+           "ParetoSpec", "ToleranceSpec", "read_study", "check_study", "DesignModel", "Evaluation",
+           "Perturbation", "evaluate", "Runner", "SweepResult", "run_sweep", "OptimisationResult",
+           "LocalSolve", "optimise", "ToleranceResult", "Statistics", "run_tolerance"]

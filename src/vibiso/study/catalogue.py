@@ -10,10 +10,10 @@ import dataclasses
 
 import numpy as np
 
-from ..io.catalogue import Catalogue, CataloguePart, read_catalogue
+from ..io.catalogue import CataloguePart
 from ..model.system import Isolator
 
-__all__ = ["CataloguePart", "Catalogue", "read_catalogue", "apply_part", "part_entry"]
+__all__ = ["apply_part", "part_entry"]
 
 
 def apply_part(isolator: Isolator, part: CataloguePart) -> Isolator:
