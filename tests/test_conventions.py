@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import vibiso
-from vibiso.analysis.excitation import EngineOrder, Unbalance, order_response, unbalance_response
+from vibiso.analysis.excitation import EngineOrder, order_response
 from vibiso.analysis.foundation.base import Foundation
 from vibiso.analysis.foundation.coupling import FoundationResponse, foundation_response
 from vibiso.analysis.foundation.insertion import (
@@ -22,7 +22,6 @@ from vibiso.analysis.foundation.insertion import (
 from vibiso.analysis.harmonic import HarmonicResponse
 from vibiso.analysis.random_vibration import random_response
 from vibiso.engine.modes import effective_mass
-from vibiso.errors import AnalysisError
 
 FREQ = np.array([0.5, 2.0, 9.0, 30.0])
 
@@ -126,16 +125,6 @@ def test_order_response_is_speed_first_with_one_input_per_order():
     forces = result.transmitted_forces("order 2.5")
     np.testing.assert_allclose(forces.frequencies_hz, 2.5 * rpm / 60)
     np.testing.assert_allclose(forces.values, result.transmitted[..., 1])
-
-
-@pytest.mark.parametrize("call", [
-    lambda s: unbalance_response(s, Unbalance("m", [0, 0, 0], [1, 0, 0], 0.1), [600.0]),
-    lambda s: order_response(s, EngineOrder(1, "m", force=[0, 0, 1]), [600.0]),
-    lambda s: order_response(s, [EngineOrder(1, "m", force=[0, 0, 1])], [600.0]),
-])
-def test_the_old_argument_order_is_refused_by_name(call):
-    with pytest.raises(AnalysisError, match=r"the speeds come before the (Unbalance|EngineOrder)"):
-        call(_oscillator())
 
 
 def test_random_response_is_a_view_of_its_harmonic_response():

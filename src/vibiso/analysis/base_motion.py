@@ -25,7 +25,7 @@ from ..model.geometry import point_transfer
 from ..model.labels import DOF_NAMES
 from ..model.units import angular
 from .excitation import LoadResponse, complex_array, element_response
-from .response import frequency_grid
+from .response import frequency_grid, model_frequencies
 
 if TYPE_CHECKING:
     from ..model.system import System
@@ -145,15 +145,17 @@ def base_motion_response(system: System, frequencies_hz: ArrayLike,
     return element_response(system, freq, rhs, tuple(named), method, ground=d_ground)
 
 
-def acceleration_transmissibility(system: System, frequencies_hz: ArrayLike, *,
+def acceleration_transmissibility(system: System, frequencies_hz: ArrayLike | None = None, *,
                                   about: ArrayLike = (0.0, 0.0, 0.0),
                                   method: str = "auto") -> LoadResponse:
     """Response to a unit acceleration of the rigid foundation in each of its six directions.
 
     Inputs are :data:`BASE_INPUTS` (``"ground.x"`` ... ``"ground.rz"``,
     about the point ``about``); ``result.motion("machine.z", "ground.z",
-    kind="acceleration")`` is the vertical acceleration transmissibility.
+    kind="acceleration")`` is the vertical acceleration transmissibility.  The grid
+    defaults to :func:`~vibiso.analysis.response.model_frequencies`.
     """
+    frequencies_hz = model_frequencies(system) if frequencies_hz is None else frequencies_hz
     about = coerce.as_vector(about, "about")
     motions = {label: BaseMotion(acceleration=np.eye(6)[n], about=about)
                for n, label in enumerate(BASE_INPUTS)}

@@ -29,7 +29,7 @@ from ..model.geometry import point_transfer
 from ..model.labels import LOAD_NAMES
 from ..model.units import angular
 from .element_response import LOCAL_AXES, MOTION_KINDS, LoadResponse, element_response, pick
-from .response import frequency_grid
+from .response import default_excitation, frequency_grid, load_vector, model_frequencies
 
 if TYPE_CHECKING:
     from ..model.system import System
@@ -304,19 +304,21 @@ def load_columns(system: System, loads: object) -> NDArray[np.complex128]:
     return arr
 
 
-def load_response(system: System, frequencies_hz: ArrayLike,
-                  loads: PointLoad | Sequence[PointLoad] | ArrayLike | Mapping[str, object],
-                  *, method: str = "auto") -> LoadResponse:
+def load_response(system: System, frequencies_hz: ArrayLike | None = None,
+                  loads: PointLoad | Sequence[PointLoad] | ArrayLike | Mapping[str, object]
+                  | None = None, *, method: str = "auto") -> LoadResponse:
     """Response of the DOFs and isolators to arbitrary generalised loads.
 
     Parameters
     ----------
     system : System
-    frequencies_hz : (nfreq,) array_like
+    frequencies_hz : (nfreq,) array_like, optional
+        Default :func:`~vibiso.analysis.response.model_frequencies`.
     loads : PointLoad, sequence of PointLoad, (ndof,) or (ndof, nloads) array_like, or mapping
         A point load; a load case (the sum of point loads, one input); load
         columns at the CoGs; or a mapping of input names to any of these
-        (each one column).
+        (each one column).  Default the model's own load cases, one input
+        each (:func:`~vibiso.analysis.response.default_excitation`).
     method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
         The solver path (:mod:`vibiso.engine.solvers`).
 
@@ -325,6 +327,10 @@ def load_response(system: System, frequencies_hz: ArrayLike,
     LoadResponse
         Inputs named by the mapping's keys, else ``"load"`` or ``"load 1"``, ...
     """
+    if loads is None:
+        loads = {name: sum(amp * load_vector(system, label) for label, amp in case.items())
+                 for name, case in default_excitation(system).items()}
+    frequencies_hz = model_frequencies(system) if frequencies_hz is None else frequencies_hz
     if isinstance(loads, Mapping):
         if not loads:
             raise AnalysisError("give at least one load")
@@ -338,15 +344,6 @@ def load_response(system: System, frequencies_hz: ArrayLike,
             tuple(f"load {n + 1}" for n in range(columns.shape[1]))
     freq = frequency_grid(frequencies_hz, "frequencies_hz")
     return element_response(system, freq, columns, inputs, method)
-
-
-def _speeds(speeds_rpm: ArrayLike, function: str, what: type) -> NDArray[np.float64]:
-    """The checked speed grid; the old argument order (excitation first) is refused by name."""
-    items = speeds_rpm if isinstance(speeds_rpm, (list, tuple)) else [speeds_rpm]
-    if any(isinstance(item, what) for item in items):
-        raise AnalysisError(f"{function}(system, speeds_rpm, ...): the speeds come before the "
-                            f"{what.__name__} (system, then the grid, then the excitation)")
-    return frequency_grid(speeds_rpm, "speeds_rpm", positive=True)
 
 
 def unbalance_response(system: System, speeds_rpm: ArrayLike,
@@ -369,7 +366,7 @@ def unbalance_response(system: System, speeds_rpm: ArrayLike,
         Against ``frequencies_hz = speeds_rpm / 60``, with ``speeds_rpm`` set;
         one input, ``"unbalance"``.
     """
-    speeds = _speeds(speeds_rpm, "unbalance_response", Unbalance)
+    speeds = frequency_grid(speeds_rpm, "speeds_rpm", positive=True)
     items = [unbalance] if isinstance(unbalance, Unbalance) else list(unbalance)
     if not items or not all(isinstance(u, Unbalance) for u in items):
         raise AnalysisError("expected an Unbalance or a non-empty sequence of them")
@@ -465,7 +462,7 @@ def order_response(system: System, speeds_rpm: ArrayLike,
     OrderResponse
         ``values`` is ``(nspeed, noutputs, norders)``.
     """
-    speeds = _speeds(speeds_rpm, "order_response", EngineOrder)
+    speeds = frequency_grid(speeds_rpm, "speeds_rpm", positive=True)
     orders = (orders,) if isinstance(orders, EngineOrder) else tuple(orders)
     if not orders or not all(isinstance(o, EngineOrder) for o in orders):
         raise AnalysisError("expected an EngineOrder or a non-empty sequence of them")

@@ -17,20 +17,22 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..engine import elements, solvers
+from ..engine.modes import solve_modes
 from ..engine.solvers import check_static
 from ..errors import AnalysisError, FrequencyTableWarning, did_you_mean
 from ..model.geometry import block_rotation
-from ..model.labels import LOAD_NAMES
+from ..model.labels import DOF_NAMES, LOAD_NAMES
 from ..model.units import angular
 from .harmonic import HarmonicResponse, label_index
 
 if TYPE_CHECKING:
+    from ..engine.modes import Modes
     from ..model.system import System
 
 __all__ = ["FrequencyResponse", "TransmittedForces", "frf", "transmitted_forces",
            "load_vector", "load_resultant", "default_frequencies", "frequency_grid",
            "check_static", "TransmittedSummary", "transmitted_summary", "KINDS",
-           "grounded_forces"]
+           "grounded_forces", "model_frequencies", "default_excitation", "default_outputs"]
 
 #: Power of ``i w`` that turns a receptance into each kind of FRF.
 KINDS = {"receptance": 0, "mobility": 1, "accelerance": 2}
@@ -182,6 +184,95 @@ def default_frequencies(natural_hz: ArrayLike, forcing_hz: Sequence[float] = (),
     return np.logspace(start, stop, round((stop - start) * points_per_decade) + 1)
 
 
+def model_frequencies(system: System, *, modes: Modes | None = None,
+                      points_per_decade: int = 200) -> NDArray[np.float64]:
+    """The default frequency grid of an analysis of ``system``.
+
+    :func:`default_frequencies` of the system's natural frequencies and its
+    ``[[forcing]]`` entries' frequencies: the grid the report and the command
+    line use when none is given.
+
+    Parameters
+    ----------
+    system : System
+    modes : Modes, optional
+        The system's modes, if already computed (they must span every mode).
+    points_per_decade : int
+    """
+    modes = solve_modes(system) if modes is None else modes
+    return default_frequencies(modes.frequencies_hz, [f.frequency_hz for f in system.forcing],
+                               points_per_decade)
+
+
+def _ordinary_bodies(system: System) -> list[str]:
+    return [b.name for b in system.bodies if b.intermediate_of is None]
+
+
+def default_excitation(system: System, *, combined: bool = False
+                       ) -> dict[str, dict[str, complex]]:
+    """The model's own excitation: the default of every analysis that takes loads.
+
+    Each ``[[forcing]]`` entry's load case, amplitude included, named by the
+    entry; for a model with no forcing entry, a unit load for each of ``Fx``
+    ... ``Mz`` at the CoG of each body that is not an intermediate mass, named
+    by its label.  The analyses use it as follows:
+
+    - :func:`frf`: one unit input for each load label that appears (the
+      labels, not the amplitudes, of the forcing entries);
+    - :func:`~vibiso.analysis.excitation.load_response`: one named input
+      column per load case;
+    - the analyses of one load case (:func:`transmitted_forces`,
+      :func:`transmitted_summary`,
+      :func:`~vibiso.analysis.foundation.foundation_response`,
+      :func:`~vibiso.analysis.foundation.insertion_loss`,
+      :func:`~vibiso.analysis.foundation.insertion.rigid_insertion_loss`):
+      all the cases applied together, in phase (``combined=True``).
+
+    Parameters
+    ----------
+    system : System
+    combined : bool
+        Return one load case, ``{"model loads": {label: amplitude}}``, the
+        sum of all of them.
+
+    Returns
+    -------
+    dict of str to dict of str to complex
+        Load case name to ``{load label: complex amplitude}``.
+    """
+    if system.forcing:
+        cases = {f.name: f.excitation for f in system.forcing}
+    else:
+        cases = {f"{b}.{n}": {f"{b}.{n}": 1.0 + 0j}
+                 for b in _ordinary_bodies(system) for n in LOAD_NAMES}
+    if not cases:
+        raise AnalysisError("the model has no [[forcing]] entry and no body that is not an "
+                            "intermediate mass: give the loads")
+    if not combined:
+        return cases
+    total: dict[str, complex] = {}
+    for case in cases.values():
+        for label, amp in case.items():
+            total[label] = total.get(label, 0j) + amp
+    return {"model loads": total}
+
+
+def _default_inputs(system: System) -> tuple[str, ...]:
+    """The unit inputs of :func:`default_excitation`: every load label, once, in order."""
+    cases = default_excitation(system)
+    return tuple(dict.fromkeys(label for case in cases.values() for label in case))
+
+
+def _default_load_case(system: System) -> dict[str, complex]:
+    """The one load case of :func:`default_excitation` with ``combined=True``."""
+    return default_excitation(system, combined=True)["model loads"]
+
+
+def default_outputs(system: System) -> tuple[str, ...]:
+    """The DOF labels of every body that is not an intermediate mass: the default outputs."""
+    return tuple(f"{b}.{d}" for b in _ordinary_bodies(system) for d in DOF_NAMES)
+
+
 def frequency_grid(values: ArrayLike, key: str = "frequencies_hz", *,
                    positive: bool = False) -> NDArray[np.float64]:
     """A checked 1-D grid of frequencies (or speeds): finite, >= 0 (> 0 if ``positive``)."""
@@ -193,21 +284,25 @@ def frequency_grid(values: ArrayLike, key: str = "frequencies_hz", *,
     return arr
 
 
-def frf(system: System, frequencies_hz: ArrayLike, inputs: Sequence[str],
-        outputs: Sequence[str], *, kind: str = "receptance",
+def frf(system: System, frequencies_hz: ArrayLike | None = None,
+        inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None, *,
+        kind: str = "receptance",
         method: str = "auto") -> FrequencyResponse:
     """Frequency response functions between unit loads at CoGs and DOFs.
 
     Parameters
     ----------
     system : System
-    frequencies_hz : (nfreq,) array_like
+    frequencies_hz : (nfreq,) array_like, optional
         Hz, >= 0 (0 Hz gives the static flexibility; an error for a model
-        with rigid-body modes).
-    inputs : sequence of str
-        Unit loads ``"<body>.Fx"`` ... ``"<body>.Mz"`` at the body's CoG.
-    outputs : sequence of str
-        DOF labels, e.g. ``"machine.z"``, ``"I1.mass.rx"``.
+        with rigid-body modes); default :func:`model_frequencies`.
+    inputs : sequence of str, optional
+        Unit loads ``"<body>.Fx"`` ... ``"<body>.Mz"`` at the body's CoG;
+        default every load label of :func:`default_excitation`.
+    outputs : sequence of str, optional
+        DOF labels, e.g. ``"machine.z"``, ``"I1.mass.rx"``; default
+        :func:`default_outputs`, the DOFs of every body that is not an
+        intermediate mass.
     kind : {"receptance", "mobility", "accelerance"}
     method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
         The solver path; ``"auto"`` picks the fastest exact one
@@ -221,6 +316,9 @@ def frf(system: System, frequencies_hz: ArrayLike, inputs: Sequence[str],
         raise AnalysisError(f'unknown kind "{kind}"{did_you_mean(kind, KINDS)}; '
                             f"use one of {', '.join(KINDS)}")
     _check_method(method)
+    inputs = _default_inputs(system) if inputs is None else inputs
+    outputs = default_outputs(system) if outputs is None else outputs
+    frequencies_hz = model_frequencies(system) if frequencies_hz is None else frequencies_hz
     inputs, outputs = _labels(inputs, "inputs"), _labels(outputs, "outputs")
     rows = [_index(system.dof_labels, label, "output") for label in outputs]
     loads = np.column_stack([load_vector(system, label) for label in inputs])
@@ -246,8 +344,8 @@ def _labels(labels: Sequence[str] | str, what: str) -> tuple[str, ...]:
     return out
 
 
-def transmitted_forces(system: System, frequencies_hz: ArrayLike,
-                       inputs: str | Mapping[str, complex],
+def transmitted_forces(system: System, frequencies_hz: ArrayLike | None = None,
+                       inputs: str | Mapping[str, complex] | None = None,
                        isolators: Sequence[str] | None = None, *,
                        method: str = "auto") -> TransmittedForces:
     """Forces and moments that each grounded isolator applies to the foundation.
@@ -255,11 +353,13 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
     Parameters
     ----------
     system : System
-    frequencies_hz : (nfreq,) array_like
-    inputs : str or mapping of str to complex
+    frequencies_hz : (nfreq,) array_like, optional
+        Default :func:`model_frequencies`.
+    inputs : str or mapping of str to complex, optional
         A unit load label (``"machine.Fz"``), or a load case: labels with
         complex amplitudes, e.g. ``{"machine.Fz": 1.0, "machine.Mx": 0.5j}``
-        (one input column, the sum).
+        (one input column, the sum); default the model's loads together
+        (:func:`default_excitation` with ``combined=True``).
     isolators : sequence of str, optional
         Only these grounded isolators (memory and time grow with their
         number); default all of them.
@@ -275,6 +375,7 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
         of the isolator's force on its body_a, ``-Z_e(w) d``.
     """
     _check_method(method)
+    inputs = _default_load_case(system) if inputs is None else inputs
     excitation = _excitation(inputs)
     load = sum(amp * load_vector(system, label) for label, amp in excitation.items())
     grounded = [iso for iso in system.isolators if iso.grounded]
@@ -284,6 +385,7 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
         names = [iso.name for iso in grounded]
         grounded = [grounded[_index(names, name, "grounded isolator")]
                     for name in _labels(isolators, "isolators")]
+    frequencies_hz = model_frequencies(system) if frequencies_hz is None else frequencies_hz
     freq = frequency_grid(frequencies_hz)
     force_map = elements.ground_force_map(system, grounded)
     observed, used = solvers.solve(system, freq, np.asarray(load, dtype=complex)[:, None],
@@ -353,8 +455,8 @@ class TransmittedSummary:
     method: str
 
 
-def transmitted_summary(system: System, frequencies_hz: ArrayLike,
-                        inputs: str | Mapping[str, complex],
+def transmitted_summary(system: System, frequencies_hz: ArrayLike | None = None,
+                        inputs: str | Mapping[str, complex] | None = None,
                         isolators: Sequence[str] | None = None, *,
                         about: ArrayLike = (0.0, 0.0, 0.0), method: str = "auto",
                         chunk: int = 500) -> TransmittedSummary:
@@ -362,8 +464,11 @@ def transmitted_summary(system: System, frequencies_hz: ArrayLike,
     a time so that memory does not grow with the number of isolators times frequencies.
 
     Parameters are those of :func:`transmitted_forces`, plus ``about`` (the
-    reference point of the resultant moment) and ``chunk``.
+    reference point of the resultant moment) and ``chunk``; the defaults are
+    those of :func:`transmitted_forces`.
     """
+    inputs = _default_load_case(system) if inputs is None else inputs
+    frequencies_hz = model_frequencies(system) if frequencies_hz is None else frequencies_hz
     freq = frequency_grid(frequencies_hz)
     if chunk < 1:
         raise AnalysisError(f"chunk must be >= 1, got {chunk}")

@@ -482,7 +482,7 @@ class EffectiveMass:
         return self.masses / self.totals[:, None]
 
 
-def effective_mass(system: System, modes: Modes, *,
+def effective_mass(system: System, modes: Modes | None = None, *,
                    about: NDArray[np.float64] | None = None) -> EffectiveMass:
     """Effective modal masses of ``modes`` for base motion in the six directions.
 
@@ -494,11 +494,13 @@ def effective_mass(system: System, modes: Modes, *,
     Parameters
     ----------
     system : System
-    modes : Modes
-        The system's modes (all of them, for the sums to reach the totals).
+    modes : Modes, optional
+        The system's modes (all of them, for the sums to reach the totals);
+        by default ``solve_modes(system)``.
     about : (3,) array_like, optional
         Reference point for the rotations; default the system's CoG.
     """
+    modes = solve_modes(system) if modes is None else modes
     mats = assemble(system)
     bodies = system.bodies
     if about is None:

@@ -27,8 +27,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ...engine.modes import solve_modes
 from ...errors import AnalysisError, did_you_mean
 from ...model.geometry import block_rotation
+from ..response import default_outputs
 from .frames import frame_axes
 
 if TYPE_CHECKING:
@@ -113,7 +115,7 @@ def _dof_index(labels: tuple[str, ...], dof: object) -> int:
     return labels.index(dof)
 
 
-def frame_energy(system: System, modes: Modes, *, frame: str | ArrayLike = "global",
+def frame_energy(system: System, modes: Modes | None = None, *, frame: str | ArrayLike = "global",
                  torque_axis: ArrayLike | str | None = None) -> FrameEnergy:
     """The kinetic-energy distribution of ``modes`` with each body's DOFs along ``frame``.
 
@@ -127,8 +129,8 @@ def frame_energy(system: System, modes: Modes, *, frame: str | ArrayLike = "glob
     Parameters
     ----------
     system : System
-    modes : Modes
-        Modes of ``system``.
+    modes : Modes, optional
+        Modes of ``system``; by default ``solve_modes(system)``.
     frame : {"global", "principal", "tra"} or (3, 3) array_like
         A named frame, or three direction vectors (rows; orthonormalised in
         order, see :func:`~.frames.frame_axes`).
@@ -139,6 +141,7 @@ def frame_energy(system: System, modes: Modes, *, frame: str | ArrayLike = "glob
     -------
     FrameEnergy
     """
+    modes = solve_modes(system) if modes is None else modes
     if tuple(modes.dof_labels) != tuple(system.dof_labels):
         raise AnalysisError("modes: these are not the modes of this system (their DOF labels "
                             "differ); pass solve_modes(system)")
@@ -161,7 +164,8 @@ def frame_energy(system: System, modes: Modes, *, frame: str | ArrayLike = "glob
     return FrameEnergy(kinetic_energy=energy, **common)
 
 
-def purity(system: System, modes: Modes, dofs: str | Sequence[str], *,
+def purity(system: System, modes: Modes | None = None,
+           dofs: str | Sequence[str] | None = None, *,
            frame: str | ArrayLike = "global",
            torque_axis: ArrayLike | str | None = None) -> Purity:
     """The kinetic-energy purity of the modes dominated by the DOFs ``dofs``.
@@ -176,10 +180,12 @@ def purity(system: System, modes: Modes, dofs: str | Sequence[str], *,
     Parameters
     ----------
     system : System
-    modes : Modes
-        Modes of ``system``.
-    dofs : str or sequence of str
-        DOF labels, e.g. ``["machine.y", "machine.rx"]``.
+    modes : Modes, optional
+        Modes of ``system``; by default ``solve_modes(system)``.
+    dofs : str or sequence of str, optional
+        DOF labels, e.g. ``["machine.y", "machine.rx"]``; by default the DOFs
+        of every body that is not an intermediate mass
+        (:func:`~vibiso.analysis.response.default_outputs`).
     frame, torque_axis
         As for :func:`frame_energy`.
 
@@ -187,6 +193,8 @@ def purity(system: System, modes: Modes, dofs: str | Sequence[str], *,
     -------
     Purity
     """
+    modes = solve_modes(system) if modes is None else modes
+    dofs = default_outputs(system) if dofs is None else dofs
     names = (dofs,) if isinstance(dofs, str) else tuple(dofs)
     if not names:
         raise AnalysisError('dofs: give at least one DOF label, e.g. "machine.z"')

@@ -28,9 +28,16 @@ from ...errors import AnalysisError, FrequencyTableWarning, did_you_mean
 from ...model.labels import LOAD_NAMES
 from ...model.units import angular
 from ..harmonic import HarmonicResponse
-from ..response import check_static, frequency_grid
+from ..response import check_static, default_excitation, frequency_grid
 from .base import POINT_DOFS, Foundation
-from .interface import attachments, combined_load, excitation_of, input_power
+from .interface import (
+    attachments,
+    combined_load,
+    excitation_of,
+    foundation_frequencies,
+    input_power,
+    model_foundation,
+)
 
 if TYPE_CHECKING:
     from ...model.system import System
@@ -178,8 +185,9 @@ def interface_maps(system: System, foundation: Foundation):
     return deflection_map(system, att.isolators), ground
 
 
-def foundation_response(system: System, foundation: Foundation, frequencies_hz: ArrayLike,
-                        inputs: str | Mapping[str, complex], *,
+def foundation_response(system: System, foundation: Foundation | None = None,
+                        frequencies_hz: ArrayLike | None = None,
+                        inputs: str | Mapping[str, complex] | None = None, *,
                         method: str = "auto") -> FoundationResponse:
     """The system on the flexible foundation: forces, velocities and power into it.
 
@@ -202,11 +210,15 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     Parameters
     ----------
     system : System
-    foundation : Foundation
-    frequencies_hz : (nfreq,) array_like
-    inputs : str or mapping of str to complex
+    foundation : Foundation, optional
+        Default the model's ``[foundation]`` (``system.foundation``).
+    frequencies_hz : (nfreq,) array_like, optional
+        Default :func:`vibiso.analysis.response.model_frequencies`, kept
+        inside a measured foundation's table.
+    inputs : str or mapping of str to complex, optional
         A unit load label (``"machine.Fz"``) or a load case, as for
-        :func:`vibiso.analysis.response.transmitted_forces`.
+        :func:`vibiso.analysis.response.transmitted_forces`, whose default
+        it shares: the model's loads together.
     method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
         The solver path for the machine on a rigid ground.
 
@@ -214,6 +226,10 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     -------
     FoundationResponse
     """
+    foundation = model_foundation(system, foundation)
+    frequencies_hz = (foundation_frequencies(system, foundation) if frequencies_hz is None
+                      else frequencies_hz)
+    inputs = default_excitation(system, combined=True)["model loads"] if inputs is None else inputs
     excitation = excitation_of(inputs)
     load = combined_load(system, excitation)
     att = attachments(system, foundation)

@@ -22,10 +22,23 @@ from ...model.geometry import point_transfer
 from ...model.labels import LOAD_NAMES
 from ...model.system import RigidBody, System
 from ...model.units import angular
-from ..response import frequency_grid, load_resultant, transmitted_forces
+from ..response import (
+    default_excitation,
+    frequency_grid,
+    load_resultant,
+    model_frequencies,
+    transmitted_forces,
+)
 from .base import POINT_DOFS, Foundation
 from .coupling import FoundationResponse, foundation_response
-from .interface import attachments, combined_load, excitation_of, input_power
+from .interface import (
+    attachments,
+    combined_load,
+    excitation_of,
+    foundation_frequencies,
+    input_power,
+    model_foundation,
+)
 
 __all__ = ["InsertionLoss", "bolted_response", "insertion_loss", "rigid_insertion_loss",
            "min_norm_solve", "RANK_TOLERANCE"]
@@ -203,8 +216,9 @@ def _measure(response: FoundationResponse, measure: str) -> NDArray[np.float64]:
     return (np.abs(values) ** 2).sum(axis=(1, 2))
 
 
-def insertion_loss(system: System, foundation: Foundation, frequencies_hz: ArrayLike,
-                   inputs: str | Mapping[str, complex], *, measure: str = "power",
+def insertion_loss(system: System, foundation: Foundation | None = None,
+                   frequencies_hz: ArrayLike | None = None,
+                   inputs: str | Mapping[str, complex] | None = None, *, measure: str = "power",
                    body: str | None = None, method: str = "auto") -> InsertionLoss:
     """Insertion loss of the mounting on a flexible foundation, dB.
 
@@ -214,7 +228,7 @@ def insertion_loss(system: System, foundation: Foundation, frequencies_hz: Array
     Parameters
     ----------
     system, foundation, frequencies_hz, inputs
-        As for :func:`foundation_response`.
+        As for :func:`foundation_response`, defaults included.
     measure : {"power", "velocity", "force"}
         ``"power"``: ``10 log10(P_bolted / P_isolated)`` of the total power
         into the foundation; ``"velocity"`` and ``"force"``: ``10 log10`` of
@@ -227,6 +241,10 @@ def insertion_loss(system: System, foundation: Foundation, frequencies_hz: Array
     if measure not in _MEASURES:
         raise AnalysisError(f'unknown measure "{measure}"{did_you_mean(measure, _MEASURES)}; '
                             f"use one of {', '.join(_MEASURES)}")
+    foundation = model_foundation(system, foundation)
+    frequencies_hz = (foundation_frequencies(system, foundation) if frequencies_hz is None
+                      else frequencies_hz)
+    inputs = default_excitation(system, combined=True)["model loads"] if inputs is None else inputs
     mounted = foundation_response(system, foundation, frequencies_hz, inputs, method=method)
     isolated = _measure(mounted, measure)
     reference = _measure(bolted_response(system, foundation, frequencies_hz, inputs, body=body),
@@ -236,8 +254,9 @@ def insertion_loss(system: System, foundation: Foundation, frequencies_hz: Array
                          reference=reference, isolated=isolated, method=mounted.method)
 
 
-def rigid_insertion_loss(system: System, frequencies_hz: ArrayLike,
-                         inputs: str | Mapping[str, complex], *, measure: str = "force",
+def rigid_insertion_loss(system: System, frequencies_hz: ArrayLike | None = None,
+                         inputs: str | Mapping[str, complex] | None = None, *,
+                         measure: str = "force",
                          about: ArrayLike = (0.0, 0.0, 0.0),
                          method: str = "auto") -> InsertionLoss:
     """Insertion loss of the mounting on a rigid foundation, in terms of force, dB.
@@ -251,7 +270,7 @@ def rigid_insertion_loss(system: System, frequencies_hz: ArrayLike,
     Parameters
     ----------
     system, frequencies_hz, inputs
-        As for :func:`vibiso.analysis.response.transmitted_forces`.
+        As for :func:`vibiso.analysis.response.transmitted_forces`, defaults included.
     measure : {"force", "moment"} or a component ``"Fx"`` ... ``"Mz"``
         ``"force"``: the magnitude of the resultant force vector;
         ``"moment"``: of the resultant moment about ``about``.
@@ -264,6 +283,8 @@ def rigid_insertion_loss(system: System, frequencies_hz: ArrayLike,
     if measure not in choices:
         raise AnalysisError(f'unknown measure "{measure}"{did_you_mean(measure, choices)}; '
                             f"use one of {', '.join(choices)}")
+    frequencies_hz = model_frequencies(system) if frequencies_hz is None else frequencies_hz
+    inputs = default_excitation(system, combined=True)["model loads"] if inputs is None else inputs
     excitation = excitation_of(inputs)
     if measure in ("force", "moment"):
         rows = slice(0, 3) if measure == "force" else slice(3, 6)

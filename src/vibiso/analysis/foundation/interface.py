@@ -15,13 +15,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...errors import AnalysisError, ModelError, did_you_mean
-from ..response import load_vector
+from ..response import load_vector, model_frequencies
 from .base import Foundation
 
 if TYPE_CHECKING:
     from ...model.system import Isolator, System
 
 __all__ = ["Attachments", "attachments", "excitation_of", "combined_load", "input_power",
+           "model_foundation", "foundation_frequencies",
            "POSITION_TOLERANCE"]
 
 #: Points closer than this fraction of the model's size are the same point.
@@ -92,6 +93,29 @@ def attachments(system: System, foundation: Foundation) -> Attachments:
         raise ModelError(f"no grounded isolator stands on the points {', '.join(unused)}",
                          key="foundation.positions")
     return Attachments(tuple(grounded), np.array(index, dtype=np.intp), positions)
+
+
+def model_foundation(system: System, foundation: Foundation | None) -> Foundation:
+    """``foundation``, or by default the model's own ``[foundation]`` (``system.foundation``)."""
+    if foundation is not None:
+        return foundation
+    if system.foundation is None:
+        raise AnalysisError("the model has no [foundation]: give a Foundation")
+    return system.foundation
+
+
+def foundation_frequencies(system: System, foundation: Foundation) -> NDArray[np.float64]:
+    """The default grid of a foundation analysis.
+
+    :func:`~vibiso.analysis.response.model_frequencies`, kept inside a
+    measured foundation's table (nothing is extrapolated), as the report does.
+    """
+    freq = model_frequencies(system)
+    if foundation.frequencies_hz is not None:
+        low, high = foundation.frequencies_hz[0], foundation.frequencies_hz[-1]
+        inside = freq[(freq >= low) & (freq <= high)]
+        freq = inside if inside.size >= 2 else foundation.frequencies_hz
+    return freq
 
 
 def excitation_of(input: str | Mapping[str, complex]) -> dict[str, complex]:
