@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy.integrate import quad
 
 import vibiso
 from vibiso.cli import main
@@ -28,6 +29,32 @@ def run(capsys, *argv: str) -> str:
 
 def complex_values(data) -> np.ndarray:
     return np.array(data["real"]) + 1j * np.array(data["imag"])
+
+
+def genset_vertical(f: float) -> tuple[complex, complex]:
+    """``(z_genset, z_raft) / z_ground`` of examples/genset_on_raft.toml, a closed form.
+
+    Every mount is vertical (its axis p along z) and the mounts stand symmetrically about
+    the CoGs' vertical line, so vertical motion is its own two-mass chain: the genset
+    (3000 kg) on six upper mounts (1.26e6 N/m each, loss factor 0.1) on the raft (1500 kg)
+    on four lower mounts (1.2e6 N/m, 0.08) on the moving ground, hysteretic damping::
+
+        (k1 - w^2 m1) z1 = k1 z2,   (k1 + k2 - w^2 m2) z2 - k1 z1 = k2 zg
+    """
+    m1, m2 = 3000.0, 1500.0
+    k1, k2 = 6 * 1.26e6 * (1 + 0.1j), 4 * 1.2e6 * (1 + 0.08j)
+    w2 = (2 * np.pi * f) ** 2
+    upper = k1 / (k1 - w2 * m1)                  # z1 / z2
+    raft = k2 / (k1 + k2 - w2 * m2 - k1 * upper)  # z2 / zg
+    return upper * raft, raft
+
+
+def white_rms(integrand, psd: float, low: float, high: float) -> float:
+    """``sqrt(integral of |H|^2 S df)`` by adaptive quadrature, split at the two modes
+    (4.5 and 15.9 Hz) of :func:`genset_vertical`."""
+    value, _ = quad(lambda f: integrand(f) * psd, low, high, points=[4.5, 15.9], limit=500,
+                    epsabs=0.0, epsrel=1e-10)
+    return float(np.sqrt(value))
 
 
 ONE_MASS = """
@@ -69,7 +96,9 @@ def test_transmissibility_json_matches_the_api(capsys, genset):
     assert np.array_equal(complex_values(data), api.values)
     # docs/excitation.md: at 30 Hz the genset feels 0.9 % of a vertical deck vibration
     table = run(capsys, "base", GENSET, "--freq", "30:30:1", "--output", "genset.z")
-    assert float(table.splitlines()[2].split()[1]) == pytest.approx(0.0091, abs=5e-5)
+    expected = abs(genset_vertical(30.0)[0])
+    assert float(table.splitlines()[2].split()[1]) == pytest.approx(expected, rel=1e-5)
+    assert expected == pytest.approx(0.0091, abs=5e-5)
 
 
 def test_given_base_motion_per_isolator(capsys, genset):
@@ -92,10 +121,17 @@ def test_random_base_acceleration_is_docs_excitation_example(capsys, genset):
     argv = ["random", GENSET, "--freq", "1:200:4001", "--psd", "0.01", "--acceleration",
             "0,0,1,0,0,0"]
     table = run(capsys, *argv).splitlines()
+    # the closed form of the vertical chain: the genset's absolute acceleration, and L1's
+    # deflection along p (the raft's motion relative to the ground, zg = -a_g / w^2)
+    acceleration = white_rms(lambda f: abs(genset_vertical(f)[0]) ** 2, 0.01, 1.0, 200.0)
+    deflection = white_rms(lambda f: abs(genset_vertical(f)[1] - 1) ** 2
+                           / (2 * np.pi * f) ** 4, 0.01, 1.0, 200.0)
+    assert acceleration == pytest.approx(1.0015, abs=5e-5)
+    assert deflection * 1e3 == pytest.approx(0.828, abs=5e-4)
     genset_z = next(line for line in table if line.split()[0] == "genset.z").split()
-    assert float(genset_z[2]) == pytest.approx(1.0015, abs=5e-5)
+    assert float(genset_z[2]) == pytest.approx(acceleration, rel=2e-5)  # the 4001-point sum
     l1 = next(line for line in table if line.split()[0] == "L1").split()
-    assert float(l1[1]) * 1e3 == pytest.approx(0.828, abs=5e-4)
+    assert float(l1[1]) == pytest.approx(deflection, rel=2e-5)
     data = json.loads(run(capsys, *argv, "--json", "--output", "genset.z", "--output",
                           "L1.deflection.p"))
     api = vibiso.random_response(genset, np.linspace(1, 200, 4001), 0.01,
