@@ -603,12 +603,7 @@ def test_cli_export(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     from vibiso import cli
 
     model = str(EXAMPLES / "paper_rafted.toml")
-    try:
-        status = cli.main(["export", model, "--format", "nastran", "-o", str(tmp_path / "a.bdf")])
-    except SystemExit:  # argparse: no such command
-        if "invalid choice: 'export'" in capsys.readouterr().err:
-            pytest.skip("`vibiso export` is not in vibiso/cli.py yet")
-        raise
+    status = cli.main(["export", model, "--format", "nastran", "-o", str(tmp_path / "a.bdf")])
     rafted = vibiso.load(model)
     assert status == 0 and (tmp_path / "a.bdf").read_text() == to_bdf(rafted)
     status = cli.main(["export", model, "--format", "nastran", "-o", str(tmp_path / "b.bdf"),

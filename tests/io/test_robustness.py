@@ -286,14 +286,11 @@ def test_undamped_resonance_never_prints_nan(capsys, command):
         args += ["--output", "machine.y"]
     status = main(args)
     out, err = capsys.readouterr()
-    if status == 0:
-        data = json.loads(out, parse_constant=_reject)
-        assert None not in np.ravel(data["real"]).tolist()
-    else:
-        assert status == 1 and out == ""
-        # the engine refuses it on every path, naming the mode (tests/test_engine_rules.py)
-        assert err.startswith("vibiso: error: the model is undamped and 20.078349490401106 Hz "
-                              "is the natural frequency of mode 6")
+    # The response there is infinite: the engine refuses it on every path, naming the mode
+    # (tests/engine/test_engine_rules.py), so nothing (no nan, no number) is printed.
+    assert status == 1 and out == ""
+    assert err.startswith("vibiso: error: the model is undamped and 20.078349490401106 Hz "
+                          "is the natural frequency of mode 6")
 
 
 @pytest.mark.parametrize("source, match", [
