@@ -8,13 +8,13 @@ from pathlib import Path
 import numpy as np
 
 import vibiso
-from _compat import FrequencyTable, frequency_table
+from vibiso import FrequencyTable
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 #: A rubber mount that stiffens 1.0 -> 2.2 times and grows more lossy from 1 Hz to 10 kHz.
-RUBBER = frequency_table([1.0, 10.0, 100.0, 1000.0, 10000.0],
-                         ratio=[1.0, 1.15, 1.4, 1.8, 2.2],
-                         loss_factor=[0.06, 0.08, 0.10, 0.13, 0.16])
+RUBBER = FrequencyTable([1.0, 10.0, 100.0, 1000.0, 10000.0],
+                        ratio=[1.0, 1.15, 1.4, 1.8, 2.2],
+                        loss_factor=[0.06, 0.08, 0.10, 0.13, 0.16])
 
 
 def _block(mass, a, b, c):

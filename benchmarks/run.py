@@ -7,7 +7,7 @@ Every ratio is measured in the same run: vibiso against the hand-written numpy f
 bare `import numpy, scipy.linalg`. Each case runs in its own process, so that its peak
 memory (ru_maxrss) is its own and a step that runs too long is stopped at its time
 bound (recorded as "> N s") instead of hanging the run. Only vibiso's public API and
-`method=` arguments are used; the few internals are looked up in _compat.py.
+`method=` arguments are used.
 """
 
 from __future__ import annotations
@@ -101,7 +101,6 @@ def work_p1(quick: bool) -> None:
 
 def _p2_analyses(system, freq):
     import vibiso
-    from _compat import against_speed
 
     cog = system.body("M1").cog
     point = vibiso.PointLoad("M1", cog, [0.0, 0.0, 1.0])
@@ -112,12 +111,10 @@ def _p2_analyses(system, freq):
         "frf": lambda: vibiso.frf(system, freq, inputs=["M1.Fz"], outputs=outputs),
         "transmitted_forces": lambda: vibiso.transmitted_forces(system, freq, "M1.Fz"),
         "load_response": lambda: vibiso.load_response(system, freq, point),
-        "unbalance_response": lambda: against_speed(
-            vibiso.unbalance_response, system, freq * 60,
-            vibiso.Unbalance("M1", cog, [1.0, 0.0, 0.0], 0.01)),
-        "order_response": lambda: against_speed(
-            vibiso.order_response, system, freq * 60,
-            vibiso.EngineOrder(1.0, "M1", force=[0.0, 0.0, 1e3])),
+        "unbalance_response": lambda: vibiso.unbalance_response(
+            system, freq * 60, vibiso.Unbalance("M1", cog, [1.0, 0.0, 0.0], 0.01)),
+        "order_response": lambda: vibiso.order_response(
+            system, freq * 60, vibiso.EngineOrder(1.0, "M1", force=[0.0, 0.0, 1e3])),
         "base_motion_response": lambda: vibiso.base_motion_response(
             system, freq, vibiso.BaseMotion(acceleration=[0, 0, 1, 0, 0, 0])),
         "random_response": lambda: vibiso.random_response(system, freq, 1.0, point),
@@ -129,7 +126,6 @@ def _p2_analyses(system, freq):
 def work_p2(quick: bool) -> None:
     """P2: every frequency-domain analysis against frf on the same 200 frequencies."""
     import models
-    from _compat import method_of
 
     system = models.p2()
     freq = np.geomspace(1.0, 1000.0, 200)
@@ -150,7 +146,7 @@ def work_p2(quick: bool) -> None:
                 near.append(_timed(frf)[0])
                 runs.append(_timed(call)[0])
             t = statistics.median(runs)
-        _emit(case="P2 " + name, seconds=t, method=method_of(result), ndof=system.ndof,
+        _emit(case="P2 " + name, seconds=t, method=result.method, ndof=system.ndof,
               frf_seconds=statistics.median(near))
 
 
@@ -185,13 +181,15 @@ def work_p3(quick: bool, how: str = "summary") -> None:
     """P3: 2,000 frequencies, summed vertical ground force; time and peak memory."""
     import baseline
     import models
-    from _compat import summed_vertical_force
 
     system = models.p3()
     freq = np.geomspace(1.0, 1000.0, 2_000)
     before = _peak_mb()
     if how == "summary":
-        t, (summed, method) = _timed(lambda: summed_vertical_force(system, freq, "M1.Fz"))
+        def call():
+            summary = vibiso.transmitted_summary(system, freq, "M1.Fz")
+            return summary.summed_magnitude[:, 2], summary.method
+        t, (summed, method) = _timed(call)
     else:
         def call():
             forces = vibiso.transmitted_forces(system, freq, "M1.Fz")
