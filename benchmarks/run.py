@@ -106,7 +106,7 @@ def _p2_analyses(system, freq):
     cog = system.body("M1").cog
     point = vibiso.PointLoad("M1", cog, [0.0, 0.0, 1.0])
     grounded = [iso.name for iso in system.isolators if iso.grounded]
-    foundation = vibiso.Foundation.springs(grounded, [1e9, 1e9, 1e9], loss_factor=0.02)
+    foundation = vibiso.springs_foundation(grounded, [1e9, 1e9, 1e9], loss_factor=0.02)
     outputs = list(system.dof_labels)
     return {
         "frf": lambda: vibiso.frf(system, freq, inputs=["M1.Fz"], outputs=outputs),

@@ -61,7 +61,7 @@ def work(quick: bool) -> list[dict]:
     """Both cases (P3 only without ``quick``)."""
     import models
     import vibiso
-    from vibiso.analysis.shock import Pulse
+    from vibiso.model.pulses import Pulse
 
     warnings.simplefilter("ignore", vibiso.VibisoWarning)
     rafted = vibiso.load(models.EXAMPLES / "paper_rafted.toml")

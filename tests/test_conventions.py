@@ -12,7 +12,7 @@ import pytest
 
 import vibiso
 from vibiso.analysis.excitation import EngineOrder, Unbalance, order_response, unbalance_response
-from vibiso.analysis.foundation.base import Foundation
+from vibiso.analysis.foundation import springs_foundation
 from vibiso.analysis.foundation.coupling import FoundationResponse, foundation_response
 from vibiso.analysis.foundation.insertion import (
     bolted_response,
@@ -155,7 +155,7 @@ def test_random_response_is_a_view_of_its_harmonic_response():
 
 def _springs(system):
     names = [iso.name for iso in system.isolators if iso.grounded]
-    return Foundation.springs(names, [5e6] * 3, loss_factor=0.1)
+    return springs_foundation(names, [5e6] * 3, loss_factor=0.1)
 
 
 @pytest.mark.parametrize("inputs, label", [("machine.Fz", "machine.Fz"),

@@ -16,9 +16,10 @@ import pytest
 from matplotlib.figure import Figure
 
 import vibiso
-from vibiso import plot
+from vibiso import notebook, plot
 from vibiso.cli import main
 from vibiso.errors import AnalysisError
+from vibiso.notebook import frf_html, modes_html, system_html, transmitted_html
 
 ROOT = Path(__file__).resolve().parents[1]
 SINGLE = str(ROOT / "examples" / "paper_single_stage.toml")
@@ -212,10 +213,53 @@ def test_cli_bad_input_is_one_message_and_exit_1(tmp_path, monkeypatch, capsys, 
     assert list(tmp_path.iterdir()) == []
 
 
-# --- _repr_html_ ----------------------------------------------------------------------
+# --- the notebook's HTML ---------------------------------------------------------------
+
+class _Formatter:
+    """IPython's HTML formatter, as far as vibiso.notebook uses it."""
+
+    def __init__(self):
+        self.deferred = {}
+
+    def for_type_by_name(self, module, name, func):
+        self.deferred[(module, name)] = func
+
+    def pop(self, key, default=None):
+        return self.deferred.pop(tuple(key.rsplit(".", 1)), default)
+
+    def __call__(self, value):
+        for cls in type(value).__mro__:
+            if (cls.__module__, cls.__name__) in self.deferred:
+                return self.deferred[(cls.__module__, cls.__name__)](value)
+        return None
+
+
+def test_the_extension_registers_the_html_display(two_stage, two_stage_modes):
+    formatter = _Formatter()
+    shell = SimpleNamespace(display_formatter=SimpleNamespace(
+        formatters={"text/html": formatter}))
+    notebook.load_ipython_extension(shell)
+    assert formatter(two_stage) == system_html(two_stage)
+    assert formatter(two_stage_modes) == modes_html(two_stage_modes)
+    f = [1.0, 2.0]
+    result = vibiso.frf(two_stage, f, ["machine.Fz"], ["machine.z"])
+    forces = vibiso.transmitted_forces(two_stage, f, "machine.Fz")
+    assert formatter(result) == frf_html(result)
+    assert formatter(forces) == transmitted_html(forces)
+    assert formatter(object()) is None
+    notebook.unload_ipython_extension(shell)
+    assert formatter.deferred == {}
+
+
+def test_results_know_nothing_of_notebooks(two_stage, two_stage_modes):
+    """The display is registered from above (notebook.py), not drawn from below."""
+    for value in (two_stage, two_stage_modes):
+        assert not hasattr(value, "_repr_html_")
+
+
 
 def test_system_html(two_stage):
-    text = two_stage._repr_html_()
+    text = system_html(two_stage)
     for name in ("machine", "I1.mass", "I6.lower", "machine \N{RIGHTWARDS ARROW} I1.mass",
                  "I1.mass \N{RIGHTWARDS ARROW} ground", "paper two-stage example", "42 DOF",
                  "[1e+07, 2e+06, 2.5e+06, 3e+06, 4e+06, 5e+06]"):
@@ -230,7 +274,7 @@ def _rows(text: str) -> list[list[str]]:
 
 
 def test_modes_html_has_table6(two_stage_modes):
-    rows = _rows(two_stage_modes._repr_html_())
+    rows = _rows(modes_html(two_stage_modes))
     assert len(rows) == 42
     assert [row[1] for row in rows[:6]] == ["3.46", "4.93", "7.55", "9.96", "10.90", "10.97"]
     assert rows[0][0] == "1" and rows[0][3] == two_stage_modes.descriptions[0]
@@ -240,13 +284,13 @@ def test_modes_html_has_table6(two_stage_modes):
 def test_response_html_summaries(two_stage):
     f = np.geomspace(1, 50, 40)
     result = vibiso.frf(two_stage, f, ["machine.Fz"], ["machine.z", "machine.y"])
-    text = result._repr_html_()
+    text = frf_html(result)
     magnitude = np.abs(result.select("machine.z", "machine.Fz"))
     peak = int(np.argmax(magnitude))
     assert "receptance" in text and "40 frequencies, 1 to 50 Hz" in text
     assert ["machine.z", "machine.Fz", f"{magnitude[peak]:.4g}", f"{f[peak]:.4g}"] in _rows(text)
     forces = vibiso.transmitted_forces(two_stage, f, {"machine.Fz": 1.0, "machine.Mx": 0.5})
-    text = forces._repr_html_()
+    text = transmitted_html(forces)
     summed = forces.summed_magnitude("Fz")
     assert "6 grounded isolators" in text and "I6.lower" in text
     assert html.escape("machine.Mx \N{MULTIPLICATION SIGN} 0.5") in text
@@ -261,9 +305,9 @@ def test_html_escapes_names():
     modes = vibiso.solve_modes(system)
     result = vibiso.frf(system, [1.0, 2.0], ["<b>&.Fz"], ["<b>&.z"])
     forces = vibiso.transmitted_forces(system, [1.0, 2.0], "<b>&.Fz")
-    for text in (system._repr_html_(), modes._repr_html_(), result._repr_html_(),
-                 forces._repr_html_()):
+    for text in (system_html(system), modes_html(modes), frf_html(result),
+                 transmitted_html(forces)):
         assert "<b>&" not in text and "<script>" not in text
         assert "&lt;b&gt;&amp;" in text
-    assert "&lt;script&gt;&quot;" in system._repr_html_()
-    assert "a &lt; b" in system._repr_html_()
+    assert "&lt;script&gt;&quot;" in system_html(system)
+    assert "a &lt; b" in system_html(system)

@@ -58,12 +58,13 @@ if TYPE_CHECKING:  # the same names, imported on first use by __getattr__ below
         order_response,
         unbalance_response,
     )
-    from .analysis.forcing import Forcing, ForcingCheck, check_forcing
+    from .analysis.forcing import ForcingCheck, check_forcing
     from .analysis.foundation import (
-        Foundation,
         FoundationModel,
         FoundationResponse,
         foundation_response,
+        plate_foundation,
+        springs_foundation,
     )
     from .analysis.foundation.insertion import InsertionLoss, insertion_loss, rigid_insertion_loss
     from .analysis.harmonic import HarmonicResponse
@@ -77,8 +78,7 @@ if TYPE_CHECKING:  # the same names, imported on first use by __getattr__ below
         transmitted_summary,
     )
     from .analysis.sensitivity import Sensitivities, sensitivities
-    from .analysis.shock.case import ShockCase, run_shock_cases
-    from .analysis.shock.pulses import PULSE_SHAPES, Pulse, Record
+    from .analysis.shock.case import run_shock_cases
     from .analysis.shock.result import Exceedance, Peak, ShockResponse
     from .analysis.shock.spectrum import (
         DesignSpectrum,
@@ -88,7 +88,7 @@ if TYPE_CHECKING:  # the same names, imported on first use by __getattr__ below
     )
     from .analysis.shock.srs import ShockSpectrum, shock_response_spectrum
     from .analysis.shock.transient import shock_response
-    from .analysis.static import IsolatorLoads, LoadCase, StaticResult, solve_static
+    from .analysis.static import IsolatorLoads, StaticResult, solve_static
     from .engine.assembly import Matrices, assemble
     from .engine.elements import ElementMap
     from .engine.modes import EffectiveMass, Modes, effective_mass, solve_modes
@@ -98,8 +98,12 @@ if TYPE_CHECKING:  # the same names, imported on first use by __getattr__ below
     from .io.parametrised import ExpressionSite, ParametrisedModel, load
     from .io.shock_record import read_record
     from .model.builders import rafted, single_stage, two_stage, two_stage_isolator
+    from .model.cases import Forcing, LoadCase
+    from .model.foundation import Foundation
     from .model.frequency_table import FrequencyTable
     from .model.points import Point
+    from .model.pulses import PULSE_SHAPES, Pulse, Record
+    from .model.shock import ShockCase
     from .model.system import GROUND, Isolator, RigidBody, System, isolator_axes
     from .study.catalogue import (
         Catalogue,
@@ -170,11 +174,11 @@ _LAZY = {
     "EffectiveMass": ".engine.modes",
     "solve_modes": ".engine.modes",
     "effective_mass": ".engine.modes",
-    "LoadCase": ".analysis.static",
+    "LoadCase": ".model.cases",
     "StaticResult": ".analysis.static",
     "IsolatorLoads": ".analysis.static",
     "solve_static": ".analysis.static",
-    "Forcing": ".analysis.forcing",
+    "Forcing": ".model.cases",
     "ForcingCheck": ".analysis.forcing",
     "check_forcing": ".analysis.forcing",
     "HarmonicResponse": ".analysis.harmonic",
@@ -197,10 +201,12 @@ _LAZY = {
     "base_motion_response": ".analysis.base_motion",
     "acceleration_transmissibility": ".analysis.base_motion",
     "random_response": ".analysis.random_vibration",
-    "Foundation": ".analysis.foundation",
+    "Foundation": ".model.foundation",
     "FoundationModel": ".analysis.foundation",
     "FoundationResponse": ".analysis.foundation",
     "foundation_response": ".analysis.foundation",
+    "springs_foundation": ".analysis.foundation",
+    "plate_foundation": ".analysis.foundation",
     "InsertionLoss": ".analysis.foundation.insertion",
     "insertion_loss": ".analysis.foundation.insertion",
     "rigid_insertion_loss": ".analysis.foundation.insertion",
@@ -244,15 +250,15 @@ _LAZY = {
     "elastic_centre": ".analysis.decoupling",
     "check_decoupling": ".analysis.decoupling",
     # shock (issue 11)
-    "PULSE_SHAPES": ".analysis.shock.pulses",
-    "Pulse": ".analysis.shock.pulses",
-    "Record": ".analysis.shock.pulses",
+    "PULSE_SHAPES": ".model.pulses",
+    "Pulse": ".model.pulses",
+    "Record": ".model.pulses",
     "read_record": ".io.shock_record",
     "shock_response": ".analysis.shock.transient",
     "ShockResponse": ".analysis.shock.result",
     "Peak": ".analysis.shock.result",
     "Exceedance": ".analysis.shock.result",
-    "ShockCase": ".analysis.shock.case",
+    "ShockCase": ".model.shock",
     "run_shock_cases": ".analysis.shock.case",
     "Point": ".model.points",
     # shock spectra and the response-spectrum design check (issue 11)
@@ -359,6 +365,8 @@ __all__ = [
     "FoundationModel",
     "FoundationResponse",
     "foundation_response",
+    "springs_foundation",
+    "plate_foundation",
     "InsertionLoss",
     "insertion_loss",
     "rigid_insertion_loss",

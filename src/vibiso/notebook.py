@@ -1,4 +1,13 @@
-"""HTML tables for Jupyter: what ``_repr_html_`` of a system or a result shows.
+"""HTML tables for Jupyter: how a system or a result shows in a notebook.
+
+The model and the results know nothing of notebooks; the display is registered from
+here, with IPython's HTML formatter, by the IPython extension::
+
+    %load_ext vibiso.notebook
+
+(or ``vibiso.notebook.register()`` in a running IPython).  Each class is registered by
+its module and name (``for_type_by_name``), so nothing is imported until a value of it is
+shown.  The functions below are usable on their own too.
 
 Plain HTML, no dependencies.  Every piece of text, names included, goes
 through :func:`html.escape` in :func:`_table` and :func:`_heading`, the only
@@ -8,8 +17,8 @@ places that write it.
 from __future__ import annotations
 
 import html
-from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -20,7 +29,9 @@ if TYPE_CHECKING:
     from .engine.modes import Modes
     from .model.system import System
 
-__all__ = ["system_html", "modes_html", "frf_html", "transmitted_html"]
+__all__ = ["system_html", "modes_html", "frf_html", "transmitted_html", "HTML_FORMATTERS",
+           "register", "load_ipython_extension", "unload_ipython_extension"]
+
 
 def _expect(value: object, module: str, name: str) -> None:
     """Refuse an argument of the wrong type with a message, not an AttributeError."""
@@ -169,3 +180,45 @@ def transmitted_html(result: TransmittedForces) -> str:
         _table(["component", "peak sum over isolators of |component| (N, N m)", "at (Hz)"],
                rows),
     )
+
+
+#: The classes shown as HTML in a notebook: (module, class name) -> the function that
+#: draws one.
+HTML_FORMATTERS: dict[tuple[str, str], Callable[[Any], str]] = {
+    ("vibiso.model.system", "System"): system_html,
+    ("vibiso.engine.modes", "Modes"): modes_html,
+    ("vibiso.analysis.response", "FrequencyResponse"): frf_html,
+    ("vibiso.analysis.response", "TransmittedForces"): transmitted_html,
+}
+
+
+def _html_formatter(ipython: Any) -> Any:
+    return ipython.display_formatter.formatters["text/html"]
+
+
+def register(ipython: Any = None) -> None:
+    """Show systems, modes, FRFs and transmitted forces as HTML tables in ``ipython``
+    (by default the running IPython; without one, nothing is done)."""
+    if ipython is None:
+        try:
+            from IPython import get_ipython
+        except ImportError:
+            return
+        ipython = get_ipython()
+        if ipython is None:
+            return
+    formatter = _html_formatter(ipython)
+    for (module, name), draw in HTML_FORMATTERS.items():
+        formatter.for_type_by_name(module, name, draw)
+
+
+def load_ipython_extension(ipython: Any) -> None:
+    """``%load_ext vibiso.notebook``: :func:`register` the HTML display."""
+    register(ipython)
+
+
+def unload_ipython_extension(ipython: Any) -> None:
+    """``%unload_ext vibiso.notebook``: remove what :func:`load_ipython_extension` added."""
+    formatter = _html_formatter(ipython)
+    for module, name in HTML_FORMATTERS:
+        formatter.pop(f"{module}.{name}", None)

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 import vibiso
-from vibiso.analysis.forcing import Forcing, check_forcing
+from vibiso.analysis.forcing import check_forcing
+from vibiso.model.cases import Forcing
 
 
 def test_isolation_of_a_mass_on_a_spring_is_the_closed_form():

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import vibiso
-from vibiso.analysis.static import LoadCase
+from vibiso.model.cases import LoadCase
 
 G = 9.81
 

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import vibiso
+from vibiso.analysis.foundation import receptance_at
 from vibiso.cli import main
 from vibiso.io import load_foundation
 
@@ -46,10 +47,10 @@ def test_the_deck_example_is_the_paper_machine_on_an_infinite_plate(deck):
     assert (vibiso.solve_modes(system).frequencies_hz.tolist()
             == vibiso.solve_modes(paper).frequencies_hz.tolist())
     mounts = [iso.name for iso in paper.isolators if iso.grounded]
-    built = vibiso.Foundation.infinite_plate(
+    built = vibiso.plate_foundation(
         mounts, thickness=0.020, youngs_modulus=210e9, density=7850.0,
         positions=[iso.point_b for iso in paper.isolators if iso.grounded], coupled=True)
-    assert np.array_equal(foundation.receptance_at([50.0]), built.receptance_at([50.0]))
+    assert np.array_equal(receptance_at(foundation, [50.0]), receptance_at(built, [50.0]))
 
 
 def test_foundation_power_is_docs_foundation_example(capsys, deck):
@@ -253,8 +254,8 @@ def test_the_loaded_system_holds_the_model_files_foundation(deck):
 
     system, foundation = deck
     assert system.foundation.points == foundation.points
-    np.testing.assert_array_equal(system.foundation.receptance_at([50.0]),
-                                  foundation.receptance_at([50.0]))
+    np.testing.assert_array_equal(receptance_at(system.foundation, [50.0]),
+                                  receptance_at(foundation, [50.0]))
     assert vibiso.load(ROOT / "examples" / "paper_single_stage.toml").foundation is None
     assert dataclasses.replace(system, foundation=None).foundation is None
     with pytest.raises(ModelError, match="foundation"):

@@ -99,7 +99,7 @@ def test_every_harmonic_view_writes_through_the_one_generic_writer():
     """FrequencyResponse, LoadResponse, OrderResponse and FoundationResponse are all
     HarmonicResponses: the same keys, plus their own."""
     system = vibiso.load(ROOT / "examples" / "paper_single_stage.toml")
-    deck = vibiso.Foundation.springs([iso.name for iso in system.isolators], [1e8, 1e8, 1e8],
+    deck = vibiso.springs_foundation([iso.name for iso in system.isolators], [1e8, 1e8, 1e8],
                                      0.05)
     results = [vibiso.frf(system, [3.0], ["machine.Fz"], ["machine.z"]),
                vibiso.load_response(system, [3.0], np.eye(6)[:, 2]),

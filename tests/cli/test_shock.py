@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from tests.analysis.shock.test_transient import half_sine_peaks
-from vibiso.analysis.shock.pulses import PULSE_SHAPES
 from vibiso.cli import main
 from vibiso.cli.shock import PULSE_CHOICES
+from vibiso.model.pulses import PULSE_SHAPES
 from vibiso.model.units import GRAVITY
 
 MASS, K = 100.0, 4e5

@@ -407,15 +407,16 @@ def test_file_references_resolve_from_the_written_file(tmp_path):
 
 
 def test_load_foundation_evaluates_expressions(tmp_path):
+    from vibiso.analysis.foundation import receptance_at
     from vibiso.io import load_foundation
 
     text = PARAMETRISED + ('\n[foundation]\ntype = "springs"\nstiffness = ["k * 100", '
                            '"k * 100", "k * 100"]\n')
     hand = BY_HAND + '\n[foundation]\ntype = "springs"\nstiffness = [1e8, 1e8, 1e8]\n'
     freq = np.array([5.0, 50.0])
-    np.testing.assert_array_equal(load_foundation(_write(tmp_path, text)).receptance_at(freq),
-                                  load_foundation(_write(tmp_path, hand, "h.toml"))
-                                  .receptance_at(freq))
+    np.testing.assert_array_equal(receptance_at(load_foundation(_write(tmp_path, text)), freq),
+                                  receptance_at(load_foundation(_write(tmp_path, hand, "h.toml")),
+                                                freq))
 
 
 # -- derivatives of expressions (for the sensitivities) ------------------------------------------

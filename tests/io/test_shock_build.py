@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from vibiso import ModelError
-from vibiso.analysis.shock import Pulse, Record, run_shock_cases
+from vibiso.analysis.shock import run_shock_cases
+from vibiso.model.pulses import Pulse, Record
 
 RAFTED = Path(__file__).resolve().parents[2] / "examples" / "paper_rafted.toml"
 

@@ -26,8 +26,9 @@ import vibiso
 from tests.io.test_model_file import changed, expect_error, single_stage, two_stage, write
 from tests.strategies import rotations, spd_matrices, systems
 from vibiso import Isolator, ModelError, RigidBody, System
-from vibiso.analysis.static import LoadCase, solve_static
+from vibiso.analysis.static import solve_static
 from vibiso.engine.assembly import element_map
+from vibiso.model.cases import LoadCase
 from vibiso.model.system import LOAD_NAMES
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"

@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 import vibiso
-from vibiso.analysis.shock import Pulse, ShockCase
 from vibiso.model.points import Point
+from vibiso.model.pulses import Pulse
+from vibiso.model.shock import ShockCase
 from vibiso.model.units import GRAVITY
 from vibiso.report import SECTIONS
 from vibiso.report.shock import section
@@ -34,7 +35,7 @@ def test_listed_and_absent_without_cases():
 
 def test_section_shows_the_results_and_flags_the_exceedances():
     system = _system()
-    result = system.shock[0].run(system)
+    result = vibiso.run_shock_cases(system)[0]
     part = section(system)
     assert part.id == "shock"
     flagged = part.html.count('class="flagged"')

@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 import vibiso
-from vibiso.analysis.shock import Pulse, Record, ShockCase
 from vibiso.analysis.shock.srs import shock_response_spectrum
+from vibiso.model.pulses import Pulse, Record
+from vibiso.model.shock import ShockCase
 
 pytest.importorskip("jinja2")
 

@@ -3,7 +3,7 @@ it excites, and how well the mounting isolates it."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -11,8 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..engine.modes import solve_modes
-from ..errors import ModelError
-from ..model import coerce
+from ..model.cases import Forcing
 from ..model.labels import LOAD_NAMES
 from .response import load_resultant, load_vector, transmitted_forces
 
@@ -20,60 +19,10 @@ if TYPE_CHECKING:
     from ..engine.modes import Modes
     from ..model.system import System
 
-__all__ = ["Forcing", "ForcingCheck", "check_forcing", "DEFAULT_BAND", "EXCITED_SHARE"]
+__all__ = ["ForcingCheck", "check_forcing", "EXCITED_SHARE"]
 
-#: Frequency ratios (forcing / natural) inside which a resonance is flagged.
-DEFAULT_BAND = (1 / np.sqrt(2), np.sqrt(2))
 #: A mode is excited when its modal force is at least this fraction of the largest.
 EXCITED_SHARE = 1e-3
-
-
-@dataclass(frozen=True, eq=False)
-class Forcing:
-    """A forcing frequency of the machine and the load it applies.
-
-    Parameters
-    ----------
-    name : str
-    frequency_hz : float
-        > 0.  From a shaft speed: ``rpm * order / 60``.
-    input : str or mapping of str to complex
-        A load label such as ``"machine.Fz"``, or a load case of labels with
-        complex amplitudes (a moment and a force in phase, say).
-    amplitude : float
-        Scales ``input`` (N or N m); default 1.
-    band : (2,) array_like
-        Frequency ratios (forcing / natural) that count as near resonance.
-    """
-
-    name: str
-    frequency_hz: float
-    input: str | Mapping[str, complex]
-    amplitude: float = 1.0
-    band: tuple[float, float] = DEFAULT_BAND
-
-    def __post_init__(self) -> None:
-        try:
-            object.__setattr__(self, "frequency_hz", coerce.as_scalar(
-                self.frequency_hz, "frequency_hz", minimum=0.0, strict=True))
-            object.__setattr__(self, "amplitude", coerce.as_scalar(self.amplitude, "amplitude"))
-            band = coerce.as_vector(self.band, "band", length=2)
-            if not 0 < band[0] < 1 < band[1]:
-                raise ModelError("expected [low, high] with 0 < low < 1 < high, got "
-                                 f"{band.tolist()}", key="band")
-            object.__setattr__(self, "band", (float(band[0]), float(band[1])))
-            if not isinstance(self.input, (str, Mapping)) or not self.input:
-                raise ModelError('expected a load label such as "machine.Fz" or a table of '
-                                 f"labels and amplitudes, got {self.input!r}", key="input")
-        except ModelError as err:
-            raise err.located(element=f'forcing "{self.name}"') from None
-
-    @property
-    def excitation(self) -> dict[str, complex]:
-        """The load case, amplitudes included."""
-        if isinstance(self.input, str):
-            return {self.input: complex(self.amplitude)}
-        return {label: complex(value) * self.amplitude for label, value in self.input.items()}
 
 
 @dataclass(frozen=True, eq=False)

@@ -55,11 +55,6 @@ class FrequencyResponse(HarmonicResponse):
 
     kind: str = "receptance"
 
-    def _repr_html_(self) -> str:
-        """A summary as HTML, for Jupyter."""
-        from ..notebook import frf_html
-        return frf_html(self)
-
 
 @dataclass(frozen=True, eq=False)
 class TransmittedForces:
@@ -123,11 +118,6 @@ class TransmittedForces:
         forces, moments = self.values[..., :3], self.values[..., 3:]
         total_moment = (moments + np.cross(arms[None], forces)).sum(axis=1)
         return np.concatenate([forces.sum(axis=1), total_moment], axis=1)
-
-    def _repr_html_(self) -> str:
-        """A summary as HTML, for Jupyter."""
-        from ..notebook import transmitted_html
-        return transmitted_html(self)
 
 
 _index = label_index

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -20,58 +20,23 @@ from numpy.typing import ArrayLike, NDArray
 from ..engine.assembly import assemble
 from ..engine.elements import element_maps
 from ..engine.solvers import SPARSE_LIMIT, SPLU_OPTIONS, check_static, sparse_stiffness
-from ..errors import AnalysisError, IllConditionedWarning, ModelError
+from ..errors import AnalysisError, IllConditionedWarning
 from ..model import coerce
 from ..model.geometry import block_rotation
 from ..model.units import GRAVITY
 from .response import load_resultant, load_vector
 
 if TYPE_CHECKING:
+    from ..model.cases import LoadCase
     from ..model.system import Isolator, System
 
-__all__ = ["GRAVITY", "LOCAL_COMPONENTS", "LoadCase", "IsolatorLoads", "StaticResult",
+__all__ = ["GRAVITY", "LOCAL_COMPONENTS", "IsolatorLoads", "StaticResult",
            "solve_static", "ROUNDOFF"]
 
 LOCAL_COMPONENTS = ("Fp", "Fq", "Fr", "Mp", "Mq", "Mr")
 #: Below this fraction of a load case's largest isolator force, :meth:`StaticResult.clean`
 #: shows a value as 0 (round-off of an exact zero).
 ROUNDOFF = 1e-9
-
-
-@dataclass(frozen=True, eq=False)
-class LoadCase:
-    """A quasi-static load case, applied on top of gravity.
-
-    Parameters
-    ----------
-    name : str
-    acceleration : (3,) array_like
-        An extra acceleration field (m/s^2) acting on every body like gravity
-        does (each body feels ``m * acceleration`` at its CoG): e.g. a ship's
-        3 g lateral design load is ``[0, 3 * 9.81, 0]``.
-    loads : mapping of str to float
-        Constant loads at body CoGs, ``{"machine.Mx": 2.5e3}`` (N, N m): a
-        reaction torque, say.
-    gravity : bool
-        Whether the case includes the model's gravity (default True).
-    """
-
-    name: str
-    acceleration: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
-    loads: Mapping[str, float] = field(default_factory=dict)
-    gravity: bool = True
-
-    def __post_init__(self) -> None:
-        try:
-            if not isinstance(self.name, str) or not self.name:
-                raise ModelError(f"expected a non-empty name, got {self.name!r}", key="name")
-            object.__setattr__(self, "acceleration",
-                               coerce.as_vector(self.acceleration, "acceleration"))
-            object.__setattr__(self, "loads", {
-                str(label): coerce.as_scalar(value, f"loads.{label}")
-                for label, value in dict(self.loads).items()})
-        except ModelError as err:
-            raise err.located(element=f'load case "{self.name}"') from None
 
 
 @dataclass(frozen=True, eq=False)

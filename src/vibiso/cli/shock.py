@@ -16,7 +16,7 @@ from .common import add_model_argument, load_model, print_json
 
 __all__ = ["register", "PULSE_CHOICES"]
 
-#: The pulse shapes (vibiso.analysis.shock.pulses.PULSE_SHAPES, named here so that the
+#: The pulse shapes (vibiso.model.pulses.PULSE_SHAPES, named here so that the
 #: parser is built without importing the analysis; a test checks that they agree).
 PULSE_CHOICES = ("half-sine", "haversine", "sawtooth", "trapezoid", "double-half-sine")
 _MS = 1e-3
@@ -34,8 +34,9 @@ def _direction(text: str):
 
 
 def _cases(args: argparse.Namespace, system):
-    from ..analysis.shock import Pulse, ShockCase
     from ..io.shock_record import read_record
+    from ..model.pulses import Pulse
+    from ..model.shock import ShockCase
 
     pulse_options = {"peak_g": args.peak_g, "duration_ms": args.duration_ms,
                      "rise_ms": args.rise_ms, "fall_ms": args.fall_ms,
@@ -129,7 +130,9 @@ def _print(result, system) -> None:
 
 def _cmd_shock(args: argparse.Namespace) -> None:
     system = load_model(args)
-    results = [case.run(system, method=args.method) for case in _cases(args, system)]
+    from .. import run_shock_cases
+
+    results = run_shock_cases(system, cases=_cases(args, system), method=args.method)
     if args.json:
         print_json({"cases": [_summary(r) for r in results]}, indent=1)
         return

@@ -127,11 +127,6 @@ class Modes:
         n = self.body_names.index(body)
         return self.shapes[6 * n:6 * n + 6, mode]
 
-    def _repr_html_(self) -> str:
-        """The modes as an HTML table, for Jupyter."""
-        from ..notebook import modes_html
-        return modes_html(self)
-
 
 @dataclass(frozen=True, eq=False)
 class Eigenpairs:

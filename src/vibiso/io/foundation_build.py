@@ -11,9 +11,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..analysis.foundation.base import Foundation
-from ..analysis.foundation.measured import FRF_KINDS
+from ..analysis.foundation.plate import plate_foundation
+from ..analysis.foundation.springs import springs_foundation
 from ..errors import ModelError, did_you_mean
+from ..model.foundation import FRF_KINDS, Foundation
 from .foundation_csv import read_foundation_csv
 from .foundation_uff import read_foundation_uff, uff_available
 from .schema import FoundationEntry
@@ -100,7 +101,7 @@ def _build(entry: FoundationEntry, system: System, base: Path) -> Foundation | N
             raise ModelError("the model has no grounded isolator to stand on the foundation; "
                              "give points or positions", key="points")
     if entry.type == "springs":
-        return Foundation.springs(points, entry.stiffness, _or(entry.loss_factor, 0.0),
+        return springs_foundation(points, entry.stiffness, _or(entry.loss_factor, 0.0),
                                   positions=coordinates)
     if entry.coupled and coordinates is None:
         # the transfer terms need distances: the named isolators' ground points
@@ -110,7 +111,7 @@ def _build(entry: FoundationEntry, system: System, base: Path) -> Foundation | N
             raise ModelError(f"a coupled plate needs the points' positions; {', '.join(unknown)} "
                              "are no grounded isolators: give positions", key="points")
         coordinates = [where[name] for name in points]
-    return Foundation.infinite_plate(points, entry.thickness, entry.youngs_modulus,
+    return plate_foundation(points, entry.thickness, entry.youngs_modulus,
                                      entry.density, _or(entry.poisson_ratio, 0.3),
                                      normal=_or(entry.normal, (0.0, 0.0, 1.0)),
                                      coupled=bool(entry.coupled), positions=coordinates)

@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..analysis.foundation.base import Foundation
 from ..errors import ModelError
+from ..model.foundation import Foundation
 from ..model.labels import DOF_NAMES
 from .csv_table import read_csv_table
 from .foundation_entries import foundation_from_entries

@@ -1,4 +1,4 @@
-"""A measured :class:`~vibiso.analysis.foundation.base.Foundation` from FRF entries.
+"""A measured :class:`~vibiso.model.foundation.Foundation` from FRF entries.
 
 The CSV and UFF readers (:mod:`.foundation_csv`, :mod:`.foundation_uff`) each
 turn a file into matrix entries ``((point, dof), (point, dof)) -> (frequencies,
@@ -12,10 +12,9 @@ from collections.abc import Mapping
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..analysis.foundation.base import POINT_DOFS, Foundation
-from ..analysis.foundation.measured import to_receptance
 from ..errors import ModelError
 from ..model import coerce
+from ..model.foundation import POINT_DOFS, Foundation, to_receptance
 from ..model.labels import DOF_NAMES
 
 __all__ = ["foundation_from_entries", "Entries"]

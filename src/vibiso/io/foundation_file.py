@@ -1,5 +1,5 @@
 """The model file's ``[foundation]`` table as a
-:class:`~vibiso.analysis.foundation.base.Foundation`.
+:class:`~vibiso.model.foundation.Foundation`.
 
 The table is described in ``docs/model-file.md``.  ``vibiso.load`` checks it
 (:func:`~vibiso.io.foundation_build.build_foundation`) and builds the system,
@@ -15,8 +15,8 @@ from os import PathLike
 from pathlib import Path
 from typing import Any
 
-from ..analysis.foundation.base import Foundation
 from ..errors import ModelError, install_hint
+from ..model.foundation import Foundation
 from ..model.system import System
 from .foundation_build import FOUNDATION_TYPES, build_foundation
 from .parametrised import ParametrisedModel

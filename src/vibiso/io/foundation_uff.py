@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..analysis.foundation.base import Foundation
 from ..errors import ModelError, install_hint
+from ..model.foundation import Foundation
 from .foundation_entries import foundation_from_entries
 
 __all__ = ["read_foundation_uff", "uff_available"]

@@ -28,7 +28,7 @@ from .schema import ForcingEntry, FrequencyTableEntry, IsolatorEntry, ModelFile,
 from .shock_build import build_shock
 
 if TYPE_CHECKING:
-    from ..analysis.forcing import Forcing
+    from ..model.cases import Forcing
 
 # The analyses, the foundation and the CSV reader are imported where a model file uses
 # them (load cases, forcing, a foundation, a table file), so that loading a model that
@@ -267,7 +267,7 @@ def _build(model: ModelFile, base: Path) -> System:
     gravity = coerce.as_vector(model.gravity, "gravity")
     load_cases = []
     for n, entry in enumerate(model.load_cases):
-        from ..analysis.static import LoadCase
+        from ..model.cases import LoadCase
 
         try:
             load_cases.append(LoadCase(name=entry.name, acceleration=entry.acceleration,
@@ -332,7 +332,7 @@ def _in_file_terms(err: ModelError, model: ModelFile) -> ModelError:
 
 
 def _forcing(entry: ForcingEntry, bodies: list[RigidBody]) -> Forcing:
-    from ..analysis.forcing import Forcing
+    from ..model.cases import Forcing
 
     if (entry.frequency_hz is None) == (entry.rpm is None):
         raise ModelError("give exactly one of frequency_hz, or rpm (with an optional order)",

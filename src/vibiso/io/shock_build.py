@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING
 from ..errors import ModelError
 
 if TYPE_CHECKING:
-    from ..analysis.shock.case import ShockCase
+    from ..model.shock import ShockCase
     from ..model.system import System
     from .schema import ModelFile, ShockEntry
 
@@ -101,8 +101,8 @@ def build_shock(model: ModelFile, system: System, base: Path) -> System:
 
 
 def _case(entry: ShockEntry, base: Path) -> ShockCase:
-    from ..analysis.shock.case import ShockCase
-    from ..analysis.shock.pulses import Pulse
+    from ..model.pulses import Pulse
+    from ..model.shock import ShockCase
     from .shock_record import read_record
 
     given = [key for key in PULSE_KEYS if getattr(entry, key) is not None]

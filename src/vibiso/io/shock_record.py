@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.shock.pulses import Record
 from ..errors import ModelError
+from ..model.pulses import Record
 from ..model.units import GRAVITY
 from .csv_table import read_csv_table
 

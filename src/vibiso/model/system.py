@@ -7,7 +7,6 @@ copy is ``dataclasses.replace(obj, ...)``.  Units are SI throughout.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -15,19 +14,18 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ModelError, did_you_mean
 from . import coerce
+from .cases import Forcing, LoadCase
+from .foundation import Foundation
 from .geometry import block_rotation, compose_rotations, point_transfer
 from .labels import DOF_NAMES, GROUND, LOAD_NAMES
+from .points import Point
+from .shock import ShockCase
 from .units import GRAVITY, angular
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
 
-    from ..analysis.forcing import Forcing
-    from ..analysis.foundation.base import Foundation
-    from ..analysis.shock.case import ShockCase
-    from ..analysis.static import LoadCase
     from .frequency_table import FrequencyTable
-    from .points import Point
 
 __all__ = ["GROUND", "DOF_NAMES", "LOAD_NAMES", "DEFAULT_AXES", "FORMULATIONS", "RigidBody",
            "Isolator", "System", "isolator_axes", "check_references"]
@@ -315,16 +313,19 @@ class System:
         m/s^2, for the static analysis; default ``[0, 0, -9.81]``
         (:data:`vibiso.model.units.GRAVITY`).
     load_cases : sequence of LoadCase
-        Extra quasi-static load cases (:mod:`vibiso.analysis.static`).
+        Extra quasi-static load cases (:mod:`vibiso.model.cases`; solved by
+        :mod:`vibiso.analysis.static`).
     forcing : sequence of Forcing
-        The machine's forcing frequencies (:mod:`vibiso.analysis.forcing`).
+        The machine's forcing frequencies (:mod:`vibiso.model.cases`; checked by
+        :mod:`vibiso.analysis.forcing`).
     points : sequence of Point
         Named points on the bodies, with their sway space (:mod:`vibiso.model.points`).
     shock : sequence of ShockCase
-        The foundation shocks to analyse (:mod:`vibiso.analysis.shock`).
+        The foundation shocks to analyse (:mod:`vibiso.model.shock`; run by
+        :mod:`vibiso.analysis.shock`).
     foundation : Foundation, optional
         The flexible foundation the mounts stand on, as the model file's
-        ``[foundation]`` defines it (:mod:`vibiso.analysis.foundation`); the
+        ``[foundation]`` defines it (:mod:`vibiso.model.foundation`); the
         analyses of the System alone treat the foundation as rigid, and the
         foundation analyses take it from here or as an argument.
     """
@@ -338,6 +339,10 @@ class System:
     points: tuple[Point, ...] = ()
     shock: tuple[ShockCase, ...] = ()
     foundation: Foundation | None = None
+    #: ``"<body>.<dof>"`` for every DOF, in matrix order.
+    dof_labels: tuple[str, ...] = field(init=False, repr=False)
+    #: Position of each body in :attr:`bodies` by name.
+    body_index: dict[str, int] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "bodies", tuple(self.bodies))
@@ -345,15 +350,8 @@ class System:
         object.__setattr__(self, "load_cases", tuple(self.load_cases))
         object.__setattr__(self, "forcing", tuple(self.forcing))
         object.__setattr__(self, "gravity", coerce.as_vector(self.gravity, "gravity"))
-        # The analyses' types are imported only for a system that has some of them.
-        if self.load_cases:
-            from ..analysis.static import LoadCase
-
-            _check_kind(self.load_cases, LoadCase, "load_cases")
-        if self.forcing:
-            from ..analysis.forcing import Forcing
-
-            _check_kind(self.forcing, Forcing, "forcing")
+        _check_kind(self.load_cases, LoadCase, "load_cases")
+        _check_kind(self.forcing, Forcing, "forcing")
         if not self.bodies:
             raise ModelError("a system needs at least one body", key="bodies")
         _unique([b.name for b in self.bodies], "bodies", "body")
@@ -362,25 +360,17 @@ class System:
         if self.points or self.shock:
             _check_shock_values(self)
         if self.foundation is not None:
-            from ..analysis.foundation.base import Foundation
-
             _check_kind((self.foundation,), Foundation, "foundation")
+        # Set once here, with the fields: nothing is added to a System after construction.
+        object.__setattr__(self, "dof_labels",
+                           tuple(f"{b.name}.{d}" for b in self.bodies for d in DOF_NAMES))
+        object.__setattr__(self, "body_index", {b.name: n for n, b in enumerate(self.bodies)})
         with np.errstate(over="ignore", invalid="ignore"):
             _check_scale(self)
-
-    @cached_property
-    def dof_labels(self) -> tuple[str, ...]:
-        """``"<body>.<dof>"`` for every DOF, in matrix order."""
-        return tuple(f"{b.name}.{d}" for b in self.bodies for d in DOF_NAMES)
 
     @property
     def ndof(self) -> int:
         return 6 * len(self.bodies)
-
-    @cached_property
-    def body_index(self) -> dict[str, int]:
-        """Position of each body in :attr:`bodies` by name."""
-        return {b.name: n for n, b in enumerate(self.bodies)}
 
     def body(self, name: str) -> RigidBody:
         """The body called ``name``."""
@@ -389,11 +379,6 @@ class System:
     @property
     def total_mass(self) -> float:
         return float(sum(b.mass for b in self.bodies))
-
-    def _repr_html_(self) -> str:
-        """Bodies and isolators as HTML tables, for Jupyter."""
-        from ..notebook import system_html
-        return system_html(self)
 
 
 def check_references(bodies: Sequence[str], isolators: Sequence[object]) -> None:
@@ -584,9 +569,6 @@ def _unique(names: list[str], key: str, what: str) -> None:
 
 def _check_shock_values(system: System) -> None:
     """The named points and shock cases: their types, unique names, known bodies."""
-    from ..analysis.shock.case import ShockCase
-    from .points import Point
-
     object.__setattr__(system, "points", tuple(system.points))
     object.__setattr__(system, "shock", tuple(system.shock))
     _check_kind(system.points, Point, "points")

@@ -11,8 +11,8 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis.shock.pulses import Pulse, Record
 from ..analysis.shock.srs import ShockSpectrum, shock_response_spectrum
+from ..model.pulses import Pulse, Record
 from .section import FONT, text
 
 __all__ = ["excitation_spectrum", "srs_figure"]

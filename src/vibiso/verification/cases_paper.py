@@ -323,7 +323,7 @@ def series_springs():
     iso = vibiso.Isolator("I1", "machine", [0, 0, 0], [k, 1e6, 1e6, 1e4, 1e4, 1e4],
                           loss_factor=eta)
     system = vibiso.System((body,), (iso,))
-    foundation = vibiso.Foundation.springs(["I1"], [1e7, 1e7, kf], loss_factor=eta_f)
+    foundation = vibiso.springs_foundation(["I1"], [1e7, 1e7, kf], loss_factor=eta_f)
     freq = np.array([2.0, 9.0, 30.0])
     result = vibiso.foundation_response(system, foundation, freq, "machine.Fz")
     w = angular(freq)

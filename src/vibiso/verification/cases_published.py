@@ -12,6 +12,7 @@ import scipy.optimize
 
 import vibiso
 
+from ..analysis.foundation import receptance_at
 from ..model.units import angular, hertz
 from .case import Case, Check
 from .models import hz, mode_in, oscillator
@@ -351,9 +352,9 @@ def plate_mobility():
     h, e, rho, nu = 0.01, 210e9, 7850.0, 0.3
     bending = e * h**3 / (12 * (1 - nu**2))
     y = 1 / (8 * np.sqrt(bending * rho * h))
-    plate = vibiso.Foundation.infinite_plate(["I1"], h, e, rho, nu)
+    plate = vibiso.plate_foundation(["I1"], h, e, rho, nu)
     freq = np.array([10.0, 1000.0])
-    mobility = plate.receptance_at(freq)[:, 2, 2] * 1j * angular(freq)
+    mobility = receptance_at(plate, freq)[:, 2, 2] * 1j * angular(freq)
     return [Check(f"point mobility at {f:g} Hz (real)", float(y), float(v.real), 1e-12, "m/(N s)")
             for f, v in zip(freq, mobility)] + [
         Check(f"point mobility at {freq[0]:g} Hz, imaginary part", 0.0, float(mobility[0].imag),

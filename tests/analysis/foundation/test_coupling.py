@@ -14,7 +14,12 @@ from hypothesis import strategies as st
 
 import vibiso
 from tests.strategies import log_uniform, off_resonance_frequencies, systems
-from vibiso.analysis.foundation.base import Foundation
+from vibiso.analysis.foundation import (
+    dynamic_stiffness_at,
+    plate_foundation,
+    receptance_at,
+    springs_foundation,
+)
 from vibiso.analysis.foundation.coupling import foundation_response
 from vibiso.analysis.foundation.insertion import (
     bolted_response,
@@ -26,6 +31,7 @@ from vibiso.engine.assembly import element_map, element_stiffness
 from vibiso.errors import AnalysisError, ModelError
 from vibiso.io.foundation_csv import read_foundation_csv
 from vibiso.io.foundation_uff import read_foundation_uff
+from vibiso.model.foundation import Foundation
 from vibiso.model.geometry import block_rotation, point_transfer
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -49,7 +55,7 @@ def _damped(system, eta=0.1, c=2e3):
 def test_stiff_foundation_reproduces_rigid_transmitted_forces(paper_system, dofs):
     system = _damped(paper_system)
     biggest = max(np.abs(iso.stiffness).max() for iso in system.isolators)
-    springs = Foundation.springs(_grounded(system), [1e6 * biggest] * dofs, loss_factor=0.05)
+    springs = springs_foundation(_grounded(system), [1e6 * biggest] * dofs, loss_factor=0.05)
     coupled = foundation_response(system, springs, FREQ, "machine.Fz")
     rigid = vibiso.transmitted_forces(system, FREQ, "machine.Fz")
     scale = np.abs(rigid.values[..., :dofs]).max(axis=(1, 2), keepdims=True)
@@ -66,7 +72,7 @@ def test_results_converge_to_rigid_as_the_receptance_shrinks(rafted):
     biggest = max(np.abs(iso.stiffness).max() for iso in rafted.isolators)
     errors = []
     for ratio in (1e3, 1e4, 1e5):
-        foundation = Foundation.springs(names, [ratio * biggest] * 3, loss_factor=0.1)
+        foundation = springs_foundation(names, [ratio * biggest] * 3, loss_factor=0.1)
         forces = foundation_response(rafted, foundation, FREQ, "machine.Fz").forces
         errors.append(np.abs(forces - rigid).max() / np.abs(rigid).max())
     np.testing.assert_allclose(np.array(errors[:-1]) / errors[1:], 10.0, rtol=0.05)
@@ -96,7 +102,7 @@ def _one_mass():
 def test_one_mass_on_two_springs_in_series():
     """m on k(1 + i eta) on k_f(1 + i eta_f): the series spring k k_f / (k + k_f)."""
     system = _one_mass()
-    foundation = Foundation.springs(["I1"], [1e7, 1e7, KF], loss_factor=ETA_F)
+    foundation = springs_foundation(["I1"], [1e7, 1e7, KF], loss_factor=ETA_F)
     result = foundation_response(system, foundation, FREQ, "machine.Fz")
     w = 2 * np.pi * FREQ
     k, kf = K * (1 + 1j * ETA), KF * (1 + 1j * ETA_F)
@@ -114,7 +120,7 @@ def test_one_mass_on_two_springs_in_series():
 
 def test_one_mass_insertion_losses_are_the_closed_forms():
     system = _one_mass()
-    foundation = Foundation.springs(["I1"], [1e7, 1e7, KF], loss_factor=ETA_F)
+    foundation = springs_foundation(["I1"], [1e7, 1e7, KF], loss_factor=ETA_F)
     w = 2 * np.pi * FREQ
     k, kf = K * (1 + 1j * ETA), KF * (1 + 1j * ETA_F)
     series = k * kf / (k + kf)
@@ -211,9 +217,9 @@ def test_power_balance(paper_system, foundation_kind):
     points = np.array([system.isolators[[i.name for i in system.isolators].index(n)].point_b
                        for n in names])
     if foundation_kind == "springs":
-        foundation = Foundation.springs(names, [3e7, 2e7, 5e7], loss_factor=0.1)
+        foundation = springs_foundation(names, [3e7, 2e7, 5e7], loss_factor=0.1)
     else:
-        foundation = Foundation.infinite_plate(names, 0.012, 210e9, 7850.0, positions=points,
+        foundation = plate_foundation(names, 0.012, 210e9, 7850.0, positions=points,
                                                coupled=True)
     load = {"machine.Fz": 1.0, "machine.Mx": 0.4 - 0.2j, "machine.Fy": 0.3}
     result = foundation_response(system, foundation, FREQ, load)
@@ -235,7 +241,7 @@ def test_power_balance_on_random_models(data):
     names = _grounded(system)
     stiffness = data.draw(st.lists(log_uniform(1e4, 1e9), min_size=3, max_size=3))
     eta = data.draw(st.floats(0.01, 0.5))
-    foundation = Foundation.springs(names, stiffness, loss_factor=eta)
+    foundation = springs_foundation(names, stiffness, loss_factor=eta)
     load = {f"{system.bodies[0].name}.Fz": 1.0, f"{system.bodies[-1].name}.My": 0.5j}
     result = foundation_response(system, foundation, freq, load)
     np.testing.assert_allclose(_dissipated(system, result) + result.total_power,
@@ -248,8 +254,8 @@ def test_infinite_plate_point_mobility_steel_10_mm():
     """By hand: B = 210e9 * 0.01^3 / (12 * 0.91) = 19230.77 N m, m'' = 78.5 kg/m^2,
     Y = 1 / (8 sqrt(19230.77 * 78.5)) = 1 / (8 * 1228.66) = 1.01737e-4 m/(N s)."""
     assert plate_point_mobility(0.01, 210e9, 7850.0, 0.3) == pytest.approx(1.01737e-4, rel=1e-5)
-    plate = Foundation.infinite_plate(["I1", "I2"], 0.01, 210e9, 7850.0)
-    r = plate.receptance_at([10.0, 100.0])
+    plate = plate_foundation(["I1", "I2"], 0.01, 210e9, 7850.0)
+    r = receptance_at(plate, [10.0, 100.0])
     np.testing.assert_allclose(r[:, 2, 2] * 1j * 2 * np.pi * np.array([10.0, 100.0]),
                                1.01737e-4, rtol=1e-5)
     assert np.all(r[:, [0, 1, 3, 4], :] == 0) and np.all(r[:, 2, 5] == 0)
@@ -261,11 +267,11 @@ def test_infinite_plate_transfer_mobility():
     import scipy.special
     h, e, rho, nu = 0.01, 210e9, 7850.0, 0.3
     positions = [[0, 0, 0], [0.5, 0, 0.3], [1e-7, 0, 0]]
-    plate = Foundation.infinite_plate(["a", "b", "c"], h, e, rho, nu, positions=positions,
+    plate = plate_foundation(["a", "b", "c"], h, e, rho, nu, positions=positions,
                                       coupled=True)
     freq = np.array([20.0, 200.0])
     w = 2 * np.pi * freq
-    mobility = plate.receptance_at(freq)[:, 2::3, 2::3] * (1j * w)[:, None, None]
+    mobility = receptance_at(plate, freq)[:, 2::3, 2::3] * (1j * w)[:, None, None]
     y = plate_point_mobility(h, e, rho, nu)
     k = (w**2 * rho * h / (e * h**3 / (12 * (1 - nu**2)))) ** 0.25
     np.testing.assert_allclose(mobility[:, 0, 1].real, y * scipy.special.j0(k * 0.5), rtol=1e-12)
@@ -301,13 +307,13 @@ def test_csv_reads_mobility_and_interpolates_linearly(tmp_path):
     _write_csv(tmp_path / "f.csv", freq, mobility, LABELS)
     foundation = read_foundation_csv(tmp_path / "f.csv", kind="mobility")
     assert foundation.points == ("I1", "I2") and foundation.dofs == 3
-    np.testing.assert_allclose(foundation.receptance_at(freq) * (2j * np.pi * freq)[:, None, None],
+    np.testing.assert_allclose(receptance_at(foundation, freq) * (2j * np.pi * freq)[:, None, None],
                                mobility, rtol=1e-15)
     receptance = mobility / (2j * np.pi * freq)[:, None, None]
-    np.testing.assert_allclose(foundation.receptance_at([15.0])[0],
+    np.testing.assert_allclose(receptance_at(foundation, [15.0])[0],
                                (receptance[0] + receptance[1]) / 2, rtol=1e-14)
     with pytest.raises(AnalysisError, match=r"has data from 10 to 40 Hz; 1 of 2 .*5 Hz"):
-        foundation.receptance_at([5.0, 20.0])
+        receptance_at(foundation, [5.0, 20.0])
 
 
 def test_uff_round_trip_with_pyuff(tmp_path):
@@ -331,7 +337,7 @@ def test_uff_round_trip_with_pyuff(tmp_path):
     pyuff.UFF(str(tmp_path / "f.uff")).write_sets(sets, mode="overwrite")
     foundation = read_foundation_uff(tmp_path / "f.uff", nodes)
     assert foundation.points == ("I1", "I2")
-    np.testing.assert_allclose(foundation.receptance_at(freq) * (2j * np.pi * freq)[:, None, None],
+    np.testing.assert_allclose(receptance_at(foundation, freq) * (2j * np.pi * freq)[:, None, None],
                                mobility, rtol=1e-10)  # UFF ascii keeps ~12 digits
     # the same data as CSV gives the same foundation
     _write_csv(tmp_path / "f.csv", freq, mobility, LABELS)
@@ -389,28 +395,28 @@ def test_bad_csv_files_name_the_file_and_the_problem(tmp_path, edit, message):
 # --- errors ------------------------------------------------------------------
 
 def test_point_count_mismatch_is_a_model_error(single_stage):
-    springs = Foundation.springs(["I1", "I2", "I3"], [1e7] * 3)
+    springs = springs_foundation(["I1", "I2", "I3"], [1e7] * 3)
     with pytest.raises(ModelError, match=r"foundation\.points: the foundation has 3 points and "
                                          r"the model 6 grounded isolators.*missing: I4, I5, I6"):
         foundation_response(single_stage, springs, FREQ, "machine.Fz")
-    typo = Foundation.springs(["I1", "I2", "I3", "I4", "I5", "I6x"], [1e7] * 3)
+    typo = springs_foundation(["I1", "I2", "I3", "I4", "I5", "I6x"], [1e7] * 3)
     with pytest.raises(ModelError, match=r'unknown: "I6x" \(did you mean "I6"\?\)'):
         foundation_response(single_stage, typo, FREQ, "machine.Fz")
     with pytest.raises(ModelError, match="expected 3 or 6 values, or 3 rows"):
-        Foundation.springs(["a", "b", "c"], np.ones((2, 3)))
+        springs_foundation(["a", "b", "c"], np.ones((2, 3)))
     with pytest.raises(ModelError, match=r"receptance: expected shape \(2, 6, 6\)"):
         Foundation(points=["a", "b"], frequencies_hz=[1, 2], receptance=np.zeros((2, 6, 5)))
 
 
 def test_positions_match_isolators_to_points(single_stage):
     points = np.array([iso.point_b for iso in single_stage.isolators])
-    by_position = Foundation.springs([f"P{n}" for n in range(6)], [2e7, 2e7, 4e7], 0.1,
+    by_position = springs_foundation([f"P{n}" for n in range(6)], [2e7, 2e7, 4e7], 0.1,
                                      positions=points[::-1])
-    by_name = Foundation.springs(_grounded(single_stage)[::-1], [2e7, 2e7, 4e7], 0.1)
+    by_name = springs_foundation(_grounded(single_stage)[::-1], [2e7, 2e7, 4e7], 0.1)
     a = foundation_response(single_stage, by_position, FREQ, "machine.Fz")
     b = foundation_response(single_stage, by_name, FREQ, "machine.Fz")
     np.testing.assert_allclose(a.forces, b.forces, rtol=1e-12)
-    off = Foundation.springs(["P"], [1e7] * 3, positions=[[5.0, 0, 0]])
+    off = springs_foundation(["P"], [1e7] * 3, positions=[[5.0, 0, 0]])
     with pytest.raises(ModelError, match=r'isolator "I1" stands at .* no point of the foundation'):
         foundation_response(single_stage, off, FREQ, "machine.Fz")
 
@@ -420,13 +426,13 @@ def test_singular_and_undefined_cases_are_analysis_errors(single_stage):
     zero = Foundation(points=names, frequencies_hz=[1.0, 10.0],
                       receptance=np.zeros((2, 18, 18)))
     with pytest.raises(AnalysisError, match="receptance is singular"):
-        zero.dynamic_stiffness_at([5.0])
-    plate = Foundation.infinite_plate(names, 0.01, 210e9, 7850.0)
+        dynamic_stiffness_at(zero, [5.0])
+    plate = plate_foundation(names, 0.01, 210e9, 7850.0)
     with pytest.raises(AnalysisError, match="no static stiffness: its receptance at 0 Hz"):
         foundation_response(single_stage, plate, [0.0, 1.0], "machine.Fz")
     with pytest.raises(AnalysisError, match="the load has no resultant force"):
         rigid_insertion_loss(single_stage, FREQ, "machine.Mx")
-    lossless = Foundation.springs(names, [1e8] * 3)
+    lossless = springs_foundation(names, [1e8] * 3)
     with pytest.raises(AnalysisError, match=r'absorbs no power .* measure="velocity"'):
         insertion_loss(single_stage, lossless, FREQ, "machine.Fz")
     with pytest.raises(AnalysisError, match='unknown measure "powr" \\(did you mean "power"'):
@@ -435,7 +441,7 @@ def test_singular_and_undefined_cases_are_analysis_errors(single_stage):
 
 def test_bolted_reference_needs_one_loaded_body(rafted):
     names = _grounded(rafted)
-    springs = Foundation.springs(names, [1e8] * 3, 0.1)
+    springs = springs_foundation(names, [1e8] * 3, 0.1)
     with pytest.raises(AnalysisError, match="name the body that is bolted"):
         bolted_response(rafted, springs, FREQ, {"machine.Fz": 1.0, "raft.Fz": 1.0})
     with pytest.raises(AnalysisError, match='loads on raft have nowhere to go when only "machine"'):
@@ -478,9 +484,9 @@ def test_model_file_foundation_is_the_api_foundation(single_stage, tmp_path):
                                               "youngs_modulus": 210e9, "density": 7850.0,
                                               "coupled": True}))
     points = [iso.point_b for iso in single_stage.isolators]
-    api = Foundation.infinite_plate(_grounded(single_stage), 0.02, 210e9, 7850.0,
+    api = plate_foundation(_grounded(single_stage), 0.02, 210e9, 7850.0,
                                     positions=points, coupled=True)
-    np.testing.assert_array_equal(plate.receptance_at(FREQ), api.receptance_at(FREQ))
+    np.testing.assert_array_equal(receptance_at(plate, FREQ), receptance_at(api, FREQ))
     # a CSV file next to the model file
     freq = np.array([10.0, 20.0, 40.0])
     _write_csv(tmp_path / "deck.csv", freq, _matrix(freq), LABELS)

@@ -19,10 +19,12 @@ from vibiso.analysis.foundation import (
     bolted_response,
     foundation_response,
     insertion_loss,
+    receptance_at,
+    springs_foundation,
 )
-from vibiso.analysis.foundation.base import Foundation
 from vibiso.engine.assembly import element_map, element_stiffness
 from vibiso.errors import AnalysisError, ModelError
+from vibiso.model.foundation import Foundation
 from vibiso.model.geometry import block_rotation, point_transfer
 
 FREQ = np.array([0.5, 2.0, 4.5, 9.0, 30.0, 120.0])
@@ -44,7 +46,7 @@ def test_every_model_satisfies_the_protocol_and_the_container_delegates():
         foundation = Foundation(points=["a", "b"], model=model)
         assert foundation.dofs == model.dofs == 3 and foundation.size == 6
         assert foundation.dof_labels == ("a.x", "a.y", "a.z", "b.x", "b.y", "b.z")
-        np.testing.assert_array_equal(foundation.receptance_at([5.0]),
+        np.testing.assert_array_equal(receptance_at(foundation, [5.0]),
                                       model.receptance_at([5.0]))
     # springs by hand: 1 / (k (1 + i eta))
     r = models[0].receptance_at([3.0])[0]
@@ -64,7 +66,7 @@ def _direct_coupled(system, foundation, freq, load):
     ``[[Z_qq, Z_qu R], [Z_uq, I + Z_uu R]] [q; f] = [F; 0]``."""
     omega = 2 * np.pi * freq
     k, nc, ndof = foundation.dofs, foundation.size, system.ndof
-    recept = foundation.receptance_at(freq)
+    recept = receptance_at(foundation, freq)
     z_qq = vibiso.assemble(system).dynamic_stiffness(omega)
     z_qu = np.zeros((len(freq), ndof, nc), dtype=complex)
     z_uq = np.zeros((len(freq), nc, ndof), dtype=complex)
@@ -116,7 +118,7 @@ def test_dual_coupling_equals_the_direct_coupled_solve_on_random_models(data):
 
 
 def test_the_method_is_reported(single_stage):
-    springs = Foundation.springs([i.name for i in _grounded(single_stage)], [1e8] * 3, 0.1)
+    springs = springs_foundation([i.name for i in _grounded(single_stage)], [1e8] * 3, 0.1)
     assert foundation_response(single_stage, springs, FREQ, "machine.Fz").method == "modal"
     direct = foundation_response(single_stage, springs, FREQ, "machine.Fz", method="direct")
     modal = foundation_response(single_stage, springs, FREQ, "machine.Fz")
@@ -219,7 +221,7 @@ def test_a_machine_free_to_turn_on_one_point_is_singular():
     system = vibiso.System((MACHINE,), (vibiso.Isolator("I1", "machine", [0, 0, 0],
                                                         [1e6] * 3 + [1e4] * 3,
                                                         loss_factor=0.1),))
-    springs = Foundation.springs(["I1"], [1e7] * 3, 0.1)
+    springs = springs_foundation(["I1"], [1e7] * 3, 0.1)
     with pytest.raises(AnalysisError, match="the bolted machine's equations are singular"):
         bolted_response(system, springs, [0.0], {"machine.Mx": 1.0})
 
@@ -230,7 +232,7 @@ def test_one_table_warning_per_analysis(single_stage):
     table = vibiso.model.frequency_table.FrequencyTable([5.0, 80.0], [1.0, 1.5], [0.05, 0.1])
     system = dataclasses.replace(single_stage, isolators=tuple(
         dataclasses.replace(iso, table=table) for iso in single_stage.isolators))
-    springs = Foundation.springs([i.name for i in _grounded(system)], [1e8] * 3, 0.1)
+    springs = springs_foundation([i.name for i in _grounded(system)], [1e8] * 3, 0.1)
     for run in (lambda: foundation_response(system, springs, [1.0, 10.0, 200.0], "machine.Fz"),
                 lambda: insertion_loss(system, springs, [1.0, 10.0, 200.0], "machine.Fz")):
         with pytest.warns(vibiso.errors.FrequencyTableWarning) as caught:

@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 import vibiso
-from vibiso.analysis.foundation.base import Foundation
+from vibiso.analysis.foundation import plate_foundation, springs_foundation
 from vibiso.analysis.foundation.coupling import foundation_response
+from vibiso.model.foundation import Foundation
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "benchmarks"))
 import models
@@ -36,9 +37,9 @@ def _foundations(system):
     rng = np.random.default_rng(3)
     low_rank = rng.standard_normal((len(FREQ), 3 * len(names), 2)) * 1e-9
     return [
-        Foundation.springs(names, [1e9, 1e9, 1e9], loss_factor=0.02),
-        Foundation.springs(names, [1e7, 1e6, 1e8, 1e5, 2e5, 3e5], loss_factor=0.1),
-        Foundation.infinite_plate(names, 0.02, 2.1e11, 7850.0, positions=positions,
+        springs_foundation(names, [1e9, 1e9, 1e9], loss_factor=0.02),
+        springs_foundation(names, [1e7, 1e6, 1e8, 1e5, 2e5, 3e5], loss_factor=0.1),
+        plate_foundation(names, 0.02, 2.1e11, 7850.0, positions=positions,
                                   coupled=True),
         Foundation(points=names, dofs=3, frequencies_hz=FREQ,
                    receptance=low_rank @ np.swapaxes(low_rank, 1, 2).conj()),

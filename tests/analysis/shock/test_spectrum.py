@@ -251,9 +251,9 @@ def test_single_mode_check_with_the_pulse_srs_is_the_transient_peak():
     that the transient analysis (vibiso.analysis.shock.transient, its own integrator)
     finds.  (Its acceleration is the pseudo-acceleration w^2 D, which with damping is not
     the peak absolute acceleration.)"""
-    from vibiso.analysis.shock.pulses import Pulse
     from vibiso.analysis.shock.srs import shock_response_spectrum
     from vibiso.analysis.shock.transient import shock_response
+    from vibiso.model.pulses import Pulse
 
     zeta = 0.05
     c = 2 * zeta * np.sqrt(K * MASS)

@@ -9,13 +9,13 @@ import pytest
 import scipy.optimize
 import scipy.signal
 
-from vibiso.analysis.shock.pulses import Pulse, Record
 from vibiso.analysis.shock.srs import (
     default_srs_frequencies,
     ramp_invariant_filters,
     shock_response_spectrum,
 )
 from vibiso.errors import AnalysisError, CoarseRecordWarning, ModelError
+from vibiso.model.pulses import Pulse, Record
 
 T = 0.011  # an 11 ms half-sine, as MIL-S-901's and MIL-STD-810's classic pulse
 PEAK = 15 * 9.81

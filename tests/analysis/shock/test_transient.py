@@ -13,8 +13,10 @@ from scipy.integrate import quad, solve_ivp
 import vibiso
 from tests.strategies import systems
 from vibiso import AnalysisError, ModelError
-from vibiso.analysis.shock import Pulse, ShockCase, shock_response
+from vibiso.analysis.shock import run_shock_cases, shock_response
 from vibiso.model.points import Point
+from vibiso.model.pulses import Pulse
+from vibiso.model.shock import ShockCase
 from vibiso.model.units import GRAVITY
 
 MASS, K = 100.0, 4e5          # fn = 10.07 Hz
@@ -221,7 +223,8 @@ def test_forces_follow_the_sign_convention():
 def test_a_shock_case_runs_as_the_function():
     system = _sdof()
     case = ShockCase("drop", Pulse("half-sine", 15, 0.011), "-z", end_s=0.1)
-    assert case.run(system).relative_displacement == pytest.approx(shock_response(
+    (run,) = run_shock_cases(system, cases=[case])
+    assert run.relative_displacement == pytest.approx(shock_response(
         system, Pulse("half-sine", 15, 0.011), [0, 0, -1], end_s=0.1
     ).relative_displacement)
 

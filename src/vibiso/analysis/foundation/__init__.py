@@ -2,7 +2,8 @@
 
 One protocol and one module per model, as scikit-rf's ``media``:
 
-* :mod:`.base`: the :class:`FoundationModel` protocol and the :class:`Foundation` container;
+* :mod:`.base`: the :class:`FoundationModel` protocol, and the receptance of a
+  :class:`~vibiso.model.foundation.Foundation` (the model value: points and table or model);
 * :mod:`.springs`, :mod:`.plate`, :mod:`.measured`: the models;
 * :mod:`.interface`: which isolator stands on which point;
 * :mod:`.coupling`: :func:`foundation_response`, the mounted machine;
@@ -12,14 +13,15 @@ The files tables come from are read in :mod:`vibiso.io` (``foundation_csv``,
 ``foundation_uff``).
 """
 
-from .base import POINT_DOFS, Foundation, FoundationModel
+from .base import FoundationModel, dynamic_stiffness_at, receptance_at, receptance_model
 from .coupling import FoundationResponse, foundation_response
 from .insertion import InsertionLoss, bolted_response, insertion_loss, rigid_insertion_loss
 from .measured import MeasuredReceptance
-from .plate import InfinitePlate, plate_point_mobility
-from .springs import Springs
+from .plate import InfinitePlate, plate_foundation, plate_point_mobility
+from .springs import Springs, springs_foundation
 
-__all__ = ["Foundation", "FoundationModel", "FoundationResponse", "foundation_response",
+__all__ = ["FoundationModel", "receptance_model", "receptance_at", "dynamic_stiffness_at",
+           "FoundationResponse", "foundation_response",
            "InsertionLoss", "insertion_loss", "rigid_insertion_loss", "bolted_response",
-           "Springs", "InfinitePlate", "plate_point_mobility", "MeasuredReceptance",
-           "POINT_DOFS"]
+           "Springs", "springs_foundation", "InfinitePlate", "plate_foundation",
+           "plate_point_mobility", "MeasuredReceptance"]

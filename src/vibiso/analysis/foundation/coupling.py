@@ -25,11 +25,12 @@ from ...engine.condensed import outer_positions
 from ...engine.elements import deflection_map, ground_map, mount_types, type_stiffness
 from ...engine.solvers import CHUNK_ENTRIES, choose_method, solve
 from ...errors import AnalysisError, FrequencyTableWarning, did_you_mean
+from ...model.foundation import POINT_DOFS, Foundation
 from ...model.labels import LOAD_NAMES
 from ...model.units import angular
 from ..harmonic import HarmonicResponse
 from ..response import check_static, frequency_grid
-from .base import POINT_DOFS, Foundation
+from .base import receptance_at
 from .interface import attachments, combined_load, excitation_of, input_power
 
 if TYPE_CHECKING:
@@ -221,7 +222,7 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     if np.any(freq == 0):
         check_static(system, freq)
     omega = angular(freq)
-    recept = foundation.receptance_at(freq)
+    recept = receptance_at(foundation, freq)
     body, ground = interface_maps(system, foundation)
     ground = ground.astype(complex)  # matmul of mixed real and complex stacks skips BLAS
     types = mount_types(att.isolators)

@@ -18,12 +18,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from ...engine.solvers import solve
 from ...errors import AnalysisError, did_you_mean
+from ...model.foundation import POINT_DOFS, Foundation
 from ...model.geometry import point_transfer
 from ...model.labels import LOAD_NAMES
 from ...model.system import RigidBody, System
 from ...model.units import angular
 from ..response import frequency_grid, load_resultant, transmitted_forces
-from .base import POINT_DOFS, Foundation
+from .base import receptance_at
 from .coupling import FoundationResponse, foundation_response
 from .interface import attachments, combined_load, excitation_of, input_power
 
@@ -150,7 +151,7 @@ def bolted_response(system: System, foundation: Foundation, frequencies_hz: Arra
     machine = system.bodies[n]
     freq = frequency_grid(frequencies_hz)
     omega = angular(freq)
-    recept = foundation.receptance_at(freq)
+    recept = receptance_at(foundation, freq)
     k, nc = foundation.dofs, foundation.size
     transfer = np.vstack([point_transfer(p - machine.cog)[:k] for p in positions])
     applied = load[6 * n:6 * n + 6]

@@ -15,8 +15,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...errors import AnalysisError, ModelError, did_you_mean
+from ...model.foundation import Foundation
 from ..response import load_vector
-from .base import Foundation
 
 if TYPE_CHECKING:
     from ...model.system import Isolator, System

@@ -4,7 +4,7 @@ The table is ``(nfreq, n, n)`` receptance at a strictly increasing grid of
 frequencies; between them the real and imaginary parts of each entry are
 interpolated linearly in frequency, and outside them there is no value.
 Mobility and accelerance are turned into receptance on the way in
-(:func:`to_receptance`).  The files such tables come from are read in
+(:func:`vibiso.model.foundation.to_receptance`).  The files such tables come from are read in
 :mod:`vibiso.io.foundation_csv` and :mod:`vibiso.io.foundation_uff`.
 """
 
@@ -15,41 +15,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ...errors import AnalysisError, ModelError, did_you_mean
-from ...model import coerce
-from ...model.units import angular
+from ...errors import AnalysisError
+from ...model.foundation import check_receptance_table
 
-__all__ = ["MeasuredReceptance", "FRF_KINDS", "to_receptance"]
+__all__ = ["MeasuredReceptance"]
 
-#: Power of ``i w`` that a receptance is multiplied by to give each kind.
-FRF_KINDS = {"receptance": 0, "mobility": 1, "accelerance": 2}
 #: Relative slack allowed when a frequency is compared with a table's ends.
 RANGE_SLACK = 1e-9
-
-
-def to_receptance(values: ArrayLike, frequencies_hz: ArrayLike, kind: str,
-                  source: str = "") -> NDArray[np.complex128]:
-    """``(nfreq, n, n)`` receptance from a receptance, mobility or accelerance table.
-
-    Parameters
-    ----------
-    values : (nfreq, n, n) array_like of complex
-    frequencies_hz : (nfreq,) array_like
-    kind : {"receptance", "mobility", "accelerance"}
-        A mobility ``Y = i w R`` or accelerance ``A = -w^2 R`` needs every
-        frequency > 0 Hz.
-    source : str
-        The file, for messages.
-    """
-    if kind not in FRF_KINDS:
-        raise ModelError(f'unknown kind "{kind}"{did_you_mean(kind, FRF_KINDS)}; use one of '
-                         f"{', '.join(FRF_KINDS)}", file=source or None, key="kind")
-    freq = np.asarray(frequencies_hz, dtype=float)
-    power = FRF_KINDS[kind]
-    if power and np.any(freq <= 0):
-        raise ModelError(f"a {kind} at 0 Hz says nothing about the receptance; "
-                         "give frequencies > 0 Hz", file=source or None, key="frequencies_hz")
-    return np.asarray(values, dtype=complex) / ((1j * angular(freq)) ** power)[:, None, None]
 
 
 @dataclass(frozen=True, eq=False)
@@ -74,19 +46,7 @@ class MeasuredReceptance:
     source: str = ""
 
     def __post_init__(self) -> None:
-        freq = coerce.as_float_array(self.frequencies_hz, "frequencies_hz")
-        if freq.ndim != 1 or freq.size == 0 or freq[0] < 0 or np.any(np.diff(freq) <= 0):
-            raise ModelError("frequencies must be a list >= 0 Hz, strictly increasing",
-                             key="frequencies_hz")
-        values = np.asarray(self.receptance, dtype=complex)
-        if values.ndim != 3 or values.shape[0] != freq.size or values.shape[1] != values.shape[2]:
-            raise ModelError(f"expected shape ({freq.size}, n, n), one square matrix per "
-                             f"frequency, got {values.shape}", key="receptance")
-        if values.shape[1] % self.dofs:
-            raise ModelError(f"{values.shape[1]} rows are no whole number of points of "
-                             f"{self.dofs} DOFs", key="receptance")
-        if not np.all(np.isfinite(values)):
-            raise ModelError("values must be finite", key="receptance")
+        freq, values = check_receptance_table(self.frequencies_hz, self.receptance, self.dofs)
         object.__setattr__(self, "frequencies_hz", freq)
         object.__setattr__(self, "receptance", values)
 

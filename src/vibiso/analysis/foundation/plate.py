@@ -8,6 +8,7 @@ plate's Green's function.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,9 +17,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from ...errors import AnalysisError, ModelError
 from ...model import coerce
+from ...model.foundation import Foundation
 from ...model.units import angular
 
-__all__ = ["InfinitePlate", "plate_point_mobility"]
+__all__ = ["InfinitePlate", "plate_point_mobility", "plate_foundation"]
 
 
 def plate_point_mobility(thickness: float, youngs_modulus: float, density: float,
@@ -126,3 +128,23 @@ class InfinitePlate:
             green = scipy.special.hankel2(0, kr) - 2j / np.pi * scipy.special.k0(kr)
             transfer = point[:, None, None] * np.where(r[None] == 0, 1.0, green)
         return np.kron(transfer, np.outer(self.normal, self.normal))
+
+
+def plate_foundation(points: Sequence[str], thickness: float, youngs_modulus: float,
+                     density: float, poisson_ratio: float = 0.3, *,
+                     positions: ArrayLike | None = None, normal: ArrayLike = (0, 0, 1),
+                     coupled: bool = False) -> Foundation:
+    """The :class:`~vibiso.model.foundation.Foundation` of an infinite thin plate under
+    the points: see :class:`InfinitePlate`.
+
+    With ``coupled`` the points' transfer receptances are included, which
+    needs their ``positions``.
+    """
+    points = (points,) if isinstance(points, str) else tuple(points)
+    if coupled and positions is None:
+        raise ModelError("the coupled plate needs the points' positions", key="positions")
+    model = InfinitePlate(thickness=thickness, youngs_modulus=youngs_modulus,
+                          density=density, poisson_ratio=poisson_ratio, normal=normal,
+                          positions=positions if coupled else None, npoints=len(points))
+    return Foundation(points=points, dofs=3, positions=positions, model=model,
+                      source=f"infinite plate {thickness * 1e3:g} mm")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -10,9 +11,10 @@ from numpy.typing import ArrayLike, NDArray
 from ...engine.elements import complex_stiffness
 from ...errors import ModelError
 from ...model import coerce
+from ...model.foundation import Foundation
 from ...model.units import angular
 
-__all__ = ["Springs"]
+__all__ = ["Springs", "springs_foundation"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -60,3 +62,13 @@ class Springs:
         idx = np.arange(len(k))
         out[:, idx, idx] = 1 / z[:, idx, idx]
         return out
+
+
+def springs_foundation(points: Sequence[str], stiffness: ArrayLike, loss_factor: float = 0.0,
+                       *, positions: ArrayLike | None = None) -> Foundation:
+    """The :class:`~vibiso.model.foundation.Foundation` of uncoupled springs under the
+    points: see :class:`Springs`."""
+    points = (points,) if isinstance(points, str) else tuple(points)
+    model = Springs(stiffness=stiffness, loss_factor=loss_factor, npoints=len(points))
+    return Foundation(points=points, dofs=model.dofs, positions=positions, model=model,
+                      source="uncoupled springs")

@@ -42,7 +42,7 @@ highest frequency of the grid gets a :class:`~vibiso.errors.CoarseRecordWarning`
 The default grid is 1/12-octave, base 2 (``1000 * 2**(k/12)`` Hz, the
 practice of MIL-STD-810 and of ISO 18431-4), from the highest such frequency
 at or below ``fs / 10`` down over ten octaves (121 frequencies); for a
-:class:`~vibiso.analysis.shock.pulses.Pulse`, from the highest at or below
+:class:`~vibiso.model.pulses.Pulse`, from the highest at or below
 ``10 / T`` (``T`` its shortest part: a half-sine's duration, a trapezoid's
 rise), the pulse then sampled 50 times per period of that frequency.
 """
@@ -61,8 +61,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from ...errors import AnalysisError, CoarseRecordWarning, ModelError
 from ...model import coerce
+from ...model.pulses import Pulse, Record
 from ...model.units import GRAVITY, angular
-from .pulses import Pulse, Record
 
 __all__ = ["ShockSpectrum", "shock_response_spectrum", "ramp_invariant_filters",
            "default_srs_frequencies", "SAMPLES_PER_PERIOD", "OCTAVES", "BANDS_PER_OCTAVE",

@@ -48,19 +48,19 @@ from numpy.typing import ArrayLike, NDArray
 from ...engine import elements
 from ...engine.assembly import assemble, sparse_matrices
 from ...engine.modes import DENSE_LIMIT, Modes, solve_modes
-from ...errors import AnalysisError, ModelError, ShockBasisWarning, did_you_mean
+from ...errors import AnalysisError, ShockBasisWarning, did_you_mean
 from ...model import coerce
 from ...model.geometry import point_transfer
-from ...model.labels import DOF_NAMES
+from ...model.pulses import Pulse, Record
+from ...model.shock import foundation_direction
 from ...model.units import angular
 from ..base_motion import BaseMotion
-from .pulses import Pulse, Record
 from .result import ShockResponse
 
 if TYPE_CHECKING:
     from ...model.system import System
 
-__all__ = ["shock_response", "foundation_direction", "shock_grid", "SHOCK_METHODS",
+__all__ = ["shock_response", "shock_grid", "SHOCK_METHODS",
            "RESIDUAL_PERIODS", "STEPS_PER_PERIOD", "BASIS_FACTOR", "BASIS_MODES", "PULSE_STEPS",
            "MAX_STEPS", "DIRECT_LIMIT", "CLASSICAL_TOLERANCE"]
 
@@ -88,44 +88,6 @@ BASIS_MODES = 200
 #: Damping is classical when the modal damping matrix's off-diagonal entries are
 #: below this fraction of its largest entry.
 CLASSICAL_TOLERANCE = 1e-8
-
-
-def foundation_direction(direction: str | ArrayLike) -> NDArray[np.float64]:
-    """``(6,)`` the foundation's acceleration per unit excitation.
-
-    Parameters
-    ----------
-    direction : str or (3,) or (6,) array_like
-        ``"x"``, ``"y"``, ``"z"`` (or ``"-z"`` ...; also ``"rx"`` ... for a
-        rotation, rad/s^2 per m/s^2 of the excitation); three values: a
-        translation along that direction (normalised); six values: a rigid
-        6-DOF motion ``[ax, ay, az, alpha_x, alpha_y, alpha_z]`` per unit
-        excitation, as given.
-    """
-    if isinstance(direction, str):
-        name = direction.strip().lower()
-        sign = -1.0 if name.startswith("-") else 1.0
-        name = name.lstrip("+-")
-        if name not in DOF_NAMES:
-            raise ModelError(f"unknown direction {direction!r}{did_you_mean(name, DOF_NAMES)}; "
-                             f"give one of {', '.join(DOF_NAMES)} (with - for the opposite "
-                             "sense), or 3 values (a direction) or 6 (a rigid motion)",
-                             key="direction")
-        return sign * np.eye(6)[DOF_NAMES.index(name)]
-    values = coerce.as_float_array(direction, "direction")
-    if values.shape == (3,):
-        norm = np.linalg.norm(values)
-        if norm == 0:
-            raise ModelError("the direction [0, 0, 0] has no sense; give a non-zero vector",
-                             key="direction")
-        return np.concatenate([values / norm, np.zeros(3)])
-    if values.shape == (6,):
-        if not np.any(values):
-            raise ModelError("a rigid motion of all zeros does not excite the model",
-                             key="direction")
-        return values
-    raise ModelError(f"expected a name ({', '.join(DOF_NAMES)}), 3 values or 6 values, got "
-                     f"shape {values.shape}", key="direction")
 
 
 def shock_grid(excitation: Pulse | Record, frequencies_hz: ArrayLike, *,

@@ -18,9 +18,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ...errors import ModelError, did_you_mean
-from ...model import coerce
-from ...model.units import GRAVITY
+from ..errors import ModelError, did_you_mean
+from . import coerce
+from .units import GRAVITY
 
 __all__ = ["PULSE_SHAPES", "Pulse", "Record"]
 
