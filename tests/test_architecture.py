@@ -170,12 +170,7 @@ def _describe(cycle: list[str], graph: Mapping[str, Mapping[str, list[str]]]) ->
                      for a, b in itertools.pairwise(cycle))
 
 
-# Today's one import circle, its closing edge named, so that any new circle fails.
-# System's convenience methods (model/system.py: .modes(), .frf(), .static(), ...) import
-# the engine and analyses inside the method, and that is not a circle: none of those
-# imports model.system back at run time (only under TYPE_CHECKING).  The foundation
-# rewrite (issue 8, item 4: one protocol and one module per foundation model) is to
-# remove this one; delete the edge here when it goes.
+# The import circles allowed, each by its closing edge, so that any new circle fails.
 KNOWN_CYCLE_EDGES: frozenset[tuple[str, str]] = frozenset({
     # empty: the foundation models became one module each and no longer import back
 })
@@ -211,12 +206,11 @@ def test_every_known_cycle_edge_is_on_a_cycle(graph):
         assert a in reachable(graph, b), f"{a} -> {b} is on no cycle: not an exception"
 
 
-# The layers, lowest first (docs/develop.md, "Layers").  A module-level import goes to the
-# same layer or a lower one.  An import inside a function may go up (vibiso.solve_modes(System) runs
-# the engine, _repr_html_ draws with notebook) as long as it closes no circle, which
-# test_no_import_cycles checks.
+# The layers, lowest first (docs/develop.md, "Layers").  Every run-time import, at module
+# level or inside a function, goes to the same layer or a lower one: model/ and engine/
+# import nothing above them, and the notebook's display is registered from notebook.py.
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("vibiso.errors",),
+    ("vibiso.errors", "vibiso.version"),
     ("vibiso.model",),
     ("vibiso.engine",),
     ("vibiso.analysis",),
@@ -227,11 +221,24 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("vibiso.cli", "vibiso.__main__"),
 )
 
+# Imports allowed to go up the layers, each (module, imported module), so that the list
+# can only shrink.
+KNOWN_UPWARD_IMPORTS: frozenset[tuple[str, str]] = frozenset({
+    # empty: no module imports above its layer, not even inside a function
+})
 
-def layer_of(module: str) -> int:
+# The presentation and the command line reach the engine only through the public
+# analyses (``from .. import solve_modes``, ``import vibiso``), never vibiso.engine.
+PUBLIC_API_ONLY = ("vibiso.report", "vibiso.cli")
+KNOWN_ENGINE_IMPORTS: frozenset[tuple[str, str]] = frozenset({
+    # empty: report/ and cli/ call the public API
+})
+
+
+def layer_of(module: str, layers: tuple[tuple[str, ...], ...] = LAYERS) -> int:
     """The layer of a module: that of the longest layer prefix of its name."""
     best, rank = "", -1
-    for n, prefixes in enumerate(LAYERS):
+    for n, prefixes in enumerate(layers):
         for prefix in prefixes:
             if (module == prefix or module.startswith(prefix + ".")) and len(prefix) > len(best):
                 best, rank = prefix, n
@@ -258,17 +265,74 @@ def module_level_imports(root: Path, package: str) -> Iterator[tuple[str, Import
                 todo.append(node)
 
 
+def run_time_imports(root: Path, package: str) -> Iterator[tuple[str, Import, str]]:
+    """(module, import, "file:line") for each run-time import, at module level or inside
+    a function or method (all but those under ``if TYPE_CHECKING:``)."""
+    modules = module_names(root, package)
+    known = set(modules)
+    for name, path in modules.items():
+        where = path.relative_to(root.parent)
+        for imp in imports_of(parse(path), name, path.name == "__init__.py", known, package):
+            yield name, imp, f"{where}:{imp.line}"
+
+
+def upward_imports(root: Path, package: str,
+                   layers: tuple[tuple[str, ...], ...] = LAYERS) -> dict[tuple[str, str], str]:
+    """(module, imported module) -> "file:line" for every run-time import of a higher layer."""
+    found: dict[tuple[str, str], str] = {}
+    for name, imp, where in run_time_imports(root, package):
+        if layer_of(imp.target, layers) > layer_of(name, layers):
+            found.setdefault((name, imp.target), where)
+    return found
+
+
+def imports_from(root: Path, package: str, importers: tuple[str, ...],
+                 imported: str) -> dict[tuple[str, str], str]:
+    """(module, imported module) -> "file:line" for every run-time import of ``imported``
+    (or a module under it) by a module under one of ``importers``."""
+    def under(module: str, prefix: str) -> bool:
+        return module == prefix or module.startswith(prefix + ".")
+
+    found: dict[tuple[str, str], str] = {}
+    for name, imp, where in run_time_imports(root, package):
+        if any(under(name, p) for p in importers) and under(imp.target, imported):
+            found.setdefault((name, imp.target), where)
+    return found
+
+
+def _listed(found: Mapping[tuple[str, str], str]) -> str:
+    return "\n  ".join(f"{where}: {a} imports {b}" for (a, b), where in sorted(found.items()))
+
+
 def test_every_module_is_in_a_layer():
     unplaced = [name for name in module_names(SRC, "vibiso") if layer_of(name) < 0]
     assert not unplaced, f"add to LAYERS here and to docs/develop.md: {unplaced}"
 
 
-def test_module_level_imports_go_down_the_layers():
-    upward = [f"{where}: {name} imports {imp.target}"
-              for name, imp, where in module_level_imports(SRC, "vibiso")
-              if layer_of(imp.target) > layer_of(name)]
-    assert not upward, "imports up the layers at module level (move the shared code " \
-        "down, or import inside the function that needs it):\n  " + "\n  ".join(upward)
+def test_imports_go_down_the_layers():
+    """No run-time import goes up the layers, at module level or inside a function."""
+    found = upward_imports(SRC, "vibiso")
+    new = {edge: where for edge, where in found.items() if edge not in KNOWN_UPWARD_IMPORTS}
+    assert not new, "imports up the layers (move the shared code down, or register it " \
+        "from above as notebook.py does):\n  " + _listed(new)
+    gone = sorted(KNOWN_UPWARD_IMPORTS - set(found))
+    assert not gone, f"no longer imported, delete from KNOWN_UPWARD_IMPORTS: {gone}"
+
+
+def test_model_and_engine_import_nothing_above_them():
+    """The rule the layers give model/ and engine/, stated on its own: no exceptions."""
+    found = {edge: where for edge, where in upward_imports(SRC, "vibiso").items()
+             if layer_of(edge[0]) <= layer_of("vibiso.engine")}
+    assert not found, "model/ or engine/ imports a higher layer:\n  " + _listed(found)
+
+
+def test_report_and_cli_reach_the_engine_through_the_public_api():
+    found = imports_from(SRC, "vibiso", PUBLIC_API_ONLY, "vibiso.engine")
+    new = {edge: where for edge, where in found.items() if edge not in KNOWN_ENGINE_IMPORTS}
+    assert not new, "report/ and cli/ import vibiso.engine (call the public analyses: " \
+        "from .. import solve_modes):\n  " + _listed(new)
+    gone = sorted(KNOWN_ENGINE_IMPORTS - set(found))
+    assert not gone, f"no longer imported, delete from KNOWN_ENGINE_IMPORTS: {gone}"
 
 
 def test_layer_check_on_a_synthetic_package(tmp_path):
@@ -280,6 +344,29 @@ def test_layer_check_on_a_synthetic_package(tmp_path):
     })
     found = sorted((name, imp.target) for name, imp, _ in module_level_imports(root, "pkg"))
     assert found == [("pkg.engine", "pkg.model.system"), ("pkg.errors", "pkg.model.system")]
+    every = sorted((name, imp.target) for name, imp, _ in run_time_imports(root, "pkg"))
+    assert every == [("pkg.engine", "pkg.model.system"), ("pkg.errors", "pkg.model.system"),
+                     ("pkg.model.system", "pkg.engine")]  # the import inside modes() too
+    layers = (("pkg.errors",), ("pkg.model",), ("pkg.engine",))
+    assert upward_imports(root, "pkg", layers) == {
+        ("pkg.errors", "pkg.model.system"): "pkg/errors.py:1",
+        ("pkg.model.system", "pkg.engine"): "pkg/model/system.py:2"}
+
+
+def test_public_api_check_on_a_synthetic_package(tmp_path):
+    root = _package(tmp_path, {
+        "engine/__init__.py": "",
+        "engine/modes.py": "def solve(): ...\n",
+        "report/__init__.py": "from .. import solve\n",
+        "report/data.py": "import typing\nif typing.TYPE_CHECKING:\n"
+                          "    from ..engine import modes\n"
+                          "def section():\n    from ..engine.modes import solve\n",
+        "cli/__init__.py": "from pkg.engine import modes\n",
+        "study.py": "from .engine import modes\n",
+    })
+    assert imports_from(root, "pkg", ("pkg.report", "pkg.cli"), "pkg.engine") == {
+        ("pkg.report.data", "pkg.engine.modes"): "pkg/report/data.py:5",
+        ("pkg.cli", "pkg.engine.modes"): "pkg/cli/__init__.py:1"}
 
 
 # --- the detector itself, on graphs and packages made to fail ---------------------------

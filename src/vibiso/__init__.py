@@ -279,7 +279,9 @@ def __getattr__(name: str) -> object:
     from importlib import import_module
 
     if name == "__version__":
-        value: object = _version()
+        from .version import version
+
+        value: object = version()
     elif name in _LAZY:
         value = getattr(import_module(_LAZY[name], __name__), name)
     elif name in _SUBPACKAGES:
@@ -296,16 +298,6 @@ def __getattr__(name: str) -> object:
 
 def __dir__() -> list[str]:
     return sorted({*globals(), *__all__})
-
-
-def _version() -> str:
-    """The installed distribution's version (read from its metadata only when asked)."""
-    from importlib.metadata import PackageNotFoundError, version
-
-    try:
-        return version("vibiso")
-    except PackageNotFoundError:  # running from a source tree without installing
-        return "0+unknown"
 
 
 __all__ = [

@@ -46,6 +46,7 @@ from ..analysis.response import default_frequencies, frequency_grid, frf, load_v
 from ..engine.modes import solve_modes
 from ..errors import AnalysisError, ModelError, VibisoError, did_you_mean, install_hint
 from ..model.labels import DOF_NAMES, LOAD_NAMES
+from ..version import version
 from .foundation_uff import UFF_FORCE, UFF_FREQUENCY, UFF_NUMERATOR
 
 if TYPE_CHECKING:
@@ -356,9 +357,7 @@ def write_uff(system: System, path: str | PathLike, frequencies_hz: ArrayLike | 
     if not kinds and (frequencies_hz is not None or inputs is not None or outputs is not None):
         raise AnalysisError("frequencies_hz, inputs and outputs go with kinds (the type-58 "
                             f"records); give kinds, one or more of {', '.join(KINDS)}")
-    import vibiso  # the version, for the ID lines (``__version__`` is looked up on use)
-
-    program = f"vibiso {vibiso.__version__}"
+    program = f"vibiso {version()}"  # for the ID lines
     nodes = uff_nodes(system)
     # every option is checked before the eigen-solution, which may take a while
     loads, ground = _inputs(system, inputs, kinds) if kinds else ([], [])
