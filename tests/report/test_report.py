@@ -116,7 +116,7 @@ def test_static_flags_and_forcing_warnings_reach_the_page(two_stage):
     rated = [vibiso.Isolator(i.name, i.body_a, i.point_a, i.stiffness, body_b=i.body_b,
                              point_b=i.point_b, axes=i.axes, rated_load=2e4)
              for i in two_stage.isolators]
-    forcing = [vibiso.analysis.forcing.Forcing("shaft", 8.0, "machine.Fz", amplitude=500.0)]
+    forcing = [vibiso.Forcing("shaft", 8.0, "machine.Fz", amplitude=500.0)]
     system = vibiso.System(two_stage.bodies, tuple(rated), name="rated <two-stage> & co",
                            forcing=forcing)
     html = render_report(collect(system))

@@ -4,7 +4,7 @@
   optional ``sway_space``), :class:`~vibiso.model.points.Point`;
 * ``max_shock_deflection`` (and ``lower_max_shock_deflection`` of a two-stage
   isolator) on an isolator: its snubber or rattle-space clearance;
-* ``[[shock]]``: the shock cases, :class:`~vibiso.analysis.shock.ShockCase`,
+* ``[[shock]]``: the shock cases, :class:`~vibiso.model.shock.ShockCase`,
   each a ``pulse`` (``peak_g``, ``duration_s``, and its shape's own keys) or a
   ``record`` (a CSV file, :func:`vibiso.io.shock_record.read_record`, found
   beside the model file), with its ``direction``, ``about``, ``end_s`` and

@@ -270,7 +270,7 @@ def shock_response(system: System, excitation: Pulse | Record,
     excitation : Pulse or Record
         The foundation's acceleration against time (m/s^2).
     direction : str or (3,) or (6,) array_like
-        See :func:`foundation_direction`; default ``"z"``.
+        See :func:`~vibiso.model.shock.foundation_direction`; default ``"z"``.
     about : (3,) array_like
         The point a 6-DOF ``direction``'s rotations are about, m.
     end_s : float, optional
