@@ -64,6 +64,8 @@ ROUTES = {
     "acceleration_transmissibility": "base", "random_response": "random",
     "foundation_response": "foundation", "insertion_loss": "insertion-loss",
     "rigid_insertion_loss": "insertion-loss --rigid",
+    # the foundations of a model file's [foundation] type = "springs" / "infinite_plate"
+    "springs_foundation": "foundation", "plate_foundation": "foundation",
     "frame_energy": "decoupling --frame", "purity": "decoupling --frame",
     "principal_axes": "decoupling", "frame_axes": "decoupling --frame",
     "torque_roll_axis": "decoupling --torque-axis", "elastic_centre": "decoupling",

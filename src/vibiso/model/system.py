@@ -454,7 +454,7 @@ def _within_scale(system: System) -> bool:
     if not isolators:
         return True
     n = len(isolators)
-    index = system.body_index
+    index = {body.name: n for n, body in enumerate(bodies)}
     tables = [iso.table for iso in isolators]
     ratio = np.array([1.0 if t is None else float(np.max(t.ratio)) for t in tables])
     table_loss = np.array([0.0 if t is None else float(np.max(t.loss_factor)) for t in tables])
