@@ -4,7 +4,7 @@
   optional ``sway_space``), :class:`~vibiso.model.points.Point`;
 * ``max_shock_deflection`` (and ``lower_max_shock_deflection`` of a two-stage
   isolator) on an isolator: its snubber or rattle-space clearance;
-* ``[[shock]]``: the shock cases, :class:`~vibiso.analysis.shock.ShockCase`,
+* ``[[shock]]``: the shock cases, :class:`~vibiso.model.shock.ShockCase`,
   each a ``pulse`` (``peak_g``, ``duration_s``, and its shape's own keys) or a
   ``record`` (a CSV file, :func:`vibiso.io.shock_record.read_record`, found
   beside the model file), with its ``direction``, ``about``, ``end_s`` and
@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING
 from ..errors import ModelError
 
 if TYPE_CHECKING:
-    from ..analysis.shock.case import ShockCase
+    from ..model.shock import ShockCase
     from ..model.system import System
     from .schema import ModelFile, ShockEntry
 
@@ -103,8 +103,8 @@ def build_shock(model: ModelFile, system: System, base: Path) -> System:
 def _case(entry: ShockEntry, base: Path) -> ShockCase:
     """The case of a ``[[shock]]`` entry, a pulse or a record (the schema has checked
     which keys each takes)."""
-    from ..analysis.shock.case import ShockCase
-    from ..analysis.shock.pulses import Pulse
+    from ..model.pulses import Pulse
+    from ..model.shock import ShockCase
     from .schema import RecordShockEntry
     from .shock_record import read_record
 
