@@ -89,7 +89,7 @@ if TYPE_CHECKING:  # the same names, imported on first use by __getattr__ below
     from .analysis.shock.srs import ShockSpectrum, shock_response_spectrum
     from .analysis.shock.transient import shock_response
     from .analysis.static import IsolatorLoads, LoadCase, StaticResult, solve_static
-    from .engine.assembly import Matrices, assemble
+    from .engine.assembly import Matrices, SparseMatrices, assemble
     from .engine.elements import ElementMap
     from .engine.modes import EffectiveMass, Modes, effective_mass, solve_modes
     from .engine.tangent import SystemTangent
@@ -164,6 +164,7 @@ _LAZY = {
     "two_stage_isolator": ".model.builders",
     "rafted": ".model.builders",
     "Matrices": ".engine.assembly",
+    "SparseMatrices": ".engine.assembly",
     "ElementMap": ".engine.elements",
     "assemble": ".engine.assembly",
     "Modes": ".engine.modes",
@@ -322,6 +323,7 @@ __all__ = [
     "two_stage_isolator",
     "rafted",
     "Matrices",
+    "SparseMatrices",
     "ElementMap",
     "assemble",
     "Modes",

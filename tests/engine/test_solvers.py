@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 import vibiso
 from tests.strategies import off_resonance_frequencies, systems
 from vibiso.engine import solvers
+from vibiso.engine.condensed import mount_groups, two_stage_plan
 from vibiso.model.frequency_table import FrequencyTable
 
 RTOL = 1e-9
@@ -167,7 +168,7 @@ def test_condensation_by_mount_type_matches_direct():
     system = vibiso.System((machine, raft, *[p[0] for p in parts]),
                            (*[s for p in parts for s in p[1:]], single))
     assert solvers.choose_method(system) == "condensed"
-    assert solvers._mount_groups(system, solvers._two_stage_plan(system))["count"] == 2
+    assert mount_groups(system, two_stage_plan(system))["count"] == 2
     _compare(system, np.geomspace(1.0, 1000.0, 23), "condensed")
     # loads on the ordinary bodies only, so the by-type elimination is the one used
     freq = np.geomspace(1.0, 1000.0, 17)

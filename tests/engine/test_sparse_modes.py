@@ -8,7 +8,7 @@ import scipy.linalg
 import scipy.sparse
 
 import vibiso
-from vibiso.engine.assembly import assemble_sparse
+from vibiso.engine.assembly import assemble
 from vibiso.engine.rigid import negative_eigenvalues
 
 
@@ -36,7 +36,8 @@ def test_every_copy_of_a_61_fold_frequency_is_found():
     assert sparse.method == "sparse shift-invert" and dense.method.startswith("dense")
     np.testing.assert_allclose(sparse.frequencies_hz, dense.frequencies_hz[:30], rtol=1e-9)
     assert np.sum(np.isclose(sparse.frequencies_hz, 15.0439, rtol=1e-4)) == 24  # 6 + 24 = 30
-    mass, stiffness = assemble_sparse(system)
+    mats = assemble(system, sparse=True)
+    mass, stiffness = mats.mass, mats.stiffness
     phi = sparse.shapes
     np.testing.assert_allclose(phi.T @ (mass @ phi), np.eye(30), atol=1e-8)
     omega2 = (2 * np.pi * sparse.frequencies_hz) ** 2

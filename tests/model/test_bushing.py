@@ -2,7 +2,7 @@
 
 A bushing's stiffness acts at its elastic centre, carried rigidly to both
 bodies.  Each claim is checked against something independent of
-``assembly.isolator_gather``: rigid motions written out with ``np.cross``,
+``elements.element_maps``: rigid motions written out with ``np.cross``,
 the paper's formulation where the two must agree, the conservation of force
 and moment (statics, and Newton's second law at a frequency), and the
 model file's error contract.
@@ -27,7 +27,7 @@ from tests.io.test_model_file import changed, expect_error, single_stage, two_st
 from tests.strategies import rotations, spd_matrices, systems
 from vibiso import Isolator, ModelError, RigidBody, System
 from vibiso.analysis.static import LoadCase, solve_static
-from vibiso.engine.assembly import element_map
+from vibiso.engine.elements import element_map
 from vibiso.model.system import LOAD_NAMES
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"

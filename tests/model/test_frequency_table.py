@@ -100,7 +100,7 @@ def test_a_full_matrix_stays_symmetric_and_definite():
     table = FrequencyTable([10.0, 100.0], rng.uniform(1, 2, size=(2, 6)),
                            rng.uniform(0, 0.2, size=(2, 6)))
     iso = vibiso.Isolator("k", "m", [0, 0, 0], stiffness, table=table)
-    from vibiso.engine.assembly import element_stiffness
+    from vibiso.engine.elements import element_stiffness
     k = element_stiffness(iso, 2 * np.pi * np.array([30.0]))[0]
     np.testing.assert_allclose(k, k.T, rtol=1e-14)
     assert np.linalg.eigvalsh(k.real).min() > 0

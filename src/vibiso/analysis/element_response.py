@@ -17,7 +17,6 @@ from numpy.typing import NDArray
 
 from ..engine import elements, solvers
 from ..errors import AnalysisError, did_you_mean
-from ..model.geometry import block_rotation
 from ..model.labels import LOAD_NAMES
 from ..model.units import angular
 from .harmonic import HarmonicResponse
@@ -188,8 +187,7 @@ def element_response(system: System, freq: NDArray[np.float64], loads: NDArray[n
     forces = elements.isolator_forces(isolators, omega, deflections, _types(system))
     g_isolators = [isolators[n] for n in grounded]
     # on the foundation: the opposite of the force on body_a, in global axes
-    rotations = np.array([block_rotation(iso.axes) for iso in g_isolators]).reshape(-1, 6, 6)
-    transmitted = -(rotations[None] @ forces[:, grounded])
+    transmitted = elements.ground_forces(g_isolators, forces[:, grounded])
     values = np.concatenate([observed, forces.reshape(nf, 6 * niso, nin),
                              transmitted.reshape(nf, -1, nin)], axis=1)
     outputs = (*system.dof_labels,

@@ -19,7 +19,6 @@ from numpy.typing import ArrayLike, NDArray
 from ..engine import elements, solvers
 from ..engine.solvers import check_static
 from ..errors import AnalysisError, FrequencyTableWarning, did_you_mean
-from ..model.geometry import block_rotation
 from ..model.labels import LOAD_NAMES
 from ..model.units import angular
 from .harmonic import HarmonicResponse, label_index
@@ -29,8 +28,7 @@ if TYPE_CHECKING:
 
 __all__ = ["FrequencyResponse", "TransmittedForces", "frf", "transmitted_forces",
            "load_vector", "load_resultant", "default_frequencies", "frequency_grid",
-           "check_static", "TransmittedSummary", "transmitted_summary", "KINDS",
-           "grounded_forces"]
+           "check_static", "TransmittedSummary", "transmitted_summary", "KINDS"]
 
 #: Power of ``i w`` that turns a receptance into each kind of FRF.
 KINDS = {"receptance": 0, "mobility": 1, "accelerance": 2}
@@ -313,19 +311,6 @@ def _excitation(inputs: str | Mapping[str, complex]) -> dict[str, complex]:
             raise AnalysisError(f'input "{label}": the amplitude must be finite, got {amp!r}')
         out[label] = value
     return out
-
-
-def grounded_forces(grounded: Sequence, omega: NDArray[np.float64],
-                    deflections: NDArray[np.complex128]) -> NDArray[np.complex128]:
-    """``(nfreq, ngrounded, 6, nloads)`` global force on the ground of grounded isolators.
-
-    ``deflections`` are their local deflections, ``(nfreq, ngrounded, 6, nloads)``;
-    each force on the ground, ``Z_e(w) d``, the opposite of the force on body_a
-    (:func:`vibiso.engine.elements.isolator_forces`), is turned to global axes.
-    """
-    on_a = elements.isolator_forces(grounded, omega, deflections)
-    rotations = np.array([block_rotation(iso.axes) for iso in grounded]).reshape(-1, 6, 6)
-    return -(rotations[None] @ on_a)
 
 
 @dataclass(frozen=True, eq=False)

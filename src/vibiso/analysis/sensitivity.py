@@ -48,13 +48,13 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from ..engine import solvers
 from ..engine.assembly import assemble
 from ..engine.elements import element_maps
 from ..engine.modes import solve_modes
+from ..engine.static import solve_stiffness
 from ..engine.tangent import (
     dynamic_action,
     element_dynamic_derivatives,
@@ -373,8 +373,7 @@ def _static(system: System, tangent: SystemTangent, dlocal, dstiff) -> dict:
         dforce[c] += dloads.T
     rhs = dforce - np.einsum("pij,cj->cip", dstiff, u)
     ncases, ndof = u.shape
-    du = scipy.linalg.solve(assemble(system).stiffness,
-                            rhs.transpose(1, 0, 2).reshape(ndof, -1), assume_a="sym")
+    du, _ = solve_stiffness(system, rhs.transpose(1, 0, 2).reshape(ndof, -1))
     du = du.reshape(ndof, ncases, npar).transpose(1, 0, 2)
     deflections = np.array([[iso.deflection for iso in r.isolators] for r in results])
     forces = np.array([[iso.forces for iso in r.isolators] for r in results])

@@ -7,22 +7,18 @@ tension or deflects too much; :func:`solve_static` flags each.
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.linalg
-import scipy.sparse.linalg
 from numpy.typing import ArrayLike, NDArray
 
-from ..engine.assembly import assemble
-from ..engine.elements import element_maps
-from ..engine.solvers import SPARSE_LIMIT, SPLU_OPTIONS, check_static, sparse_stiffness
-from ..errors import AnalysisError, IllConditionedWarning, ModelError
+from ..engine.elements import element_maps, ground_forces
+from ..engine.solvers import check_static
+from ..engine.static import solve_stiffness
+from ..errors import AnalysisError, ModelError
 from ..model import coerce
-from ..model.geometry import block_rotation
 from ..model.units import GRAVITY
 from .response import load_resultant, load_vector
 
@@ -202,7 +198,7 @@ def solve_static(system: System, gravity: ArrayLike | None = None,
         (case.name, case.acceleration + (gravity if case.gravity else 0.0), case.loads)
         for case in load_cases]
     rhs = np.column_stack([_load_vector(system, acc, loads) for _, acc, loads in cases])
-    displacements, method = _solve_stiffness(system, rhs)
+    displacements, method = solve_stiffness(system, rhs)
     isolators = system.isolators
     columns, local = element_maps(system)
     stiffness = np.array([iso.stiffness for iso in isolators], dtype=float).reshape(-1, 6, 6)
@@ -212,11 +208,10 @@ def solve_static(system: System, gravity: ArrayLike | None = None,
     deflections = np.einsum("nij,njc->cni", local, padded[columns])
     forces = -np.einsum("nij,cnj->cni", stiffness, deflections)
     grounded = np.array([iso.grounded for iso in isolators], dtype=bool)
-    rotations = np.array([block_rotation(iso.axes) for iso in isolators if iso.grounded],
-                         dtype=float).reshape(-1, 6, 6)
     arms = np.array([iso.force_points[1] for iso in isolators if iso.grounded],
                     dtype=float).reshape(-1, 3)
-    on_ground = -np.einsum("nij,cnj->cni", rotations, forces[:, grounded])
+    on_ground = ground_forces([iso for iso in isolators if iso.grounded],
+                              forces[:, grounded][..., None])[..., 0]
     reactions = on_ground.sum(axis=1)
     reactions[:, 3:] += np.cross(arms[None], on_ground[:, :, :3]).sum(axis=1)
     results = []
@@ -232,34 +227,6 @@ def solve_static(system: System, gravity: ArrayLike | None = None,
                                     ground_reaction=reactions[n], applied=applied,
                                     method=method))
     return tuple(results)
-
-
-def _solve_stiffness(system: System, rhs: NDArray[np.float64]
-                     ) -> tuple[NDArray[np.float64], str]:
-    """``(K^-1 rhs, method)``: a dense symmetric solve, or for models of more than
-    :data:`~vibiso.engine.solvers.SPARSE_LIMIT` DOFs a sparse LU of the sparse ``K``."""
-    singular = AnalysisError("no static equilibrium: the stiffness matrix is numerically "
-                             "singular (its stiffnesses, or their lever arms, span more "
-                             "orders of magnitude than double precision holds)")
-    if system.ndof > SPARSE_LIMIT:
-        stiffness = sparse_stiffness(system)
-        try:
-            lu = scipy.sparse.linalg.splu(stiffness.tocsc(), **SPLU_OPTIONS)
-        except RuntimeError:
-            raise singular from None
-        return lu.solve(rhs), "sparse LU"
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", scipy.linalg.LinAlgWarning)
-        try:
-            displacements = scipy.linalg.solve(assemble(system).stiffness, rhs, assume_a="sym")
-        except np.linalg.LinAlgError:
-            raise singular from None
-    if any(issubclass(w.category, scipy.linalg.LinAlgWarning) for w in caught):
-        warnings.warn(
-            "the stiffness matrix is ill-conditioned (its stiffnesses, or their lever arms, "
-            "span more orders of magnitude than double precision holds): the static "
-            "displacements may have lost digits", IllConditionedWarning, stacklevel=3)
-    return displacements, "dense symmetric"
 
 
 def _flags(iso: Isolator, axial: float, local: NDArray[np.float64]) -> tuple[str, ...]:

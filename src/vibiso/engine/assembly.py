@@ -14,7 +14,7 @@ motions evaluated at its elastic centre instead of at their own points
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal, overload
 
 import numpy as np
 import scipy.sparse
@@ -24,11 +24,8 @@ from ..model.frequency_table import complex_scaling
 from .elements import (
     ElementMap,
     complex_stiffness,
-    element_dynamic_stiffness,
     element_map,
     element_maps,
-    element_stiffness,
-    isolator_gather,
     mount_types,
     type_stiffness,
 )
@@ -36,11 +33,7 @@ from .elements import (
 if TYPE_CHECKING:
     from ..model.system import Isolator, System
 
-# ElementMap, element_map, isolator_gather and the element stiffness live in
-# vibiso.engine.elements; they are re-exported here for existing callers.
-__all__ = ["Matrices", "SparseMatrices", "ElementMap", "assemble", "assemble_sparse",
-           "sparse_matrices", "element_map", "isolator_gather", "element_stiffness",
-           "element_dynamic_stiffness"]
+__all__ = ["Matrices", "SparseMatrices", "assemble"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -112,45 +105,6 @@ def _table_changes(tabled, omega):
     return out
 
 
-def assemble(system: System) -> Matrices:
-    """Assemble the global matrices of ``system``.
-
-    Parameters
-    ----------
-    system : System
-
-    Returns
-    -------
-    Matrices
-    """
-    ndof = system.ndof
-    mass = np.zeros((ndof, ndof))
-    for n, body in enumerate(system.bodies):
-        mass[6 * n:6 * n + 6, 6 * n:6 * n + 6] = body.mass_matrix
-    isolators = system.isolators
-    if isolators:
-        # every element's G^T K G at once, scattered by one bincount per matrix (the
-        # contributions to each entry are summed in isolator order, as a loop would)
-        columns, local = element_maps(system)
-        flat = columns[:, :, None] * ndof + columns[:, None, :]
-        keep = (columns[:, :, None] >= 0) & (columns[:, None, :] >= 0)
-        local_t = local.transpose(0, 2, 1)
-        k = local_t @ np.array([i.stiffness for i in isolators]) @ local
-        c = local_t @ np.array([i.damping for i in isolators]) @ local
-        eta = np.array([i.loss_factor for i in isolators])[:, None, None]
-
-        def scatter(values):
-            return np.bincount(flat[keep], weights=values[keep],
-                               minlength=ndof * ndof).reshape(ndof, ndof)
-
-        stiffness, structural, damping = scatter(k), scatter(eta * k), scatter(c)
-    else:
-        stiffness, structural, damping = (np.zeros((ndof, ndof)) for _ in range(3))
-    tabled = [(iso, element_map(system, iso)) for iso in isolators if iso.table is not None]
-    return Matrices(mass=mass, stiffness=stiffness, structural=structural, damping=damping,
-                    dof_labels=system.dof_labels, tabled=tuple(tabled))
-
-
 @dataclass(frozen=True, eq=False)
 class SparseMatrices:
     """The assembled matrices as scipy CSR, for models too large for dense ones.
@@ -178,50 +132,69 @@ class SparseMatrices:
         return z.tocsc()
 
 
-def sparse_matrices(system: System) -> SparseMatrices:
-    """Assemble ``system`` into :class:`SparseMatrices` (the same element rule as
-    :func:`assemble`): a body couples only to the bodies its isolators join."""
-    rows, cols, mass_values = [], [], []
-    for n, body in enumerate(system.bodies):
-        dofs = np.arange(6 * n, 6 * n + 6)
-        rows.append(np.repeat(dofs, 6))
-        cols.append(np.tile(dofs, 6))
-        mass_values.append(body.mass_matrix.ravel())
-    shape = (system.ndof, system.ndof)
-    mass = scipy.sparse.csr_matrix((np.concatenate(mass_values), (
-        np.concatenate(rows), np.concatenate(cols))), shape=shape)
-    if not system.isolators:
-        empty = scipy.sparse.csr_matrix(shape)
-        return SparseMatrices(mass, empty, empty, empty)
-    columns, local = element_maps(system)  # batched: no Python loop over isolators
-    keep = (columns[:, :, None] >= 0) & (columns[:, None, :] >= 0)
-    e_rows = np.broadcast_to(columns[:, :, None], keep.shape)[keep]
-    e_cols = np.broadcast_to(columns[:, None, :], keep.shape)[keep]
-    local_t = local.transpose(0, 2, 1)
+@overload
+def assemble(system: System, *, sparse: Literal[False] = ...) -> Matrices: ...
+@overload
+def assemble(system: System, *, sparse: Literal[True]) -> SparseMatrices: ...
+def assemble(system: System, *, sparse: bool = False) -> Matrices | SparseMatrices:
+    """Assemble the global matrices of ``system``: the one assembly.
 
-    def total(local_matrices) -> scipy.sparse.csr_matrix:
-        values = (local_t @ local_matrices @ local)[keep]
-        return scipy.sparse.csr_matrix((values, (e_rows, e_cols)), shape=shape)
+    Every matrix is built from the same COO triplets: each body's mass block, and
+    each element's ``G^T K G`` at its :func:`~vibiso.engine.elements.element_maps`
+    columns (the contributions to each entry summed in isolator order).  The
+    dense form scatters them into arrays, the sparse form into CSR matrices; a
+    sparse model never builds the dense one.
 
-    isolators = system.isolators
+    Parameters
+    ----------
+    system : System
+    sparse : bool
+        Return :class:`SparseMatrices` (scipy CSR) instead of dense :class:`Matrices`.
+
+    Returns
+    -------
+    Matrices or SparseMatrices
+    """
+    ndof, isolators = system.ndof, system.isolators
+    nbodies = len(system.bodies)
+    body_dofs = 6 * np.arange(nbodies)[:, None] + np.arange(6)          # (nbodies, 6)
+    mass_rows = np.repeat(body_dofs, 6, axis=1).ravel()
+    mass_cols = np.tile(body_dofs, (1, 6)).ravel()
+    mass_values = np.array([b.mass_matrix for b in system.bodies], dtype=float).ravel()
+    if isolators:
+        columns, local = element_maps(system)  # batched: no Python loop over isolators
+        keep = (columns[:, :, None] >= 0) & (columns[:, None, :] >= 0)
+        rows = np.broadcast_to(columns[:, :, None], keep.shape)[keep]
+        cols = np.broadcast_to(columns[:, None, :], keep.shape)[keep]
+        local_t = local.transpose(0, 2, 1)
+    else:
+        keep = rows = cols = np.zeros(0, dtype=np.intp)
+
+    def build(r, c, values):
+        if sparse:
+            return scipy.sparse.csr_matrix((values, (r, c)), shape=(ndof, ndof))
+        return np.bincount(r * ndof + c, weights=values,
+                           minlength=ndof * ndof).reshape(ndof, ndof)
+
+    def total(local_matrices):
+        if not len(local_matrices):
+            return build(rows[:0], cols[:0], np.zeros(0))
+        return build(rows, cols, (local_t @ local_matrices @ local)[keep])
+
     stiffness = np.array([iso.stiffness for iso in isolators], dtype=float).reshape(-1, 6, 6)
     loss = np.array([iso.loss_factor for iso in isolators], dtype=float)
     damping = np.array([iso.damping for iso in isolators], dtype=float).reshape(-1, 6, 6)
-    tabled = tuple((iso, element_map(system, iso)) for iso in isolators if iso.table is not None)
     static = total(stiffness)
-    if np.all(loss == loss[0]):  # one loss factor: eta K, without a second assembly
+    if len(loss) and np.all(loss == loss[0]):  # one loss factor: eta K, no second scatter
         structural = static * loss[0]
     else:
         structural = total(loss[:, None, None] * stiffness)
-    if not np.any(damping):
-        viscous = scipy.sparse.csr_matrix(shape)
-    else:
-        viscous = total(damping)
-    return SparseMatrices(mass=mass, stiffness=static, structural=structural, damping=viscous,
-                          tabled=tabled)
-
-
-def assemble_sparse(system: System):
-    """Sparse ``(mass, stiffness)`` (scipy CSR) with every isolator's static stiffness."""
-    mats = sparse_matrices(system)
-    return mats.mass, mats.stiffness
+    viscous = total(damping if np.any(damping) else damping[:0])
+    tabled = tuple((iso, element_map(system, n)) for n, iso in enumerate(isolators)
+                   if iso.table is not None)
+    mass = build(mass_rows, mass_cols, mass_values)
+    if sparse:
+        return SparseMatrices(mass=mass, stiffness=static, structural=structural,
+                              damping=viscous, tabled=tabled)
+    return Matrices(mass=mass, stiffness=static, structural=structural, damping=viscous,
+                    dof_labels=system.dof_labels, tabled=tabled)

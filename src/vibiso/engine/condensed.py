@@ -75,8 +75,8 @@ def _element_blocks(system: System, omega: NDArray[np.float64]):
         lambda: np.zeros((len(omega), 6, 6), dtype=complex))
     for n, body in enumerate(system.bodies):
         blocks[n, n] -= omega[:, None, None] ** 2 * body.mass_matrix
-    for iso in system.isolators:
-        emap = element_map(system, iso)
+    for n, iso in enumerate(system.isolators):
+        emap = element_map(system, n)
         stiffness = element_dynamic_stiffness(iso, omega)
         block = np.einsum("ai,fab,bj->fij", emap.local, stiffness, emap.local)
         bodies = [d // 6 for d in emap.dofs[::6]]
@@ -117,7 +117,7 @@ def two_stage_plan(system: System):
         cache["plan"] = None
         return None
     isos = system.isolators
-    maps = [element_map(system, iso) for iso in isos]
+    maps = [element_map(system, n) for n in range(len(isos))]
     g = {"au": [], "iu": [], "il": [], "bl": []}
     a_of, b_of = [], []
     for i in inner:

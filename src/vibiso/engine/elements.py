@@ -2,8 +2,8 @@
 
 Every analysis reaches an isolator through this module:
 
-- :func:`element_map`: the map ``G`` from the DOFs of the bodies it joins to
-  its local deflection, built from one gather rule (:func:`isolator_gather`);
+- :func:`element_maps`: the map ``G`` from the DOFs of the bodies each isolator
+  joins to its local deflection, batched (:func:`element_map`: one isolator's);
   :func:`ground_map`: the same rule for the ground's motion at ``point_b``.
 - :func:`complex_stiffness`: the one formula ``K (1 + i eta sign(w)) + i w C``
   (written for any stiffness, loss and damping matrices, local or assembled);
@@ -14,7 +14,8 @@ Every analysis reaches an isolator through this module:
 - :func:`deflection_map`: ``(6 nisolators, ndof)`` sparse map of every
   isolator's local deflection, and :func:`isolator_forces`: ``-Z_e(w) d``
   batched over isolators and frequencies (one matrix product per mount type);
-  :func:`ground_force_map`: the forces on the foundation observed directly
+  :func:`ground_forces`: the one path from grounded isolators' forces to the
+  foundation's, and :func:`ground_force_map`: those forces observed directly
   in the solve where the element is linear in fixed real maps.
 
 Sign convention, static and dynamic (static
@@ -49,11 +50,12 @@ from ..model.units import hertz
 if TYPE_CHECKING:
     from ..model.system import Isolator, System
 
-__all__ = ["ElementMap", "MountTypes", "isolator_gather", "element_map", "element_maps",
+__all__ = ["ElementMap", "MountTypes", "element_map", "element_maps",
            "element_points", "ground_map",
            "complex_stiffness", "element_stiffness", "element_dynamic_stiffness",
            "mount_types", "type_stiffness", "deflection_map", "isolator_forces",
-           "warn_outside_tables", "GroundForceMap", "ground_force_map"]
+           "warn_outside_tables", "GroundForceMap", "ground_force_map", "ground_forces",
+           "positions", "element_rows"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -72,43 +74,28 @@ class ElementMap:
     local: NDArray[np.float64]
 
 
-def isolator_gather(system: System, isolator: Isolator) -> list[tuple[int, float,
-                                                                      NDArray[np.float64]]]:
-    """How an isolator's deflection is made from body motions.
-
-    Returns
-    -------
-    list of (body_index, sign, transfer)
-        The deflection is ``sum(sign * transfer @ q[body])`` over the entries,
-        ``transfer`` being the (6, 6) :func:`~vibiso.model.geometry.point_transfer`
-        of the point where that body's motion is evaluated: its attachment
-        point for the paper's formulation, the elastic centre for a bushing
-        (:attr:`~vibiso.model.system.Isolator.force_points`).  The ground
-        contributes no entry (see :func:`ground_map`).  A bushing's two
-        transfers then carry the same point, so a rigid motion of both
-        bodies gives no deflection.
-    """
-    out = []
-    on_a, on_b = isolator.force_points
-    for body_name, point, sign in ((isolator.body_a, on_a, 1.0),
-                                   (isolator.body_b, on_b, -1.0)):
-        if body_name in system.body_index:
-            n = system.body_index[body_name]
-            out.append((n, sign, point_transfer(point - system.bodies[n].cog)))
-    return out
-
-
-def element_map(system: System, isolator: Isolator) -> ElementMap:
-    """The isolator's :class:`ElementMap`: its DOFs and local deflection map."""
-    gather = isolator_gather(system, isolator)
-    dofs = np.concatenate([np.arange(6 * n, 6 * n + 6) for n, _, _ in gather])
-    to_local = block_rotation(isolator.axes).T
-    local = np.hstack([sign * to_local @ transfer for _, sign, transfer in gather])
-    return ElementMap(dofs=dofs, local=local)
+def element_map(system: System, isolator: Isolator | int) -> ElementMap:
+    """One isolator's :class:`ElementMap`, its row of :func:`element_maps` without the
+    ground's columns.  ``isolator`` is one of ``system.isolators`` or its index (the
+    index is the quicker: no search)."""
+    if isinstance(isolator, (int, np.integer)):
+        n = int(isolator)
+    else:
+        n = next(k for k, iso in enumerate(system.isolators) if iso is isolator)
+    columns, local = element_maps(system)
+    on = columns[n] >= 0
+    return ElementMap(dofs=columns[n][on], local=local[n][:, on])
 
 
 def element_maps(system: System) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
-    """Every isolator's :func:`element_map`, batched over the isolators.
+    """Every isolator's deflection map, batched over the isolators: the one element map.
+
+    Each body's motion is carried to the point where the isolator acts on it
+    (:attr:`~vibiso.model.system.Isolator.force_points`: its attachment point
+    for the paper's formulation, the elastic centre for a bushing) by
+    :func:`~vibiso.model.geometry.point_transfer` and turned to the isolator's
+    local axes, with the sign +1 for body_a and -1 for body_b; the ground
+    contributes no columns (see :func:`ground_map`).
 
     Returns
     -------
@@ -311,17 +298,34 @@ def warn_outside_tables(isolators: tuple[Isolator, ...] | list[Isolator],
 
 # --- deflections and forces of many isolators ------------------------------------
 
+def positions(system: System, isolators: tuple[Isolator, ...] | list[Isolator]
+              ) -> NDArray[np.intp]:
+    """The index in ``system.isolators`` of each of ``isolators`` (the same objects)."""
+    where = {id(iso): k for k, iso in enumerate(system.isolators)}
+    return np.array([where[id(iso)] for iso in isolators], dtype=np.intp)
+
+
+def element_rows(columns: NDArray[np.intp], blocks: NDArray[np.float64], ndof: int
+                 ) -> scipy.sparse.csr_matrix:
+    """``(nrows * n, ndof)`` sparse matrix of ``n`` isolators' row blocks ``(n, nrows, 12)``
+    of :func:`element_maps` shape (a map ``G_e``, or ``R_e G_e``, ``B K_e G_e``), placed at
+    their ``(n, 12)`` ``columns`` (the ground's, -1, dropped)."""
+    n, height = blocks.shape[:2]
+    keep = np.broadcast_to(columns[:, None, :] >= 0, blocks.shape)
+    rows = np.broadcast_to(np.arange(height * n).reshape(n, height, 1), blocks.shape)
+    cols = np.broadcast_to(columns[:, None, :], blocks.shape)
+    return scipy.sparse.csr_matrix((blocks[keep], (rows[keep], cols[keep])),
+                                   shape=(height * n, ndof))
+
+
 def deflection_map(system: System, isolators: tuple[Isolator, ...] | list[Isolator]
                    ) -> scipy.sparse.csr_matrix:
     """``(6 nisolators, ndof)`` sparse: the local deflections ``G q`` of ``isolators``."""
-    maps = [element_map(system, iso) for iso in isolators]
-    if not maps:
+    if not len(isolators):
         return scipy.sparse.csr_matrix((0, system.ndof))
-    values = np.concatenate([m.local.ravel() for m in maps])
-    rows = np.concatenate([np.repeat(np.arange(6 * n, 6 * n + 6), len(m.dofs))
-                           for n, m in enumerate(maps)])
-    cols = np.concatenate([np.tile(m.dofs, 6) for m in maps])
-    return scipy.sparse.csr_matrix((values, (rows, cols)), shape=(6 * len(maps), system.ndof))
+    columns, local = element_maps(system)
+    chosen = positions(system, isolators)
+    return element_rows(columns[chosen], local[chosen], system.ndof)
 
 
 def isolator_forces(isolators: tuple[Isolator, ...] | list[Isolator],
@@ -390,14 +394,33 @@ class GroundForceMap:
         if len(self.tabled):
             tabled = [self.isolators[n] for n in self.tabled]
             on_a = isolator_forces(tabled, omega, blocks[:, n_plain + n_damped:])
-            rotations = np.array([block_rotation(iso.axes) for iso in tabled])
-            # a real rotation times a complex force: one real product on the float views
-            # (real and imaginary parts as columns; a mixed real-complex product is slow)
             if len(self.tabled) == len(self.isolators):  # no gather, no temporaries
-                np.matmul(rotations[None], on_a.view(float), out=out.view(float))
-                return np.negative(out, out=out)
-            out[:, self.tabled] = -(rotations[None] @ on_a.view(float)).view(complex)
+                return ground_forces(tabled, on_a, out=out)
+            out[:, self.tabled] = ground_forces(tabled, on_a)
         return out
+
+
+def ground_forces(grounded: tuple[Isolator, ...] | list[Isolator], on_a: NDArray,
+                  out: NDArray | None = None) -> NDArray:
+    """``(..., ngrounded, 6, nloads)`` global forces on the foundation of grounded isolators
+    from their local forces on body_a, ``on_a`` of the same shape (real or complex): the
+    opposite force, ``-B f``, turned to global axes by each isolator's rotation ``B``.
+
+    The one path from an isolator's force to the foundation's: statics, the load
+    responses and :class:`GroundForceMap` (its tabled isolators) all finish here.
+    """
+    rotations = np.array([block_rotation(iso.axes) for iso in grounded],
+                         dtype=float).reshape(-1, 6, 6)
+    on_a = np.ascontiguousarray(on_a)
+    if out is None:
+        out = np.empty(on_a.shape, dtype=on_a.dtype)
+    if on_a.dtype.kind == "c":
+        # a real rotation times a complex force: one real product on the float views
+        # (real and imaginary parts as columns; a mixed real-complex product is slow)
+        np.matmul(rotations, on_a.view(float), out=out.view(float))
+    else:
+        np.matmul(rotations, on_a, out=out)
+    return np.negative(out, out=out)
 
 
 def ground_force_map(system: System, grounded: tuple[Isolator, ...] | list[Isolator]
@@ -408,14 +431,17 @@ def ground_force_map(system: System, grounded: tuple[Isolator, ...] | list[Isola
     damped = np.array([n for n in plain if np.any(grounded[n].damping)], dtype=np.intp)
     tabled = np.array([n for n, iso in enumerate(grounded) if iso.table is not None],
                       dtype=np.intp)
-    maps = [element_map(system, iso) for iso in grounded]
-    rows = [(maps[n], block_rotation(grounded[n].axes) @ grounded[n].stiffness) for n in plain]
-    rows += [(maps[n], block_rotation(grounded[n].axes) @ grounded[n].damping) for n in damped]
-    rows += [(maps[n], np.eye(6)) for n in tabled]
-    values = np.concatenate([(left @ m.local).ravel() for m, left in rows])
-    r = np.concatenate([np.repeat(np.arange(6 * k, 6 * k + 6), len(m.dofs))
-                        for k, (m, _) in enumerate(rows)])
-    c = np.concatenate([np.tile(m.dofs, 6) for m, _ in rows])
-    observe = scipy.sparse.csr_matrix((values, (r, c)), shape=(6 * len(rows), system.ndof))
+    columns, local = element_maps(system)
+    chosen = positions(system, grounded)
+    columns, local = columns[chosen], local[chosen]
+    rotations = np.array([block_rotation(iso.axes) for iso in grounded],
+                         dtype=float).reshape(-1, 6, 6)
+    stiffness = np.array([iso.stiffness for iso in grounded], dtype=float).reshape(-1, 6, 6)
+    damping = np.array([iso.damping for iso in grounded], dtype=float).reshape(-1, 6, 6)
+    blocks = np.concatenate([rotations[plain] @ stiffness[plain] @ local[plain],
+                             rotations[damped] @ damping[damped] @ local[damped],
+                             local[tabled]])
+    order = np.concatenate([plain, damped, tabled])
+    observe = element_rows(columns[order], blocks, system.ndof)
     return GroundForceMap(observe=observe, isolators=grounded, plain=plain, damped=damped,
                           tabled=tabled)

@@ -31,8 +31,9 @@ from ..errors import AnalysisError, RepeatedModeWarning, RigidBodyModeWarning, d
 from ..model.geometry import point_transfer
 from ..model.labels import DOF_NAMES
 from ..model.units import hertz
-from .assembly import assemble, element_map
+from .assembly import assemble
 from .describe import describe_mode
+from .elements import element_maps
 from .rigid import (
     LDL_OPTIONS,
     RigidMotions,
@@ -316,9 +317,8 @@ def _sparse_modes(system: System, n: int | None, fmax: float | None):
     model small enough for the dense solver."""
     from scipy.sparse.linalg import ArpackError, eigsh
 
-    from .assembly import assemble_sparse
-
-    mass, stiffness = assemble_sparse(system)
+    mats = assemble(system, sparse=True)
+    mass, stiffness = mats.mass, mats.stiffness
     rigid = rigid_motions(system)
     nrigid = len(rigid)
     limit = system.ndof - 1
@@ -519,9 +519,10 @@ def strain_energy(system: System, modes: Modes) -> NDArray[np.float64]:
     rigid-body mode's column is zero.
     """
     energy = np.empty((len(system.isolators), len(modes)))
+    columns, local = element_maps(system)
     for n, iso in enumerate(system.isolators):
-        emap = element_map(system, iso)
-        d = emap.local @ modes.shapes[emap.dofs]
+        on = columns[n] >= 0
+        d = local[n][:, on] @ modes.shapes[columns[n][on]]
         energy[n] = np.einsum("ik,ij,jk->k", d, iso.stiffness, d)
     total = energy.sum(axis=0)
     return np.divide(energy, total, out=np.zeros_like(energy), where=total > 0)

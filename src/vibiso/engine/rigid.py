@@ -39,7 +39,7 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 
-from .elements import element_maps, element_points
+from .elements import element_maps, element_points, element_rows
 
 if TYPE_CHECKING:
     import scipy.sparse
@@ -146,31 +146,6 @@ def _unscale(scale: float) -> NDArray[np.float64]:
     return np.array((1.0, 1.0, 1.0, inverse, inverse, inverse))
 
 
-def _skew_batch(r: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``(n, 3, 3)`` cross-product matrices of the rows of ``r``."""
-    out = np.zeros((len(r), 3, 3))
-    out[:, 0, 1], out[:, 0, 2] = -r[:, 2], r[:, 1]
-    out[:, 1, 0], out[:, 1, 2] = r[:, 2], -r[:, 0]
-    out[:, 2, 0], out[:, 2, 1] = -r[:, 1], r[:, 0]
-    return out
-
-
-def _element_maps(system: System):
-    """Every isolator's deflection map, batched.
-
-    Returns
-    -------
-    bodies : (n, 2) int ndarray
-        Body index of each side; -1 for the ground.
-    local : (n, 6, 12) ndarray
-        ``d_local = local @ [q_a; q_b]`` (the ground side's columns are zero);
-        the same map as :func:`vibiso.engine.assembly.element_map`.
-    """
-    columns, local = element_maps(system)  # the element layer's maps, cached per system
-    bodies = np.where(columns[:, [0, 6]] >= 0, columns[:, [0, 6]] // 6, -1)
-    return bodies, local
-
-
 def _element_roots(system: System, scale: float, reference_hz: float | None = None):
     """Each isolator's stiffness square root and stiff directions.
 
@@ -211,14 +186,6 @@ def _element_roots(system: System, scale: float, reference_hz: float | None = No
     return roots, directions, softest
 
 
-def _columns(bodies: NDArray[np.intp]) -> NDArray[np.intp]:
-    """``(n, 12)`` the global DOF of each column of the element maps (-1: ground)."""
-    base = np.where(bodies >= 0, 6 * bodies, -1)
-    offsets = np.arange(6)
-    cols = np.concatenate([base[:, :1] + offsets, base[:, 1:] + offsets], axis=1)
-    return np.where(np.repeat(bodies >= 0, 6, axis=1), cols, -1)
-
-
 def stiffness_root(system: System, reference_hz: float | None = None) -> scipy.sparse.csr_matrix:
     """A square root ``B`` of the stiffness matrix: ``K = B.T @ B``.
 
@@ -242,9 +209,9 @@ def stiffness_root(system: System, reference_hz: float | None = None) -> scipy.s
     """
     if not system.isolators:
         return _sparse().csr_matrix((0, system.ndof))
-    bodies, local = _element_maps(system)
+    columns, local = element_maps(system)
     roots, _, _ = _element_roots(system, length_scale(system), reference_hz)
-    return _root_rows(system, bodies, local, roots)
+    return element_rows(columns, roots @ local, system.ndof)
 
 
 def _groups(system: System, bodies: NDArray[np.intp]):
@@ -355,10 +322,12 @@ def rigid_motions(system: System) -> RigidMotions:
     nbodies = len(system.bodies)
     scale = length_scale(system)
     if system.isolators:
-        bodies, local = _element_maps(system)
+        columns, local = element_maps(system)
+        bodies, _ = element_points(system)
         roots, directions, softest = _element_roots(system, scale)
     else:
         bodies, local = np.zeros((0, 2), dtype=np.intp), np.zeros((0, 6, 12))
+        columns = np.zeros((0, 12), dtype=np.intp)
         roots = directions = np.zeros((0, 6, 6))
         softest = np.zeros(0)
     labels = _groups(system, bodies)
@@ -366,10 +335,9 @@ def rigid_motions(system: System) -> RigidMotions:
     unscale = np.tile(_unscale(scale), 2)
     dimensionless = local * unscale[None, None, :]
     blocks = dimensionless.transpose(0, 2, 1) @ directions @ dimensionless  # (n, 12, 12)
-    cols = _columns(bodies)
     # Each block entry's place in the (ndof, ndof) matrix, flattened; the ground's are -1.
-    flat = cols[:, :, None] * ndof + cols[:, None, :]
-    keep = (cols[:, :, None] >= 0) & (cols[:, None, :] >= 0)
+    flat = columns[:, :, None] * ndof + columns[:, None, :]
+    keep = (columns[:, :, None] >= 0) & (columns[:, None, :] >= 0)
     if ndof <= DENSE_GROUP_DOFS:
         # summed in the order of the entries, as np.add.at would, but in one pass
         matrix = np.bincount(flat[keep], weights=blocks[keep],
@@ -396,7 +364,7 @@ def rigid_motions(system: System) -> RigidMotions:
         if free.shape[1]:
             free = free * np.tile(unscale[:6], len(members))[:, None]  # back to radians
             if root_rows is None:
-                root_rows = _root_rows(system, bodies, local, roots)
+                root_rows = element_rows(columns, roots @ local, system.ndof)
             free = _energy_filter(system, root_rows, dofs, free, softest[in_group], members)
         count = free.shape[1]
         whole = _whole_motions(system, members, free) if count else 0
@@ -407,18 +375,6 @@ def rigid_motions(system: System) -> RigidMotions:
             basis_parts.append(embedded)
     basis = np.hstack(basis_parts) if basis_parts else np.zeros((ndof, 0))
     return RigidMotions(basis=basis, groups=tuple(groups))
-
-
-def _root_rows(system, bodies, local, roots):
-    """The stiffness root ``B`` as a sparse matrix (see :func:`stiffness_root`)."""
-    rows = roots @ local
-    cols = _columns(bodies)
-    n = len(bodies)
-    row_index = np.broadcast_to(np.arange(6 * n).reshape(n, 6, 1), rows.shape)
-    col_index = np.broadcast_to(cols[:, None, :], rows.shape)
-    keep = col_index >= 0
-    return _sparse().csr_matrix((rows[keep], (row_index[keep], col_index[keep])),
-                                   shape=(6 * n, system.ndof))
 
 
 def _energy_filter(system, root_rows, dofs, free, softest, members):

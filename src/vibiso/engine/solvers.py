@@ -61,16 +61,14 @@ from numpy.typing import NDArray
 
 from ..errors import AnalysisError
 from ..model.units import angular, hertz
-from .assembly import assemble, sparse_matrices
+from .assembly import assemble
 from .condensed import (
     CHUNK_ENTRIES,
     condensable,
     loads_at,
-    mount_groups,
     observe_outputs,
     outer_positions,
     solve_condensed,
-    two_stage_plan,
 )
 from .elements import complex_stiffness, warn_outside_tables
 from .modes import solve_eigenpairs
@@ -81,8 +79,6 @@ if TYPE_CHECKING:
 
 __all__ = ["METHODS", "CHUNK_ENTRIES", "SPARSE_LIMIT", "SPLU_OPTIONS", "choose_method", "solve",
            "check_static", "check_resonance", "sparse_stiffness"]
-# the condensed path's plan and mount groups, under the names the tests use
-_two_stage_plan, _mount_groups = two_stage_plan, mount_groups
 
 METHODS = ("auto", "direct", "modal", "complex-modal", "condensed", "sparse")
 #: Above this many DOFs, ``"auto"`` uses the sparse LU unless the model condenses.
@@ -435,7 +431,7 @@ def _sparse_matrices(system: System):
     """The sparse matrices of ``system``, assembled once per system."""
     cache = system.__dict__.setdefault("_solver_cache", {})
     if "sparse" not in cache:
-        cache["sparse"] = sparse_matrices(system)
+        cache["sparse"] = assemble(system, sparse=True)
     return cache["sparse"]
 
 

@@ -285,7 +285,7 @@ class Isolator:
 
         ``(point_a, point_b)`` for the paper's formulation, the elastic centre
         twice for a bushing (``elastic_centre``, or the midpoint of
-        ``point_a`` and ``point_b``).  :func:`vibiso.engine.assembly.isolator_gather`
+        ``point_a`` and ``point_b``).  :func:`vibiso.engine.elements.element_maps`
         evaluates each body's motion at its point; transmitted forces and the
         static ground reaction are reported at ``on_b``.
         """

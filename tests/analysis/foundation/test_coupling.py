@@ -22,7 +22,7 @@ from vibiso.analysis.foundation.insertion import (
     rigid_insertion_loss,
 )
 from vibiso.analysis.foundation.plate import plate_point_mobility
-from vibiso.engine.assembly import element_map, element_stiffness
+from vibiso.engine.elements import element_map, element_stiffness
 from vibiso.errors import AnalysisError, ModelError
 from vibiso.io.foundation_csv import read_foundation_csv
 from vibiso.io.foundation_uff import read_foundation_uff

@@ -21,7 +21,7 @@ from vibiso.analysis.foundation import (
     insertion_loss,
 )
 from vibiso.analysis.foundation.base import Foundation
-from vibiso.engine.assembly import element_map, element_stiffness
+from vibiso.engine.elements import element_map, element_stiffness
 from vibiso.errors import AnalysisError, ModelError
 from vibiso.model.geometry import block_rotation, point_transfer
 

@@ -46,8 +46,9 @@ import scipy.sparse.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from ...engine import elements
-from ...engine.assembly import assemble, sparse_matrices
+from ...engine.assembly import assemble
 from ...engine.modes import DENSE_LIMIT, Modes, solve_modes
+from ...engine.static import solve_stiffness
 from ...errors import AnalysisError, ModelError, ShockBasisWarning, did_you_mean
 from ...model import coerce
 from ...model.geometry import point_transfer
@@ -359,7 +360,7 @@ def shock_response(system: System, excitation: Pulse | Record,
         modes = solve_modes(system)
     phi, omega = modes.shapes, angular(modes.frequencies_hz)
     complete = phi.shape[1] == system.ndof
-    mats = assemble(system) if system.ndof <= DENSE_LIMIT else sparse_matrices(system)
+    mats = assemble(system, sparse=system.ndof > DENSE_LIMIT)
     inv_root = np.where(omega > 0, 1 / np.sqrt(np.where(omega > 0, omega, 1.0)), 0.0)
     hysteretic = inv_root[:, None] * (phi.T @ (mats.structural @ phi)) * inv_root[None, :]
     D = phi.T @ (mats.damping @ phi) + hysteretic
@@ -400,15 +401,13 @@ def shock_response(system: System, excitation: Pulse | Record,
         if not complete:
             # the modes left out respond quasi-statically, and their part of the rigid
             # motion moves with the foundation
-            if scipy.sparse.issparse(mats.stiffness):
-                solve = scipy.sparse.linalg.splu(mats.stiffness.tocsc()).solve
-            else:
-                factors = scipy.linalg.cho_factor(mats.stiffness)
-                solve = lambda b: scipy.linalg.cho_solve(factors, b)  # noqa: E731 (one use)
-            for vector, history in ((load, s), (-b_k, travel), (-b_c, speed)):
-                if np.any(vector):
-                    residual = solve(vector) - phi @ ((phi.T @ vector) / omega ** 2)
-                    z += np.outer(history, residual)
+            parts = [(vector, history) for vector, history in
+                     ((load, s), (-b_k, travel), (-b_c, speed)) if np.any(vector)]
+            vectors = np.column_stack([vector for vector, _ in parts])
+            static, _ = solve_stiffness(system, vectors)
+            for (vector, history), solved in zip(parts, static.T):
+                residual = solved - phi @ ((phi.T @ vector) / omega ** 2)
+                z += np.outer(history, residual)
             acc += np.outer(s, r - phi @ (phi.T @ _mass_times(system, r)))
             label = f"modal ({phi.shape[1]} of {system.ndof} modes, static correction)"
     else:
