@@ -33,7 +33,7 @@ from .elements import (
 if TYPE_CHECKING:
     from ..model.system import Isolator, System
 
-__all__ = ["Matrices", "SparseMatrices", "assemble"]
+__all__ = ["Matrices", "SparseMatrices", "assemble", "scatter"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -155,31 +155,19 @@ def assemble(system: System, *, sparse: bool = False) -> Matrices | SparseMatric
     -------
     Matrices or SparseMatrices
     """
-    ndof, isolators = system.ndof, system.isolators
+    isolators = system.isolators
     nbodies = len(system.bodies)
     body_dofs = 6 * np.arange(nbodies)[:, None] + np.arange(6)          # (nbodies, 6)
-    mass_rows = np.repeat(body_dofs, 6, axis=1).ravel()
-    mass_cols = np.tile(body_dofs, (1, 6)).ravel()
-    mass_values = np.array([b.mass_matrix for b in system.bodies], dtype=float).ravel()
-    if isolators:
-        columns, local = element_maps(system)  # batched: no Python loop over isolators
-        keep = (columns[:, :, None] >= 0) & (columns[:, None, :] >= 0)
-        rows = np.broadcast_to(columns[:, :, None], keep.shape)[keep]
-        cols = np.broadcast_to(columns[:, None, :], keep.shape)[keep]
-        local_t = local.transpose(0, 2, 1)
-    else:
-        keep = rows = cols = np.zeros(0, dtype=np.intp)
-
-    def build(r, c, values):
-        if sparse:
-            return scipy.sparse.csr_matrix((values, (r, c)), shape=(ndof, ndof))
-        return np.bincount(r * ndof + c, weights=values,
-                           minlength=ndof * ndof).reshape(ndof, ndof)
+    mass = _build(system.ndof, np.repeat(body_dofs, 6, axis=1).ravel(),
+                  np.tile(body_dofs, (1, 6)).ravel(),
+                  np.array([b.mass_matrix for b in system.bodies], dtype=float).ravel(), sparse)
+    triplets = _triplets(system)
+    _, local = element_maps(system) if isolators else (None, np.zeros((0, 6, 12)))
+    local_t = local.transpose(0, 2, 1)
 
     def total(local_matrices):
-        if not len(local_matrices):
-            return build(rows[:0], cols[:0], np.zeros(0))
-        return build(rows, cols, (local_t @ local_matrices @ local)[keep])
+        blocks = local_t @ local_matrices @ local if len(local_matrices) else local_matrices
+        return scatter(system, blocks, sparse=sparse, triplets=triplets)
 
     stiffness = np.array([iso.stiffness for iso in isolators], dtype=float).reshape(-1, 6, 6)
     loss = np.array([iso.loss_factor for iso in isolators], dtype=float)
@@ -192,9 +180,47 @@ def assemble(system: System, *, sparse: bool = False) -> Matrices | SparseMatric
     viscous = total(damping if np.any(damping) else damping[:0])
     tabled = tuple((iso, element_map(system, n)) for n, iso in enumerate(isolators)
                    if iso.table is not None)
-    mass = build(mass_rows, mass_cols, mass_values)
     if sparse:
         return SparseMatrices(mass=mass, stiffness=static, structural=structural,
                               damping=viscous, tabled=tabled)
     return Matrices(mass=mass, stiffness=static, structural=structural, damping=viscous,
                     dof_labels=system.dof_labels, tabled=tabled)
+
+
+def scatter(system: System, blocks: NDArray[np.float64], *, sparse: bool = False,
+            triplets: tuple[NDArray, NDArray, NDArray] | None = None):
+    """``(ndof, ndof)`` the element matrices ``blocks`` ``(nisolators, 12, 12)``, in the
+    columns of :func:`~vibiso.engine.elements.element_maps` (the ground's dropped),
+    summed in isolator order: an ndarray, or scipy CSR with ``sparse``.
+
+    The assembly's one scatter: :func:`assemble` sums ``G^T K G`` with it, the rigid-body
+    search its direction matrix and the tangent its derivatives.  ``triplets`` are
+    ``_triplets(system)``, when already known.
+    """
+    if not len(blocks):  # no element (or, for the zero damping, none asked for)
+        empty = np.zeros(0, dtype=np.intp)
+        return _build(system.ndof, empty, empty, np.zeros(0), sparse)
+    keep, rows, cols = _triplets(system) if triplets is None else triplets
+    return _build(system.ndof, rows, cols, blocks[keep], sparse)
+
+
+def _triplets(system: System) -> tuple[NDArray, NDArray, NDArray]:
+    """``(keep, rows, cols)``: which entries of the ``(nisolators, 12, 12)`` element
+    blocks fall on a body's DOF, and their rows and columns in the global matrices."""
+    if not system.isolators:
+        empty = np.zeros(0, dtype=np.intp)
+        return np.zeros((0, 12, 12), dtype=bool), empty, empty
+    columns, _ = element_maps(system)
+    keep = (columns[:, :, None] >= 0) & (columns[:, None, :] >= 0)
+    rows = np.broadcast_to(columns[:, :, None], keep.shape)[keep]
+    cols = np.broadcast_to(columns[:, None, :], keep.shape)[keep]
+    return keep, rows, cols
+
+
+def _build(ndof: int, rows: NDArray[np.intp], cols: NDArray[np.intp],
+           values: NDArray[np.float64], sparse: bool):
+    """COO triplets summed into a dense ``(ndof, ndof)`` array or a CSR matrix."""
+    if sparse:
+        return scipy.sparse.csr_matrix((values, (rows, cols)), shape=(ndof, ndof))
+    return np.bincount(rows * ndof + cols, weights=values,
+                       minlength=ndof * ndof).reshape(ndof, ndof)

@@ -39,6 +39,7 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 
+from .assembly import scatter
 from .elements import element_maps, element_points, element_rows
 
 if TYPE_CHECKING:
@@ -335,16 +336,7 @@ def rigid_motions(system: System) -> RigidMotions:
     unscale = np.tile(_unscale(scale), 2)
     dimensionless = local * unscale[None, None, :]
     blocks = dimensionless.transpose(0, 2, 1) @ directions @ dimensionless  # (n, 12, 12)
-    # Each block entry's place in the (ndof, ndof) matrix, flattened; the ground's are -1.
-    flat = columns[:, :, None] * ndof + columns[:, None, :]
-    keep = (columns[:, :, None] >= 0) & (columns[:, None, :] >= 0)
-    if ndof <= DENSE_GROUP_DOFS:
-        # summed in the order of the entries, as np.add.at would, but in one pass
-        matrix = np.bincount(flat[keep], weights=blocks[keep],
-                             minlength=ndof * ndof).reshape(ndof, ndof)
-    else:
-        rows_i, cols_i = np.divmod(flat[keep], ndof)
-        matrix = _sparse().csr_matrix((blocks[keep], (rows_i, cols_i)), shape=(ndof, ndof))
+    matrix = scatter(system, blocks, sparse=ndof > DENSE_GROUP_DOFS)
     root_rows = None
     basis_parts, groups = [], []
     element_group = labels[bodies[:, 0]] if len(bodies) else np.zeros(0, dtype=np.intp)

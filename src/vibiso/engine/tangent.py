@@ -32,6 +32,7 @@ from numpy.typing import NDArray
 from ..model.frequency_table import complex_scaling
 from ..model.geometry import block_rotation, skew
 from ..model.units import hertz
+from .assembly import scatter
 from .elements import element_maps, element_points, mount_types, type_stiffness
 
 if TYPE_CHECKING:
@@ -136,11 +137,7 @@ def local_map_derivatives(system: System, tangent: SystemTangent) -> NDArray[np.
 def _scatter(system: System, values: NDArray[np.float64]) -> NDArray[np.float64]:
     """``(npar, ndof, ndof)``: element matrices ``(npar, nisolators, 12, 12)`` summed."""
     ndof = system.ndof
-    columns, _ = element_maps(system)
-    flat = columns[:, :, None] * ndof + columns[:, None, :]
-    keep = (columns[:, :, None] >= 0) & (columns[:, None, :] >= 0)
-    return np.array([np.bincount(flat[keep], weights=v[keep], minlength=ndof * ndof)
-                     .reshape(ndof, ndof) for v in values]).reshape(-1, ndof, ndof)
+    return np.array([scatter(system, v) for v in values]).reshape(-1, ndof, ndof)
 
 
 def _congruence_derivative(local, dlocal, matrix, dmatrix):
