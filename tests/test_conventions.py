@@ -30,7 +30,8 @@ FREQ = np.array([0.5, 2.0, 9.0, 30.0])
 #: parts of a result (``IsolatorLoads`` is one isolator of a ``StaticResult``).
 #: They have no ``method`` (docs/develop.md, "Arrays, units and results").
 NOT_SOLVER_RESULTS = {
-    "System", "RigidBody", "Isolator", "FrequencyTable", "Matrices", "ElementMap",
+    "System", "RigidBody", "Isolator", "FrequencyTable", "Matrices", "SparseMatrices",
+    "ElementMap",
     "LoadCase", "IsolatorLoads", "Forcing", "PointLoad", "Unbalance", "EngineOrder",
     "BaseMotion", "Foundation", "FoundationModel",
     "Pulse", "Record",  # shock excitations a user builds (or reads with read_record)
