@@ -14,7 +14,7 @@ motions evaluated at its elastic centre instead of at their own points
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal, overload
 
 import numpy as np
 import scipy.sparse
@@ -24,11 +24,8 @@ from ..model.frequency_table import complex_scaling
 from .elements import (
     ElementMap,
     complex_stiffness,
-    element_dynamic_stiffness,
     element_map,
     element_maps,
-    element_stiffness,
-    isolator_gather,
     mount_types,
     type_stiffness,
 )
@@ -36,11 +33,7 @@ from .elements import (
 if TYPE_CHECKING:
     from ..model.system import Isolator, System
 
-# ElementMap, element_map, isolator_gather and the element stiffness live in
-# vibiso.engine.elements; they are re-exported here for existing callers.
-__all__ = ["Matrices", "SparseMatrices", "ElementMap", "assemble", "assemble_sparse",
-           "sparse_matrices", "element_map", "isolator_gather", "element_stiffness",
-           "element_dynamic_stiffness"]
+__all__ = ["Matrices", "SparseMatrices", "assemble", "scatter"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -112,45 +105,6 @@ def _table_changes(tabled, omega):
     return out
 
 
-def assemble(system: System) -> Matrices:
-    """Assemble the global matrices of ``system``.
-
-    Parameters
-    ----------
-    system : System
-
-    Returns
-    -------
-    Matrices
-    """
-    ndof = system.ndof
-    mass = np.zeros((ndof, ndof))
-    for n, body in enumerate(system.bodies):
-        mass[6 * n:6 * n + 6, 6 * n:6 * n + 6] = body.mass_matrix
-    isolators = system.isolators
-    if isolators:
-        # every element's G^T K G at once, scattered by one bincount per matrix (the
-        # contributions to each entry are summed in isolator order, as a loop would)
-        columns, local = element_maps(system)
-        flat = columns[:, :, None] * ndof + columns[:, None, :]
-        keep = (columns[:, :, None] >= 0) & (columns[:, None, :] >= 0)
-        local_t = local.transpose(0, 2, 1)
-        k = local_t @ np.array([i.stiffness for i in isolators]) @ local
-        c = local_t @ np.array([i.damping for i in isolators]) @ local
-        eta = np.array([i.loss_factor for i in isolators])[:, None, None]
-
-        def scatter(values):
-            return np.bincount(flat[keep], weights=values[keep],
-                               minlength=ndof * ndof).reshape(ndof, ndof)
-
-        stiffness, structural, damping = scatter(k), scatter(eta * k), scatter(c)
-    else:
-        stiffness, structural, damping = (np.zeros((ndof, ndof)) for _ in range(3))
-    tabled = [(iso, element_map(system, iso)) for iso in isolators if iso.table is not None]
-    return Matrices(mass=mass, stiffness=stiffness, structural=structural, damping=damping,
-                    dof_labels=system.dof_labels, tabled=tuple(tabled))
-
-
 @dataclass(frozen=True, eq=False)
 class SparseMatrices:
     """The assembled matrices as scipy CSR, for models too large for dense ones.
@@ -178,50 +132,95 @@ class SparseMatrices:
         return z.tocsc()
 
 
-def sparse_matrices(system: System) -> SparseMatrices:
-    """Assemble ``system`` into :class:`SparseMatrices` (the same element rule as
-    :func:`assemble`): a body couples only to the bodies its isolators join."""
-    rows, cols, mass_values = [], [], []
-    for n, body in enumerate(system.bodies):
-        dofs = np.arange(6 * n, 6 * n + 6)
-        rows.append(np.repeat(dofs, 6))
-        cols.append(np.tile(dofs, 6))
-        mass_values.append(body.mass_matrix.ravel())
-    shape = (system.ndof, system.ndof)
-    mass = scipy.sparse.csr_matrix((np.concatenate(mass_values), (
-        np.concatenate(rows), np.concatenate(cols))), shape=shape)
-    if not system.isolators:
-        empty = scipy.sparse.csr_matrix(shape)
-        return SparseMatrices(mass, empty, empty, empty)
-    columns, local = element_maps(system)  # batched: no Python loop over isolators
-    keep = (columns[:, :, None] >= 0) & (columns[:, None, :] >= 0)
-    e_rows = np.broadcast_to(columns[:, :, None], keep.shape)[keep]
-    e_cols = np.broadcast_to(columns[:, None, :], keep.shape)[keep]
+@overload
+def assemble(system: System, *, sparse: Literal[False] = ...) -> Matrices: ...
+@overload
+def assemble(system: System, *, sparse: Literal[True]) -> SparseMatrices: ...
+def assemble(system: System, *, sparse: bool = False) -> Matrices | SparseMatrices:
+    """Assemble the global matrices of ``system``: the one assembly.
+
+    Every matrix is built from the same COO triplets: each body's mass block, and
+    each element's ``G^T K G`` at its :func:`~vibiso.engine.elements.element_maps`
+    columns (the contributions to each entry summed in isolator order).  The
+    dense form scatters them into arrays, the sparse form into CSR matrices; a
+    sparse model never builds the dense one.
+
+    Parameters
+    ----------
+    system : System
+    sparse : bool
+        Return :class:`SparseMatrices` (scipy CSR) instead of dense :class:`Matrices`.
+
+    Returns
+    -------
+    Matrices or SparseMatrices
+    """
+    isolators = system.isolators
+    nbodies = len(system.bodies)
+    body_dofs = 6 * np.arange(nbodies)[:, None] + np.arange(6)          # (nbodies, 6)
+    mass = _build(system.ndof, np.repeat(body_dofs, 6, axis=1).ravel(),
+                  np.tile(body_dofs, (1, 6)).ravel(),
+                  np.array([b.mass_matrix for b in system.bodies], dtype=float).ravel(), sparse)
+    triplets = _triplets(system)
+    _, local = element_maps(system) if isolators else (None, np.zeros((0, 6, 12)))
     local_t = local.transpose(0, 2, 1)
 
-    def total(local_matrices) -> scipy.sparse.csr_matrix:
-        values = (local_t @ local_matrices @ local)[keep]
-        return scipy.sparse.csr_matrix((values, (e_rows, e_cols)), shape=shape)
+    def total(local_matrices):
+        blocks = local_t @ local_matrices @ local if len(local_matrices) else local_matrices
+        return scatter(system, blocks, sparse=sparse, triplets=triplets)
 
-    isolators = system.isolators
     stiffness = np.array([iso.stiffness for iso in isolators], dtype=float).reshape(-1, 6, 6)
     loss = np.array([iso.loss_factor for iso in isolators], dtype=float)
     damping = np.array([iso.damping for iso in isolators], dtype=float).reshape(-1, 6, 6)
-    tabled = tuple((iso, element_map(system, iso)) for iso in isolators if iso.table is not None)
     static = total(stiffness)
-    if np.all(loss == loss[0]):  # one loss factor: eta K, without a second assembly
+    if len(loss) and np.all(loss == loss[0]):  # one loss factor: eta K, no second scatter
         structural = static * loss[0]
     else:
         structural = total(loss[:, None, None] * stiffness)
-    if not np.any(damping):
-        viscous = scipy.sparse.csr_matrix(shape)
-    else:
-        viscous = total(damping)
-    return SparseMatrices(mass=mass, stiffness=static, structural=structural, damping=viscous,
-                          tabled=tabled)
+    viscous = total(damping if np.any(damping) else damping[:0])
+    tabled = tuple((iso, element_map(system, n)) for n, iso in enumerate(isolators)
+                   if iso.table is not None)
+    if sparse:
+        return SparseMatrices(mass=mass, stiffness=static, structural=structural,
+                              damping=viscous, tabled=tabled)
+    return Matrices(mass=mass, stiffness=static, structural=structural, damping=viscous,
+                    dof_labels=system.dof_labels, tabled=tabled)
 
 
-def assemble_sparse(system: System):
-    """Sparse ``(mass, stiffness)`` (scipy CSR) with every isolator's static stiffness."""
-    mats = sparse_matrices(system)
-    return mats.mass, mats.stiffness
+def scatter(system: System, blocks: NDArray[np.float64], *, sparse: bool = False,
+            triplets: tuple[NDArray, NDArray, NDArray] | None = None):
+    """``(ndof, ndof)`` the element matrices ``blocks`` ``(nisolators, 12, 12)``, in the
+    columns of :func:`~vibiso.engine.elements.element_maps` (the ground's dropped),
+    summed in isolator order: an ndarray, or scipy CSR with ``sparse``.
+
+    The assembly's one scatter: :func:`assemble` sums ``G^T K G`` with it, the rigid-body
+    search its direction matrix and the tangent its derivatives.  ``triplets`` are
+    ``_triplets(system)``, when already known.
+    """
+    if not len(blocks):  # no element (or, for the zero damping, none asked for)
+        empty = np.zeros(0, dtype=np.intp)
+        return _build(system.ndof, empty, empty, np.zeros(0), sparse)
+    keep, rows, cols = _triplets(system) if triplets is None else triplets
+    return _build(system.ndof, rows, cols, blocks[keep], sparse)
+
+
+def _triplets(system: System) -> tuple[NDArray, NDArray, NDArray]:
+    """``(keep, rows, cols)``: which entries of the ``(nisolators, 12, 12)`` element
+    blocks fall on a body's DOF, and their rows and columns in the global matrices."""
+    if not system.isolators:
+        empty = np.zeros(0, dtype=np.intp)
+        return np.zeros((0, 12, 12), dtype=bool), empty, empty
+    columns, _ = element_maps(system)
+    keep = (columns[:, :, None] >= 0) & (columns[:, None, :] >= 0)
+    rows = np.broadcast_to(columns[:, :, None], keep.shape)[keep]
+    cols = np.broadcast_to(columns[:, None, :], keep.shape)[keep]
+    return keep, rows, cols
+
+
+def _build(ndof: int, rows: NDArray[np.intp], cols: NDArray[np.intp],
+           values: NDArray[np.float64], sparse: bool):
+    """COO triplets summed into a dense ``(ndof, ndof)`` array or a CSR matrix."""
+    if sparse:
+        return scipy.sparse.csr_matrix((values, (rows, cols)), shape=(ndof, ndof))
+    return np.bincount(rows * ndof + cols, weights=values,
+                       minlength=ndof * ndof).reshape(ndof, ndof)

@@ -22,7 +22,7 @@ from vibiso.analysis.foundation import (
     receptance_at,
     springs_foundation,
 )
-from vibiso.engine.assembly import element_map, element_stiffness
+from vibiso.engine.elements import element_map, element_stiffness
 from vibiso.errors import AnalysisError, ModelError
 from vibiso.model.foundation import Foundation
 from vibiso.model.geometry import block_rotation, point_transfer
