@@ -16,7 +16,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from .errors import AnalysisError, did_you_mean, install_hint
+from .errors import AnalysisError, install_hint
+from .model.labels import label_index, split_label
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -61,7 +62,7 @@ def _dof_rows(modes: Modes, dofs: Sequence[str] | None) -> tuple[list[int], list
         rows = list(range(len(labels)))
         if len(labels) > MAX_ALL_DOFS:
             skipped = set(modes.intermediate_bodies)
-            kept = [n for n in rows if labels[n].rpartition(".")[0] not in skipped]
+            kept = [n for n in rows if split_label(labels[n])[0] not in skipped]
             rows = kept or rows
     else:
         dofs = [dofs] if isinstance(dofs, str) else list(dofs)
@@ -69,13 +70,11 @@ def _dof_rows(modes: Modes, dofs: Sequence[str] | None) -> tuple[list[int], list
             raise AnalysisError("give at least one DOF to draw")
         rows = []
         for label in dofs:
-            if label not in labels:
-                raise AnalysisError(f'unknown DOF "{label}"{did_you_mean(label, labels)}; '
-                                    "a DOF is <body>.x|y|z|rx|ry|rz")
-            rows.append(labels.index(label))
-    bodies = {labels[n].rpartition(".")[0] for n in rows}
+            rows.append(label_index(labels, label, "DOF",
+                                    allowed="a DOF is <body>.x|y|z|rx|ry|rz"))
+    bodies = {split_label(labels[n])[0] for n in rows}
     # One body: its name goes in the axis label and the ticks say x ... rz.
-    ticks = [labels[n].rpartition(".")[2] if len(bodies) == 1 else labels[n] for n in rows]
+    ticks = [split_label(labels[n])[1] if len(bodies) == 1 else labels[n] for n in rows]
     return rows, ticks
 
 
@@ -102,7 +101,7 @@ def _dress_mode_axes(ax: Axes, rows: list[int], ticks: list[str], modes: Modes) 
     ax.axhline(0.0, color="0.3", linewidth=0.6)
     ax.set_xticks(np.arange(len(rows)), ticks, rotation=0 if len(rows) <= 6 else 90,
                   fontsize="small")
-    bodies = {modes.dof_labels[n].rpartition(".")[0] for n in rows}
+    bodies = {split_label(modes.dof_labels[n])[0] for n in rows}
     ax.set_xlabel(f"{bodies.pop()} DOF" if len(bodies) == 1 else "DOF")
 
 

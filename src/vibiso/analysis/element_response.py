@@ -7,7 +7,6 @@ and the forces on the foundation from the element layer.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
@@ -18,7 +17,7 @@ from numpy.typing import NDArray
 from ..engine import elements, solvers
 from ..errors import AnalysisError, did_you_mean
 from ..model.geometry import block_rotation
-from ..model.labels import LOAD_NAMES
+from ..model.labels import LOAD_NAMES, pick
 from ..model.units import angular
 from .harmonic import HarmonicResponse
 from .response import TransmittedForces
@@ -26,25 +25,12 @@ from .response import TransmittedForces
 if TYPE_CHECKING:
     from ..model.system import System
 
-__all__ = ["LoadResponse", "element_response", "pick", "MOTION_KINDS", "LOCAL_AXES"]
+__all__ = ["LoadResponse", "element_response", "MOTION_KINDS", "LOCAL_AXES"]
 
 #: Power of ``i w`` that turns a displacement into each kind of motion.
 MOTION_KINDS = {"displacement": 0, "velocity": 1, "acceleration": 2}
 #: Names of an isolator's local axes, in the order of its deflections and forces.
 LOCAL_AXES = ("p", "q", "r", "rp", "rq", "rr")
-
-
-def pick(labels: Sequence[str], label: str | None, what: str) -> int:
-    """The position of ``label`` in ``labels``; ``None`` picks the only one."""
-    if label is None:
-        if len(labels) == 1:
-            return 0
-        raise AnalysisError(f"name the {what}: one of {', '.join(labels)}")
-    try:
-        return list(labels).index(label)
-    except ValueError:
-        raise AnalysisError(f'unknown {what} "{label}"{did_you_mean(label, labels)}; '
-                            f"known: {', '.join(labels)}") from None
 
 
 def _motion_power(kind: str) -> int:

@@ -26,9 +26,9 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import AnalysisError, ModelError, did_you_mean
 from ..model import coerce
 from ..model.geometry import point_transfer
-from ..model.labels import LOAD_NAMES
+from ..model.labels import LOAD_NAMES, pick
 from ..model.units import angular
-from .element_response import LOCAL_AXES, MOTION_KINDS, LoadResponse, element_response, pick
+from .element_response import LOCAL_AXES, MOTION_KINDS, LoadResponse, element_response
 from .response import frequency_grid
 
 if TYPE_CHECKING:

@@ -13,7 +13,7 @@ from numpy.typing import NDArray
 from ..engine.modes import solve_modes
 from ..errors import ModelError
 from ..model import coerce
-from ..model.labels import LOAD_NAMES
+from ..model.labels import LOAD_NAMES, split_label
 from .response import load_resultant, load_vector, transmitted_forces
 
 if TYPE_CHECKING:
@@ -165,8 +165,8 @@ def _check_one(system: System, forcing: Forcing, modes: Modes) -> ForcingCheck:
                 for k in np.flatnonzero(inside)]
 
     result = transmitted_forces(system, [forcing.frequency_hz], excitation)
-    bodies = {label.rpartition(".")[0] for label in excitation}
-    kinds = {label.rpartition(".")[2] for label in excitation}
+    bodies = {split_label(label)[0] for label in excitation}
+    kinds = {split_label(label)[1] for label in excitation}
     moments = kinds <= set(LOAD_NAMES[3:])
     if moments and len(bodies) == 1:
         about = system.body(bodies.pop()).cog

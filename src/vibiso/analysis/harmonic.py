@@ -18,24 +18,15 @@ dependence ``exp(i w t)``.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import AnalysisError, did_you_mean
+from ..errors import AnalysisError
+from ..model.labels import label_index
 
-__all__ = ["HarmonicResponse", "label_index"]
-
-
-def label_index(labels: Sequence[str], label: str, what: str) -> int:
-    """The position of ``label`` in ``labels``; an AnalysisError naming ``what`` if absent."""
-    try:
-        return list(labels).index(label)
-    except ValueError:
-        raise AnalysisError(f'unknown {what} "{label}"{did_you_mean(label, labels)}; '
-                            f"known: {', '.join(labels)}") from None
+__all__ = ["HarmonicResponse"]
 
 
 @dataclass(frozen=True, eq=False)

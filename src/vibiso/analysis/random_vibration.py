@@ -17,9 +17,10 @@ import scipy.integrate
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import AnalysisError
+from ..model.labels import pick
 from ..model.units import angular
 from .base_motion import BaseMotion, base_motion_response
-from .excitation import LoadResponse, PointLoad, load_columns, load_response, pick
+from .excitation import LoadResponse, PointLoad, load_columns, load_response
 from .response import frequency_grid
 
 if TYPE_CHECKING:

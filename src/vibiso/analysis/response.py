@@ -20,9 +20,9 @@ from ..engine import elements, solvers
 from ..engine.solvers import check_static
 from ..errors import AnalysisError, FrequencyTableWarning, did_you_mean
 from ..model.geometry import block_rotation
-from ..model.labels import LOAD_NAMES
+from ..model.labels import LOAD_NAMES, label_index, load_index
 from ..model.units import angular
-from .harmonic import HarmonicResponse, label_index
+from .harmonic import HarmonicResponse
 
 if TYPE_CHECKING:
     from ..model.system import System
@@ -111,7 +111,7 @@ class TransmittedForces:
 
     def component(self, name: str) -> NDArray[np.complex128]:
         """``(nfreq, nisolators)`` one component, e.g. ``"Fz"``."""
-        return self.values[:, :, _index(self.components, name, "component")]
+        return self.values[:, :, label_index(self.components, name, "component")]
 
     def summed_magnitude(self, name: str = "Fz") -> NDArray[np.float64]:
         """``(nfreq,)`` sum over isolators of ``|component|``: the paper's Figures 9 and 10."""
@@ -130,19 +130,11 @@ class TransmittedForces:
         return transmitted_html(self)
 
 
-_index = label_index
-
 
 def load_vector(system: System, label: str) -> NDArray[np.float64]:
     """``(ndof,)`` generalised load of a unit load ``"<body>.Fx|Fy|Fz|Mx|My|Mz"`` at a CoG."""
-    body, _, load = label.rpartition(".")
-    if body not in system.body_index or load not in LOAD_NAMES:
-        known = [f"{b.name}.{name}" for b in system.bodies for name in LOAD_NAMES]
-        raise AnalysisError(
-            f'unknown input "{label}"{did_you_mean(label, known)}: an input is '
-            f"<body>.Fx|Fy|Fz|Mx|My|Mz with a body of {', '.join(system.body_index)}")
     out = np.zeros(system.ndof)
-    out[6 * system.body_index[body] + LOAD_NAMES.index(load)] = 1.0
+    out[load_index(list(system.body_index), label)] = 1.0
     return out
 
 
@@ -222,7 +214,7 @@ def frf(system: System, frequencies_hz: ArrayLike, inputs: Sequence[str],
                             f"use one of {', '.join(KINDS)}")
     _check_method(method)
     inputs, outputs = _labels(inputs, "inputs"), _labels(outputs, "outputs")
-    rows = [_index(system.dof_labels, label, "output") for label in outputs]
+    rows = [label_index(system.dof_labels, label, "output") for label in outputs]
     loads = np.column_stack([load_vector(system, label) for label in inputs])
     freq = frequency_grid(frequencies_hz)
     observe = np.zeros((len(rows), system.ndof))
@@ -282,7 +274,7 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
         raise AnalysisError("the model has no isolator to the ground (body_b = \"ground\")")
     if isolators is not None:
         names = [iso.name for iso in grounded]
-        grounded = [grounded[_index(names, name, "grounded isolator")]
+        grounded = [grounded[label_index(names, name, "grounded isolator")]
                     for name in _labels(isolators, "isolators")]
     freq = frequency_grid(frequencies_hz)
     force_map = elements.ground_force_map(system, grounded)

@@ -8,7 +8,7 @@ import argparse
 import numpy as np
 
 from ..errors import VibisoError
-from ..model.labels import DOF_NAMES
+from ..model.labels import DOF_NAMES, label_index, split_label
 from .common import (
     add_format_arguments,
     add_load_arguments,
@@ -81,8 +81,8 @@ def _cmd_base(args: argparse.Namespace) -> None:
     outputs = args.output or _default_outputs(system)
     if motion is None:
         # each DOF against the foundation's acceleration in the same direction
-        columns = {f"{o}/ground.{o.rpartition('.')[2]}":
-                   result.motion(o, f"ground.{o.rpartition('.')[2]}", kind="acceleration")
+        columns = {f"{o}/ground.{split_label(o)[1]}":
+                   result.motion(o, f"ground.{split_label(o)[1]}", kind="acceleration")
                    for o in outputs}
         title = "acceleration transmissibility: |body acceleration / foundation acceleration|"
     else:
@@ -128,7 +128,6 @@ def _cmd_random(args: argparse.Namespace) -> None:
     if args.output:
         print(f"RMS over {grid}")
         rms = dict(zip(result.outputs, result.rms))
-        from ..analysis.harmonic import label_index
 
         for label in args.output:
             label_index(result.outputs, label, "output")

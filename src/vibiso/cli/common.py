@@ -12,6 +12,7 @@ import numpy as np
 
 from ..errors import VibisoError
 from ..model.coerce import LARGEST
+from ..model.labels import split_label
 from ..model.units import angular
 
 if TYPE_CHECKING:
@@ -220,7 +221,7 @@ def point_loads(system: System, args: argparse.Namespace) -> list:
     loads = []
     for label, amplitude in load_case(args.input).items():
         vector = load_vector(system, label)  # an unknown body or load: its message
-        body = label.rpartition(".")[0]
+        body = split_label(label)[0]
         j = int(np.flatnonzero(vector)[0]) % 6
         loads.append(PointLoad(body, system.body(body).cog, np.eye(3)[j % 3],
                                kind="force" if j < 3 else "moment", amplitude=amplitude))

@@ -43,7 +43,7 @@ def print_response(result, outputs: list[str] | None, grid_name: str, grid: np.n
                    title: str) -> None:
     """The text table of a response: ``outputs`` (magnitudes), by default the sum over
     the grounded isolators of |Fx|, |Fy|, |Fz| on the foundation."""
-    from ..analysis.harmonic import label_index
+    from ..model.labels import label_index
 
     if outputs:
         columns = {label: result.values[:, label_index(result.outputs, label, "output"), 0]

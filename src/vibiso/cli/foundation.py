@@ -59,7 +59,7 @@ def _cmd_foundation(args: argparse.Namespace) -> None:
     if emit(result, args, outputs=args.output):
         return
     if args.output:
-        from ..analysis.harmonic import label_index
+        from ..model.labels import label_index
 
         columns = {o: result.values[:, label_index(result.outputs, o, "output"), 0]
                    for o in args.output}

@@ -15,7 +15,7 @@ from numpy.typing import ArrayLike
 
 from ..analysis.foundation.base import Foundation
 from ..errors import ModelError
-from ..model.labels import DOF_NAMES
+from ..model.labels import DOF_NAMES, split_label
 from .csv_table import read_csv_table
 from .foundation_entries import foundation_from_entries
 
@@ -26,7 +26,7 @@ FOUNDATION_CSV_COLUMNS = ("frequency_hz", "row", "col", "re", "im")
 
 
 def _dof(label: str, column: str, path: Path, line: int) -> tuple[str, int]:
-    point, _, dof = label.rpartition(".")
+    point, dof = split_label(label)
     if not point or dof not in DOF_NAMES:
         raise ModelError(f'line {line}, column {column}: "{label}" is not <point>.<dof> with a '
                          f"dof of {', '.join(DOF_NAMES)}", file=str(path))

@@ -23,6 +23,7 @@ from ..errors import AnalysisError, ModelError, did_you_mean
 from ..model import coerce
 from ..model.builders import two_stage_isolator
 from ..model.frequency_table import FrequencyTable
+from ..model.labels import split_label
 from ..model.system import LOAD_NAMES, Isolator, RigidBody, System, check_references, isolator_axes
 from .schema import ForcingEntry, FrequencyTableEntry, IsolatorEntry, ModelFile, PointLoadEntry
 from .shock_build import build_shock
@@ -313,7 +314,7 @@ def _in_file_terms(err: ModelError, model: ModelFile) -> ModelError:
     elif kind == "isolator" and name in isolators:
         element = f'isolators[{isolators[name]}] "{name}"'
     else:
-        owner, _, part = name.rpartition(".")
+        owner, part = split_label(name)
         if owner not in isolators or (kind, part) not in (("body", "mass"),
                                                            ("isolator", "upper"),
                                                            ("isolator", "lower")):

@@ -49,6 +49,7 @@ from numpy.typing import ArrayLike
 
 from ..engine.modes import solve_modes
 from ..errors import AnalysisError, ModelError
+from ..model.labels import split_label
 
 __all__ = ["LOAD_COMPONENTS", "OFF_DIAGONAL_TOLERANCE", "SOLS", "to_bdf", "write_bdf"]
 
@@ -204,7 +205,7 @@ def _inputs(system, inputs: Sequence[str] | None) -> list[tuple[str, int, int]]:
         raise AnalysisError("inputs: SOL 111 needs at least one load")
     out = []
     for label in inputs:
-        body, _, load = str(label).rpartition(".")
+        body, load = split_label(str(label))
         if body not in names or load not in LOAD_COMPONENTS:
             raise AnalysisError(
                 f'inputs: unknown load "{label}"; a load is "<body>.<{"|".join(LOAD_COMPONENTS)}>"'

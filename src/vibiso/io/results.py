@@ -102,7 +102,7 @@ def _effective_csv(mass: EffectiveMass) -> tuple[list[str], list[list[str]]]:
 
 def _rows(labels: Sequence[str], outputs: Sequence[str] | None) -> list[int]:
     """The positions of ``outputs`` in ``labels`` (all of them when None)."""
-    from ..analysis.harmonic import label_index
+    from ..model.labels import label_index
 
     if outputs is None:
         return list(range(len(labels)))

@@ -40,12 +40,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..analysis.base_motion import BASE_INPUTS, acceleration_transmissibility
-from ..analysis.harmonic import label_index
 from ..analysis.response import KINDS as FRF_KINDS
 from ..analysis.response import default_frequencies, frequency_grid, frf, load_vector
 from ..engine.modes import solve_modes
 from ..errors import AnalysisError, ModelError, VibisoError, did_you_mean, install_hint
-from ..model.labels import DOF_NAMES, LOAD_NAMES
+from ..model.labels import DOF_NAMES, LOAD_NAMES, label_index, split_label
 from .foundation_uff import UFF_FORCE, UFF_FREQUENCY, UFF_NUMERATOR
 
 if TYPE_CHECKING:
@@ -107,11 +106,6 @@ def _text(value: str, width: int) -> str:
     return text[:width - 3] + "..." if width == 80 else text[:width]
 
 
-def _split(label: str) -> tuple[str, str]:
-    body, _, name = label.rpartition(".")
-    return body, name
-
-
 def _grid(frequencies_hz: ArrayLike, transmissibility: bool) -> NDArray[np.float64]:
     """The checked frequencies of the type-58 records."""
     freq = frequency_grid(frequencies_hz, "frequencies_hz")
@@ -148,7 +142,7 @@ def _inputs(system: System, inputs: Sequence[str] | None,
     for label in dict.fromkeys(inputs):
         if not isinstance(label, str):
             raise AnalysisError(f"inputs: expected labels, got {label!r}")
-        if _split(label)[0] == GROUND_NODE:
+        if split_label(label)[0] == GROUND_NODE:
             if label not in BASE_INPUTS:
                 raise AnalysisError(f'unknown ground input "{label}"'
                                     f"{did_you_mean(label, BASE_INPUTS)}; use one of "
@@ -191,8 +185,8 @@ def _record58(system: System, nodes: dict[str, int], program: str, kind: str, ou
                             f"{where} Hz, as for an undamped model driven exactly at a natural "
                             "frequency; give the isolators a loss_factor or damping, or leave "
                             "that frequency out")
-    rsp_body, rsp_dof = _split(output)
-    ref_body, ref_name = _split(input)
+    rsp_body, rsp_dof = split_label(output)
+    ref_body, ref_name = split_label(input)
     rotation = DIRECTIONS[rsp_dof] > 3
     numerator = _ORDINATE_UNITS[kind][rotation]
     if kind == "transmissibility":

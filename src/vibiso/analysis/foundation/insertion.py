@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from ...engine.solvers import solve
 from ...errors import AnalysisError, did_you_mean
 from ...model.geometry import point_transfer
-from ...model.labels import LOAD_NAMES
+from ...model.labels import LOAD_NAMES, split_label
 from ...model.system import RigidBody, System
 from ...model.units import angular
 from ..response import frequency_grid, load_resultant, transmitted_forces
@@ -64,7 +64,7 @@ class InsertionLoss:
 
 
 def _loaded_body(system: System, excitation: dict[str, complex], body: str | None) -> str:
-    loaded = {label.rpartition(".")[0] for label in excitation}
+    loaded = {split_label(label)[0] for label in excitation}
     if body is None:
         if len(loaded) != 1:
             raise AnalysisError(f"the loads act on {len(loaded)} bodies "
