@@ -16,7 +16,8 @@ def test_label_index_finds_or_names_the_nearest():
     labels = ("genset.x", "genset.y", "raft.z")
     assert label_index(labels, "raft.z", "output") == 2
     with pytest.raises(AnalysisError, match=r'unknown output "raft\.zz" \(did you mean '
-                                             r'"raft\.z"\?\); known: genset\.x, genset\.y, raft\.z'):
+                                             r'"raft\.z"\?\); known: genset\.x, genset\.y, '
+                                             r"raft\.z"):
         label_index(labels, "raft.zz", "output")
     with pytest.raises(AnalysisError, match=r'unknown DOF "q"; a DOF is <body>'):
         label_index(labels, "q", "DOF", allowed="a DOF is <body>.x|y|z|rx|ry|rz")
@@ -25,7 +26,7 @@ def test_label_index_finds_or_names_the_nearest():
 def test_pick_takes_the_only_label_when_none_is_named():
     assert pick(("a.Fz",), None, "input") == 0
     assert pick(("a.Fz", "b.Fz"), "b.Fz", "input") == 1
-    with pytest.raises(AnalysisError, match="name the input: one of a.Fz, b.Fz"):
+    with pytest.raises(AnalysisError, match=r"name the input: one of a\.Fz, b\.Fz"):
         pick(("a.Fz", "b.Fz"), None, "input")
 
 

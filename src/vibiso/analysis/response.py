@@ -176,7 +176,11 @@ def default_frequencies(natural_hz: ArrayLike, forcing_hz: Sequence[float] = (),
 
 def frequency_grid(values: ArrayLike, key: str = "frequencies_hz", *,
                    positive: bool = False) -> NDArray[np.float64]:
-    """A checked 1-D grid of frequencies (or speeds): finite, >= 0 (> 0 if ``positive``)."""
+    """A checked 1-D grid of frequencies (or speeds): finite, >= 0 (> 0 if ``positive``).
+
+    The one check of a grid: every analysis runs it on the grid it is given, the CLI on
+    its ``START:STOP:N``, and the engine's :func:`~vibiso.engine.solvers.solve` trusts it.
+    """
     arr = np.atleast_1d(np.asarray(values, dtype=float))
     if arr.ndim != 1 or arr.size == 0:
         raise AnalysisError(f"{key} must be a non-empty 1-D array, got shape {arr.shape}")

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..errors import VibisoError
+from ..errors import AnalysisError, VibisoError
 from ..model.coerce import LARGEST
 from ..model.labels import split_label
 from ..model.units import angular
@@ -44,7 +44,15 @@ def frequencies(text: str, log: bool, option: str = "--freq", unit: str = "Hz") 
     except ValueError:
         raise VibisoError(f'{option}: expected START:STOP:N (e.g. 1:200:400), got "{text}"; '
                           f"{allowed}") from None
-    if not (0 <= start <= stop <= LARGEST and 1 <= count <= MAX_POINTS):
+    # The ends are checked by the analyses' one check of a grid; the option adds the order,
+    # the bound and the count.  (Imported here: it imports the engine.)
+    from ..analysis.response import frequency_grid
+
+    try:
+        frequency_grid([start, stop], option)
+    except AnalysisError:
+        raise VibisoError(f'{option}: got "{text}"; {allowed}') from None
+    if not (start <= stop <= LARGEST and 1 <= count <= MAX_POINTS):
         raise VibisoError(f'{option}: got "{text}"; {allowed}')
     if log:
         if start <= 0:
@@ -121,10 +129,13 @@ def add_speed_arguments(cmd: argparse.ArgumentParser) -> None:
 
 def speeds(text: str, log: bool) -> np.ndarray:
     """``START:STOP:N`` as a grid of shaft speeds in rpm, all > 0."""
+    from ..analysis.response import frequency_grid
+
     grid = frequencies(text, log, "--speed", "rpm")
-    if grid[0] <= 0:
-        raise VibisoError(f'--speed: got "{text}"; the shaft speeds must be > 0 rpm')
-    return grid
+    try:
+        return frequency_grid(grid, "--speed", positive=True)
+    except AnalysisError:
+        raise VibisoError(f'--speed: got "{text}"; the shaft speeds must be > 0 rpm') from None
 
 
 def numbers(text: str, option: str, count: int | tuple[int, ...], example: str) -> np.ndarray:

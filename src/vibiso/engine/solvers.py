@@ -254,6 +254,8 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
     ----------
     system : System
     frequencies_hz : (nfreq,) ndarray
+        A grid the analysis checked (:func:`vibiso.analysis.response.frequency_grid`),
+        not checked again here.
     loads : (ndof, nloads) or (nfreq, ndof, nloads) array_like
         Generalised loads at the CoGs: the same at every frequency, or one
         load matrix per frequency (base motion, unbalance ``w^2``, ...).
@@ -272,9 +274,7 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
     method : str
         The path taken.
     """
-    freq = np.asarray(frequencies_hz, dtype=float)
-    if freq.ndim != 1 or not np.all(np.isfinite(freq)) or np.any(freq < 0):
-        raise AnalysisError("frequencies_hz must be a 1-D array of finite frequencies >= 0")
+    freq = np.asarray(frequencies_hz, dtype=float)  # checked by the analysis: frequency_grid
     loads = np.asarray(loads, dtype=complex)
     if loads.ndim not in (2, 3) or loads.shape[-2] != system.ndof \
             or (loads.ndim == 3 and loads.shape[0] != len(freq)):
