@@ -91,7 +91,7 @@ if TYPE_CHECKING:  # the same names, imported on first use by __getattr__ below
     from .analysis.static import IsolatorLoads, LoadCase, StaticResult, solve_static
     from .engine.assembly import Matrices, assemble
     from .engine.elements import ElementMap
-    from .engine.modes import EffectiveMass, Modes, effective_mass, solve_modes
+    from .engine.modes import EffectiveMass, Modes, effective_mass, solve_modes, strain_energy
     from .engine.tangent import SystemTangent
     from .io.design_spectrum_csv import read_design_spectra
     from .io.expressions import Expression
@@ -170,6 +170,7 @@ _LAZY = {
     "EffectiveMass": ".engine.modes",
     "solve_modes": ".engine.modes",
     "effective_mass": ".engine.modes",
+    "strain_energy": ".engine.modes",
     "LoadCase": ".analysis.static",
     "StaticResult": ".analysis.static",
     "IsolatorLoads": ".analysis.static",
@@ -328,6 +329,7 @@ __all__ = [
     "EffectiveMass",
     "solve_modes",
     "effective_mass",
+    "strain_energy",
     "LoadCase",
     "StaticResult",
     "IsolatorLoads",

@@ -56,6 +56,7 @@ def test_each_analysis_command_of_the_use_section_runs(monkeypatch, capsys, tmp_
 #: The command (and option) that reaches each public analysis of vibiso.__all__.
 ROUTES = {
     "solve_modes": "modes", "effective_mass": "modes --effective-mass",
+    "strain_energy": "report",  # the page's strain-energy heat map
     "frf": "frf", "transmitted_forces": "transmitted",
     "transmitted_summary": "transmitted --summary", "solve_static": "static",
     "check_forcing": "forcing", "load_response": "response",

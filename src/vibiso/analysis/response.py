@@ -119,10 +119,7 @@ class TransmittedForces:
 
     def resultant(self, about: ArrayLike = (0.0, 0.0, 0.0)) -> NDArray[np.complex128]:
         """``(nfreq, 6)`` total force and moment on the foundation about the point ``about``."""
-        arms = self.points - np.asarray(about, dtype=float)
-        forces, moments = self.values[..., :3], self.values[..., 3:]
-        total_moment = (moments + np.cross(arms[None], forces)).sum(axis=1)
-        return np.concatenate([forces.sum(axis=1), total_moment], axis=1)
+        return _resultant(self.values, self.points, about)
 
     def _repr_html_(self) -> str:
         """A summary as HTML, for Jupyter."""
@@ -272,7 +269,36 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
     """
     _check_method(method)
     excitation = _excitation(inputs)
+    load = _load(system, excitation)
+    grounded = _grounded(system, isolators)
+    freq = frequency_grid(frequencies_hz)
+    force_map = elements.ground_force_map(system, grounded)
+    observed, used = solvers.solve(system, freq, load[:, None], force_map.observe, method)
+    values = force_map.forces(angular(freq), observed)[..., 0]
+    return TransmittedForces(frequencies_hz=freq, values=values,
+                             isolators=tuple(iso.name for iso in grounded),
+                             points=np.array([iso.force_points[1] for iso in grounded]),
+                             excitation=excitation, method=used)
+
+
+def _resultant(values: NDArray[np.complex128], points: NDArray[np.float64],
+               about: ArrayLike) -> NDArray[np.complex128]:
+    """``(..., nfreq, 6)`` total force and moment about ``about`` of the forces ``values``,
+    ``(..., nfreq, nisolators, 6)``, at ``points``."""
+    arms = points - np.asarray(about, dtype=float)
+    forces, moments = values[..., :3], values[..., 3:]
+    total_moment = (moments + np.cross(arms, forces)).sum(axis=-2)
+    return np.concatenate([forces.sum(axis=-2), total_moment], axis=-1)
+
+
+def _load(system: System, excitation: Mapping[str, complex]) -> NDArray[np.complex128]:
+    """``(ndof,)`` the generalised load of a load case."""
     load = sum(amp * load_vector(system, label) for label, amp in excitation.items())
+    return np.asarray(load, dtype=complex)
+
+
+def _grounded(system: System, isolators: Sequence[str] | None) -> list:
+    """The grounded isolators, or those of them named in ``isolators``, in that order."""
     grounded = [iso for iso in system.isolators if iso.grounded]
     if not grounded:
         raise AnalysisError("the model has no isolator to the ground (body_b = \"ground\")")
@@ -280,15 +306,7 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
         names = [iso.name for iso in grounded]
         grounded = [grounded[label_index(names, name, "grounded isolator")]
                     for name in _labels(isolators, "isolators")]
-    freq = frequency_grid(frequencies_hz)
-    force_map = elements.ground_force_map(system, grounded)
-    observed, used = solvers.solve(system, freq, np.asarray(load, dtype=complex)[:, None],
-                                   force_map.observe, method)
-    values = force_map.forces(angular(freq), observed)[..., 0]
-    return TransmittedForces(frequencies_hz=freq, values=values,
-                             isolators=tuple(iso.name for iso in grounded),
-                             points=np.array([iso.force_points[1] for iso in grounded]),
-                             excitation=excitation, method=used)
+    return grounded
 
 
 def _excitation(inputs: str | Mapping[str, complex]) -> dict[str, complex]:
@@ -350,29 +368,54 @@ class TransmittedSummary:
 
 
 def transmitted_summary(system: System, frequencies_hz: ArrayLike,
-                        inputs: str | Mapping[str, complex],
+                        inputs: str | Mapping[str, complex]
+                        | Sequence[str | Mapping[str, complex]],
                         isolators: Sequence[str] | None = None, *,
                         about: ArrayLike = (0.0, 0.0, 0.0), method: str = "auto",
-                        chunk: int = 500) -> TransmittedSummary:
+                        chunk: int = 500
+                        ) -> TransmittedSummary | tuple[TransmittedSummary, ...]:
     """Summed and resultant forces on the foundation, computed ``chunk`` frequencies at
     a time so that memory does not grow with the number of isolators times frequencies.
 
     Parameters are those of :func:`transmitted_forces`, plus ``about`` (the
-    reference point of the resultant moment) and ``chunk``.
+    reference point of the resultant moment) and ``chunk``.  ``inputs`` may
+    also be a sequence of inputs (load labels or load cases): they are solved
+    together, in one solve per chunk, and a tuple of one summary per input
+    is returned, each what that input alone gives.
     """
+    several = not isinstance(inputs, (str, Mapping))
+    cases = [_excitation(case) for case in (_inputs(inputs) if several else [inputs])]
+    _check_method(method)
+    loads = np.column_stack([_load(system, case) for case in cases])
+    grounded = _grounded(system, isolators)
     freq = frequency_grid(frequencies_hz)
     if chunk < 1:
         raise AnalysisError(f"chunk must be >= 1, got {chunk}")
-    summed = np.empty((len(freq), 6))
-    resultant = np.empty((len(freq), 6), dtype=complex)
+    force_map = elements.ground_force_map(system, grounded)
+    points = np.array([iso.force_points[1] for iso in grounded])
+    summed = np.empty((len(cases), len(freq), 6))
+    resultant = np.empty((len(cases), len(freq), 6), dtype=complex)
     elements.warn_outside_tables(system.isolators, freq)  # once for the whole grid
     for start in range(0, len(freq), chunk):
         part = slice(start, start + chunk)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", FrequencyTableWarning)
-            forces = transmitted_forces(system, freq[part], inputs, isolators, method=method)
-        summed[part] = np.abs(forces.values).sum(axis=1)
-        resultant[part] = forces.resultant(about)
-    return TransmittedSummary(frequencies_hz=freq, summed_magnitude=summed, resultant=resultant,
-                              isolators=forces.isolators, about=np.asarray(about, dtype=float),
-                              method=forces.method)
+            observed, used = solvers.solve(system, freq[part], loads, force_map.observe, method)
+        # (ninputs, nchunk, ngrounded, 6): each input's forces, as transmitted_forces's values
+        forces = np.moveaxis(force_map.forces(angular(freq[part]), observed), 3, 0)
+        summed[:, part] = np.abs(forces).sum(axis=2)
+        resultant[:, part] = _resultant(forces, points, about)
+    names = tuple(iso.name for iso in grounded)
+    out = tuple(TransmittedSummary(frequencies_hz=freq, summed_magnitude=summed[n],
+                                   resultant=resultant[n], isolators=names,
+                                   about=np.asarray(about, dtype=float), method=used)
+                for n in range(len(cases)))
+    return out if several else out[0]
+
+
+def _inputs(inputs: object) -> list:
+    """Several inputs as a list; an AnalysisError if there are none."""
+    if not isinstance(inputs, Sequence) or not inputs:
+        raise AnalysisError("give at least one input: a load label or a mapping of labels "
+                            "to complex amplitudes, or a sequence of them")
+    return list(inputs)

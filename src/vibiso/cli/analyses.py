@@ -33,7 +33,7 @@ def _cmd_modes(args: argparse.Namespace) -> None:
     system = load_model(args)
     modes = solve_modes(system)
     if args.effective_mass:
-        from ..engine.modes import effective_mass
+        from .. import effective_mass
 
         about = None if args.about is None else numbers(args.about, "--about", 3, "0,0,0.5")
         mass = effective_mass(system, modes, about=about)

@@ -1,8 +1,9 @@
-"""Everything the design report shows, computed once by the engine.
+"""Everything the design report shows, computed once by the public analyses.
 
 The report draws these numbers and nothing else, so its curves are the API's:
 to the last digit on the paper's examples (tests/report/test_report.py); the response
-step solves every unit load at once, which on another solver path can differ from
+step solves every unit load at once (one :func:`~vibiso.frf` and one multi-input
+:func:`~vibiso.transmitted_summary`), which on another solver path can differ from
 one-load calls by rounding.  What is computed is bounded whatever the model's
 size (:func:`default_max_modes`, :data:`RESPONSE_BODIES`), and :attr:`ReportData.left_out`
 says what was left out.
@@ -18,24 +19,27 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse
 from numpy.typing import NDArray
 
-from .. import __version__, check_forcing, solve_modes, solve_static
-from ..analysis.forcing import ForcingCheck
-from ..analysis.response import (
+from .. import (
+    EffectiveMass,
+    ForcingCheck,
     FrequencyResponse,
-    TransmittedForces,
+    Modes,
     TransmittedSummary,
-    default_frequencies,
-    load_vector,
+    __version__,
+    check_forcing,
+    effective_mass,
+    frf,
+    solve_modes,
+    solve_static,
+    strain_energy,
+    transmitted_summary,
 )
-from ..engine import elements, solvers
-from ..engine.modes import EffectiveMass, Modes, effective_mass, strain_energy
+from ..analysis.response import default_frequencies
 from ..errors import AnalysisError, FrequencyTableWarning, ModelError
 from ..model import coerce
 from ..model.labels import DOF_NAMES, LOAD_NAMES
-from ..model.units import angular
 from . import decoupling, foundation, shock
 from .section import Section
 
@@ -252,60 +256,24 @@ def response_bodies(system: System) -> tuple[str, ...]:
 def _responses(system: System, freq: NDArray[np.float64], bodies: tuple[str, ...]
                ) -> tuple[FrequencyResponse | None, dict[str, TransmittedSummary]]:
     """The receptances and the summed forces on the foundation for every unit load of
-    ``bodies``: all loads in one solve of the dispatch (:func:`vibiso.engine.solvers.solve`),
-    observing the bodies' DOFs and the grounded isolators' forces
-    (:func:`vibiso.engine.elements.ground_force_map`, as
-    :func:`vibiso.analysis.response.transmitted_forces` does for one load), a chunk of
-    frequencies at a time so that the isolators' forces for every load need not all be
-    held at once."""
+    ``bodies``: one :func:`~vibiso.frf` of every load to the bodies' DOFs, and one
+    :func:`~vibiso.transmitted_summary` of every load (all of them in each solve),
+    :data:`SOLVE_ENTRIES` forces at a time so that the isolators' forces for every load
+    need not all be held at once."""
     if not bodies:
         return None, {}
     inputs = tuple(f"{b}.{n}" for b in bodies for n in LOAD_NAMES)
     outputs = tuple(f"{b}.{d}" for b in bodies for d in DOF_NAMES)
-    index = {label: n for n, label in enumerate(system.dof_labels)}
-    rows = [index[label] for label in outputs]
-    loads = np.column_stack([load_vector(system, label) for label in inputs])
-    select = scipy.sparse.csr_matrix((np.ones(len(rows)), (np.arange(len(rows)), rows)),
-                                     shape=(len(rows), system.ndof))
-    grounded = tuple(iso for iso in system.isolators if iso.grounded)
-    force_map = elements.ground_force_map(system, grounded) if grounded else None
-    observe = select if force_map is None else scipy.sparse.vstack(
-        [select, force_map.observe]).tocsr()
-    nout, nf = len(rows), len(freq)
-    receptance = np.empty((nf, nout, len(inputs)), dtype=complex)
-    summed = np.empty((len(inputs), nf, 6))
-    resultant = np.empty((len(inputs), nf, 6), dtype=complex)
-    chunk = max(1, SOLVE_ENTRIES // (observe.shape[0] * len(inputs)))
-    elements.warn_outside_tables(system.isolators, freq)  # once, for the whole grid
-    method = "-"
-    points = np.array([iso.force_points[1] for iso in grounded]).reshape(-1, 3)
-    names = tuple(iso.name for iso in grounded)
-    for start in range(0, nf, chunk):
-        part = slice(start, start + chunk)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", FrequencyTableWarning)
-            values, method = solvers.solve(system, freq[part], loads, observe)
-        receptance[part] = values[:, :nout]
-        if force_map is None:
-            continue
-        forces = force_map.forces(angular(freq[part]), values[:, nout:])
-        nchunk = forces.shape[0]
-        # every load's forces stacked along the first axis, (nloads * nchunk, ngrounded, 6),
-        # so that one TransmittedForces.resultant serves them all
-        stacked = np.moveaxis(forces, 3, 0).reshape(-1, len(grounded), 6)
-        every = TransmittedForces(frequencies_hz=np.tile(freq[part], len(inputs)),
-                                  values=stacked, isolators=names, points=points,
-                                  excitation={"load case": 1.0 + 0j}, method=method)
-        summed[:, part] = np.abs(stacked).sum(axis=1).reshape(len(inputs), nchunk, 6)
-        resultant[:, part] = every.resultant().reshape(len(inputs), nchunk, 6)
-    frf = FrequencyResponse(frequencies_hz=freq, values=receptance, outputs=outputs,
-                            inputs=inputs, kind="receptance", method=method)
-    transmitted = {} if force_map is None else {
-        label: TransmittedSummary(frequencies_hz=freq, summed_magnitude=summed[n],
-                                  resultant=resultant[n], isolators=names,
-                                  about=np.zeros(3), method=method)
-        for n, label in enumerate(inputs)}
-    return frf, transmitted
+    receptance = frf(system, freq, inputs, outputs)  # a frequency table's warning, once
+    grounded = sum(iso.grounded for iso in system.isolators)
+    if not grounded:
+        return receptance, {}
+    # up to two six-row blocks per isolator (stiffness, damping) for every load
+    chunk = max(1, SOLVE_ENTRIES // (12 * grounded * len(inputs)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FrequencyTableWarning)  # frf gave it for this grid
+        summaries = transmitted_summary(system, freq, list(inputs), chunk=chunk)
+    return receptance, dict(zip(inputs, summaries))
 
 
 def _left_out(system: System, modes: Modes, bodies: tuple[str, ...], max_modes: int,

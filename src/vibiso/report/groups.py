@@ -15,7 +15,6 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from ..engine.elements import mount_types
 from ..model.labels import GROUND
 
 if TYPE_CHECKING:
@@ -91,12 +90,19 @@ def isolator_groups(system: System) -> Groups:
 
 
 def type_groups(system: System) -> Groups:
-    """Isolators by mount type (the same stiffness, damping, loss factor and table,
-    :func:`vibiso.engine.elements.mount_types`), labelled by their axial stiffness."""
-    types = mount_types(system.isolators)
-    labels = tuple(f"type {t + 1}: k_p {iso.stiffness[0, 0]:.4g} N/m"
-                   for t, iso in enumerate(types.representatives))
-    return Groups(labels=labels, members=types.members)
+    """Isolators by mount type (the same stiffness, damping, loss factor and table: the
+    types the engine evaluates once each), labelled by their axial stiffness, in order of
+    first appearance."""
+    types: dict[bytes, str] = {}
+    keys = []
+    for iso in system.isolators:
+        key = b"".join([iso.stiffness.tobytes(), iso.damping.tobytes(),
+                        np.array([iso.loss_factor, -1.0 if iso.table is None
+                                  else id(iso.table)]).tobytes()])
+        if key not in types:
+            types[key] = f"type {len(types) + 1}: k_p {iso.stiffness[0, 0]:.4g} N/m"
+        keys.append(types[key])
+    return _gather(keys)
 
 
 def group_sums(values: NDArray[np.float64], groups: Groups) -> NDArray[np.float64]:

@@ -17,7 +17,6 @@ import numpy as np
 
 from .. import solve_modes
 from ..analysis.shock.case import direction_label, run_shock_cases
-from ..engine.modes import DENSE_LIMIT
 from ..model.units import GRAVITY
 from .section import FONT, Section, fragment, text
 from .shock_spectrum import excitation_spectrum, srs_figure
@@ -35,8 +34,9 @@ def section(system: System) -> Section | None:
     """The shock section, or None when the model has no ``[[shock]]`` cases."""
     if not system.shock:
         return None
-    modes = solve_modes(system)  # the SRS figures' markers, and every case's basis
-    results = run_shock_cases(system, modes=modes if system.ndof <= DENSE_LIMIT else None)
+    modes = solve_modes(system)  # the SRS figures' markers, and, when complete, every
+    # case's basis (a large model's lowest modes are not: its basis depends on each pulse)
+    results = run_shock_cases(system, modes=modes if len(modes) == system.ndof else None)
     modes_hz = modes.frequencies_hz
     cases, figures = [], {}
     for n, result in enumerate(results):
