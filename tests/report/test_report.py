@@ -286,10 +286,8 @@ def test_cli_report_takes_the_mode_limits(tmp_path, capsys):
 
 
 def test_the_response_step_is_one_solve_with_one_table_warning(monkeypatch, two_stage):
-    """Every unit load of every body in one call of the dispatch per analysis (not one per
-    load): one for the FRFs (vibiso.frf), one for the forces on the foundation
-    (vibiso.transmitted_summary of every load); and a frequency table's warning once for
-    the whole report."""
+    """Every unit load of every body in one call of the dispatch (not one per load), and
+    a frequency table's warning once for the whole report."""
     from vibiso.engine import solvers
 
     calls = []
@@ -301,7 +299,7 @@ def test_the_response_step_is_one_solve_with_one_table_warning(monkeypatch, two_
 
     monkeypatch.setattr(solvers, "solve", counting)
     collect(two_stage)
-    assert calls == [6, 6]
+    assert calls == [6]
     table = vibiso.FrequencyTable([5.0, 10.0], [1.0, 1.2], [0.1, 0.1])
     import dataclasses
     tabled = dataclasses.replace(two_stage, isolators=tuple(
@@ -309,7 +307,7 @@ def test_the_response_step_is_one_solve_with_one_table_warning(monkeypatch, two_
     calls.clear()
     with pytest.warns(vibiso.FrequencyTableWarning) as record:
         collect(tabled)
-    assert len(record) == 1 and calls == [6, 6]
+    assert len(record) == 1 and calls == [6]
 
 
 # --- the display list (issue 13) ------------------------------------------------------

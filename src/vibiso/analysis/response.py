@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
+import scipy.sparse
 from numpy.typing import ArrayLike, NDArray
 
 from ..engine import elements, solvers
@@ -30,7 +31,7 @@ if TYPE_CHECKING:
 __all__ = ["FrequencyResponse", "TransmittedForces", "frf", "transmitted_forces",
            "load_vector", "load_resultant", "default_frequencies", "frequency_grid",
            "check_static", "TransmittedSummary", "transmitted_summary", "KINDS",
-           "grounded_forces"]
+           "grounded_forces", "frf_and_transmitted_summary"]
 
 #: Power of ``i w`` that turns a receptance into each kind of FRF.
 KINDS = {"receptance": 0, "mobility": 1, "accelerance": 2}
@@ -386,31 +387,76 @@ def transmitted_summary(system: System, frequencies_hz: ArrayLike,
     several = not isinstance(inputs, (str, Mapping))
     cases = [_excitation(case) for case in (_inputs(inputs) if several else [inputs])]
     _check_method(method)
-    loads = np.column_stack([_load(system, case) for case in cases])
     grounded = _grounded(system, isolators)
     freq = frequency_grid(frequencies_hz)
+    _, out, _ = _summaries(system, freq, cases, grounded, [], about, method, chunk)
+    return out if several else out[0]
+
+
+def frf_and_transmitted_summary(system: System, frequencies_hz: ArrayLike,
+                                inputs: Sequence[str], outputs: Sequence[str], *,
+                                about: ArrayLike = (0.0, 0.0, 0.0), method: str = "auto",
+                                chunk: int = 500
+                                ) -> tuple[FrequencyResponse, tuple[TransmittedSummary, ...]]:
+    """The receptances ``frf(system, frequencies_hz, inputs, outputs)`` and the
+    :func:`transmitted_summary` of each input, from one solve per ``chunk`` frequencies
+    that observes both (the design report's response step).
+
+    Parameters are those of :func:`frf` and :func:`transmitted_summary`.  A model
+    with no isolator to the ground has no summaries (an empty tuple).
+    """
+    _check_method(method)
+    inputs, outputs = _labels(inputs, "inputs"), _labels(outputs, "outputs")
+    rows = [label_index(system.dof_labels, label, "output") for label in outputs]
+    cases = [_excitation(label) for label in inputs]
+    freq = frequency_grid(frequencies_hz)
+    grounded = [iso for iso in system.isolators if iso.grounded]
+    values, summaries, used = _summaries(system, freq, cases, grounded, rows, about, method,
+                                         chunk)
+    return FrequencyResponse(frequencies_hz=freq, values=values, outputs=outputs, inputs=inputs,
+                             kind="receptance", method=used), summaries
+
+
+def _summaries(system: System, freq: NDArray[np.float64], cases: list[dict[str, complex]],
+               grounded: list, rows: list[int], about: ArrayLike, method: str, chunk: int
+               ) -> tuple[NDArray[np.complex128], tuple[TransmittedSummary, ...], str]:
+    """``(nfreq, nrows, ncases)`` the DOFs ``rows``, the summary of the forces of
+    ``grounded`` for every load case (none without ``grounded``) and the solver path: one
+    solve of them all per ``chunk`` frequencies."""
     if chunk < 1:
         raise AnalysisError(f"chunk must be >= 1, got {chunk}")
-    force_map = elements.ground_force_map(system, grounded)
-    points = np.array([iso.force_points[1] for iso in grounded])
-    summed = np.empty((len(cases), len(freq), 6))
-    resultant = np.empty((len(cases), len(freq), 6), dtype=complex)
+    loads = np.column_stack([_load(system, case) for case in cases])
+    force_map = elements.ground_force_map(system, grounded) if grounded else None
+    select = scipy.sparse.csr_matrix((np.ones(len(rows)), (np.arange(len(rows)), rows)),
+                                     shape=(len(rows), system.ndof))
+    observe = select if force_map is None else force_map.observe if not rows else \
+        scipy.sparse.vstack([select, force_map.observe]).tocsr()
+    nout, nin, nf = len(rows), len(cases), len(freq)
+    receptance = np.empty((nf, nout, nin), dtype=complex)
+    summed = np.empty((nin, nf, 6))
+    resultant = np.empty((nin, nf, 6), dtype=complex)
+    points = np.array([iso.force_points[1] for iso in grounded]).reshape(-1, 3)
     elements.warn_outside_tables(system.isolators, freq)  # once for the whole grid
-    for start in range(0, len(freq), chunk):
+    used = "-"
+    for start in range(0, nf, chunk):
         part = slice(start, start + chunk)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", FrequencyTableWarning)
-            observed, used = solvers.solve(system, freq[part], loads, force_map.observe, method)
+            observed, used = solvers.solve(system, freq[part], loads, observe, method)
+        receptance[part] = observed[:, :nout]
+        if force_map is None:
+            continue
         # (ninputs, nchunk, ngrounded, 6): each input's forces, as transmitted_forces's values
-        forces = np.moveaxis(force_map.forces(angular(freq[part]), observed), 3, 0)
+        forces = np.moveaxis(force_map.forces(angular(freq[part]), observed[:, nout:]), 3, 0)
         summed[:, part] = np.abs(forces).sum(axis=2)
         resultant[:, part] = _resultant(forces, points, about)
     names = tuple(iso.name for iso in grounded)
-    out = tuple(TransmittedSummary(frequencies_hz=freq, summed_magnitude=summed[n],
-                                   resultant=resultant[n], isolators=names,
-                                   about=np.asarray(about, dtype=float), method=used)
-                for n in range(len(cases)))
-    return out if several else out[0]
+    summaries = () if force_map is None else tuple(
+        TransmittedSummary(frequencies_hz=freq, summed_magnitude=summed[n],
+                           resultant=resultant[n], isolators=names,
+                           about=np.asarray(about, dtype=float), method=used)
+        for n in range(nin))
+    return receptance, summaries, used
 
 
 def _inputs(inputs: object) -> list:

@@ -2,9 +2,9 @@
 
 The report draws these numbers and nothing else, so its curves are the API's:
 to the last digit on the paper's examples (tests/report/test_report.py); the response
-step solves every unit load at once (one :func:`~vibiso.frf` and one multi-input
-:func:`~vibiso.transmitted_summary`), which on another solver path can differ from
-one-load calls by rounding.  What is computed is bounded whatever the model's
+step solves every unit load at once
+(:func:`~vibiso.analysis.response.frf_and_transmitted_summary`), which on another solver
+path can differ from one-load calls by rounding.  What is computed is bounded whatever the model's
 size (:func:`default_max_modes`, :data:`RESPONSE_BODIES`), and :attr:`ReportData.left_out`
 says what was left out.
 """
@@ -12,7 +12,6 @@ says what was left out.
 from __future__ import annotations
 
 import hashlib
-import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -30,14 +29,12 @@ from .. import (
     __version__,
     check_forcing,
     effective_mass,
-    frf,
     solve_modes,
     solve_static,
     strain_energy,
-    transmitted_summary,
 )
-from ..analysis.response import default_frequencies
-from ..errors import AnalysisError, FrequencyTableWarning, ModelError
+from ..analysis.response import default_frequencies, frf_and_transmitted_summary
+from ..errors import AnalysisError, ModelError
 from ..model import coerce
 from ..model.labels import DOF_NAMES, LOAD_NAMES
 from . import decoupling, foundation, shock
@@ -256,24 +253,19 @@ def response_bodies(system: System) -> tuple[str, ...]:
 def _responses(system: System, freq: NDArray[np.float64], bodies: tuple[str, ...]
                ) -> tuple[FrequencyResponse | None, dict[str, TransmittedSummary]]:
     """The receptances and the summed forces on the foundation for every unit load of
-    ``bodies``: one :func:`~vibiso.frf` of every load to the bodies' DOFs, and one
-    :func:`~vibiso.transmitted_summary` of every load (all of them in each solve),
-    :data:`SOLVE_ENTRIES` forces at a time so that the isolators' forces for every load
-    need not all be held at once."""
+    ``bodies``: all loads in one solve that observes the bodies' DOFs and the grounded
+    isolators' forces (:func:`vibiso.analysis.response.frf_and_transmitted_summary`), a
+    chunk of frequencies at a time so that the isolators' forces for every load need not
+    all be held at once."""
     if not bodies:
         return None, {}
     inputs = tuple(f"{b}.{n}" for b in bodies for n in LOAD_NAMES)
     outputs = tuple(f"{b}.{d}" for b in bodies for d in DOF_NAMES)
-    receptance = frf(system, freq, inputs, outputs)  # a frequency table's warning, once
     grounded = sum(iso.grounded for iso in system.isolators)
-    if not grounded:
-        return receptance, {}
-    # up to two six-row blocks per isolator (stiffness, damping) for every load
-    chunk = max(1, SOLVE_ENTRIES // (12 * grounded * len(inputs)))
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", FrequencyTableWarning)  # frf gave it for this grid
-        summaries = transmitted_summary(system, freq, list(inputs), chunk=chunk)
-    return receptance, dict(zip(inputs, summaries))
+    # the DOFs, and up to two six-row blocks per isolator (stiffness, damping), per load
+    chunk = max(1, SOLVE_ENTRIES // ((len(outputs) + 12 * grounded) * len(inputs)))
+    frf, summaries = frf_and_transmitted_summary(system, freq, inputs, outputs, chunk=chunk)
+    return frf, dict(zip(inputs, summaries))
 
 
 def _left_out(system: System, modes: Modes, bodies: tuple[str, ...], max_modes: int,
