@@ -91,7 +91,7 @@ if TYPE_CHECKING:  # the same names, imported on first use by __getattr__ below
     from .analysis.static import IsolatorLoads, StaticResult, solve_static
     from .engine.assembly import Matrices, SparseMatrices, assemble
     from .engine.elements import ElementMap
-    from .engine.modes import EffectiveMass, Modes, effective_mass, solve_modes
+    from .engine.modes import EffectiveMass, Modes, effective_mass, solve_modes, strain_energy
     from .engine.tangent import SystemTangent
     from .io.catalogue import Catalogue, CataloguePart, read_catalogue
     from .io.design_spectrum_csv import read_design_spectra
@@ -171,6 +171,7 @@ _LAZY = {
     "EffectiveMass": ".engine.modes",
     "solve_modes": ".engine.modes",
     "effective_mass": ".engine.modes",
+    "strain_energy": ".engine.modes",
     "LoadCase": ".model.cases",
     "StaticResult": ".analysis.static",
     "IsolatorLoads": ".analysis.static",
@@ -324,6 +325,7 @@ __all__ = [
     "EffectiveMass",
     "solve_modes",
     "effective_mass",
+    "strain_energy",
     "LoadCase",
     "StaticResult",
     "IsolatorLoads",

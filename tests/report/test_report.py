@@ -289,7 +289,6 @@ def test_the_response_step_is_one_solve_with_one_table_warning(monkeypatch, two_
     """Every unit load of every body in one call of the dispatch (not one per load), and
     a frequency table's warning once for the whole report."""
     from vibiso.engine import solvers
-    from vibiso.report import data as report_data
 
     calls = []
     solve = solvers.solve
@@ -298,7 +297,7 @@ def test_the_response_step_is_one_solve_with_one_table_warning(monkeypatch, two_
         calls.append(np.shape(loads)[-1])
         return solve(system, freq, loads, observe, *args, **kw)
 
-    monkeypatch.setattr(report_data.solvers, "solve", counting)
+    monkeypatch.setattr(solvers, "solve", counting)
     collect(two_stage)
     assert calls == [6]
     table = vibiso.FrequencyTable([5.0, 10.0], [1.0, 1.2], [0.1, 0.1])

@@ -26,9 +26,9 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import AnalysisError, ModelError, did_you_mean
 from ..model import coerce
 from ..model.geometry import point_transfer
-from ..model.labels import LOAD_NAMES
+from ..model.labels import LOAD_NAMES, pick
 from ..model.units import angular
-from .element_response import LOCAL_AXES, MOTION_KINDS, LoadResponse, element_response, pick
+from .element_response import LOCAL_AXES, MOTION_KINDS, LoadResponse, element_response
 from .response import default_excitation, frequency_grid, load_vector, model_frequencies
 
 if TYPE_CHECKING:
@@ -36,7 +36,7 @@ if TYPE_CHECKING:
 
 __all__ = ["PointLoad", "Unbalance", "EngineOrder", "LoadResponse", "OrderResponse",
            "point_load_vector", "load_response", "unbalance_response", "order_response",
-           "element_response", "complex_array", "load_columns", "pick",
+           "element_response", "complex_array", "load_columns",
            "MOTION_KINDS", "POINT_INPUTS", "LOCAL_AXES"]
 
 #: Labels of the six unit loads at a point.

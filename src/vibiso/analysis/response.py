@@ -14,15 +14,16 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
+import scipy.sparse
 from numpy.typing import ArrayLike, NDArray
 
 from ..engine import elements, solvers
 from ..engine.modes import solve_modes
 from ..engine.solvers import check_static
 from ..errors import AnalysisError, FrequencyTableWarning, did_you_mean
-from ..model.labels import DOF_NAMES, LOAD_NAMES
+from ..model.labels import DOF_NAMES, LOAD_NAMES, label_index, load_index
 from ..model.units import angular
-from .harmonic import HarmonicResponse, label_index
+from .harmonic import HarmonicResponse
 
 if TYPE_CHECKING:
     from ..engine.modes import Modes
@@ -31,7 +32,8 @@ if TYPE_CHECKING:
 __all__ = ["FrequencyResponse", "TransmittedForces", "frf", "transmitted_forces",
            "load_vector", "load_resultant", "default_frequencies", "frequency_grid",
            "check_static", "TransmittedSummary", "transmitted_summary", "KINDS",
-           "model_frequencies", "default_excitation", "default_outputs"]
+           "model_frequencies", "default_excitation", "default_outputs",
+           "frf_and_transmitted_summary"]
 
 #: Power of ``i w`` that turns a receptance into each kind of FRF.
 KINDS = {"receptance": 0, "mobility": 1, "accelerance": 2}
@@ -107,7 +109,7 @@ class TransmittedForces:
 
     def component(self, name: str) -> NDArray[np.complex128]:
         """``(nfreq, nisolators)`` one component, e.g. ``"Fz"``."""
-        return self.values[:, :, _index(self.components, name, "component")]
+        return self.values[:, :, label_index(self.components, name, "component")]
 
     def summed_magnitude(self, name: str = "Fz") -> NDArray[np.float64]:
         """``(nfreq,)`` sum over isolators of ``|component|``: the paper's Figures 9 and 10."""
@@ -115,25 +117,14 @@ class TransmittedForces:
 
     def resultant(self, about: ArrayLike = (0.0, 0.0, 0.0)) -> NDArray[np.complex128]:
         """``(nfreq, 6)`` total force and moment on the foundation about the point ``about``."""
-        arms = self.points - np.asarray(about, dtype=float)
-        forces, moments = self.values[..., :3], self.values[..., 3:]
-        total_moment = (moments + np.cross(arms[None], forces)).sum(axis=1)
-        return np.concatenate([forces.sum(axis=1), total_moment], axis=1)
+        return _resultant(self.values, self.points, about)
 
-
-_index = label_index
 
 
 def load_vector(system: System, label: str) -> NDArray[np.float64]:
     """``(ndof,)`` generalised load of a unit load ``"<body>.Fx|Fy|Fz|Mx|My|Mz"`` at a CoG."""
-    body, _, load = label.rpartition(".")
-    if body not in system.body_index or load not in LOAD_NAMES:
-        known = [f"{b.name}.{name}" for b in system.bodies for name in LOAD_NAMES]
-        raise AnalysisError(
-            f'unknown input "{label}"{did_you_mean(label, known)}: an input is '
-            f"<body>.Fx|Fy|Fz|Mx|My|Mz with a body of {', '.join(system.body_index)}")
     out = np.zeros(system.ndof)
-    out[6 * system.body_index[body] + LOAD_NAMES.index(load)] = 1.0
+    out[load_index(list(system.body_index), label)] = 1.0
     return out
 
 
@@ -264,7 +255,11 @@ def default_outputs(system: System) -> tuple[str, ...]:
 
 def frequency_grid(values: ArrayLike, key: str = "frequencies_hz", *,
                    positive: bool = False) -> NDArray[np.float64]:
-    """A checked 1-D grid of frequencies (or speeds): finite, >= 0 (> 0 if ``positive``)."""
+    """A checked 1-D grid of frequencies (or speeds): finite, >= 0 (> 0 if ``positive``).
+
+    The one check of a grid: every analysis runs it on the grid it is given, the CLI on
+    its ``START:STOP:N``, and the engine's :func:`~vibiso.engine.solvers.solve` trusts it.
+    """
     arr = np.atleast_1d(np.asarray(values, dtype=float))
     if arr.ndim != 1 or arr.size == 0:
         raise AnalysisError(f"{key} must be a non-empty 1-D array, got shape {arr.shape}")
@@ -309,7 +304,7 @@ def frf(system: System, frequencies_hz: ArrayLike | None = None,
     outputs = default_outputs(system) if outputs is None else outputs
     frequencies_hz = model_frequencies(system) if frequencies_hz is None else frequencies_hz
     inputs, outputs = _labels(inputs, "inputs"), _labels(outputs, "outputs")
-    rows = [_index(system.dof_labels, label, "output") for label in outputs]
+    rows = [label_index(system.dof_labels, label, "output") for label in outputs]
     loads = np.column_stack([load_vector(system, label) for label in inputs])
     freq = frequency_grid(frequencies_hz)
     observe = np.zeros((len(rows), system.ndof))
@@ -366,24 +361,45 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike | None = None,
     _check_method(method)
     inputs = _default_load_case(system) if inputs is None else inputs
     excitation = _excitation(inputs)
-    load = sum(amp * load_vector(system, label) for label, amp in excitation.items())
-    grounded = [iso for iso in system.isolators if iso.grounded]
-    if not grounded:
-        raise AnalysisError("the model has no isolator to the ground (body_b = \"ground\")")
-    if isolators is not None:
-        names = [iso.name for iso in grounded]
-        grounded = [grounded[_index(names, name, "grounded isolator")]
-                    for name in _labels(isolators, "isolators")]
+    load = _load(system, excitation)
+    grounded = _grounded(system, isolators)
     frequencies_hz = model_frequencies(system) if frequencies_hz is None else frequencies_hz
     freq = frequency_grid(frequencies_hz)
     force_map = elements.ground_force_map(system, grounded)
-    observed, used = solvers.solve(system, freq, np.asarray(load, dtype=complex)[:, None],
-                                   force_map.observe, method)
+    observed, used = solvers.solve(system, freq, load[:, None], force_map.observe, method)
     values = force_map.forces(angular(freq), observed)[..., 0]
     return TransmittedForces(frequencies_hz=freq, values=values,
                              isolators=tuple(iso.name for iso in grounded),
                              points=np.array([iso.force_points[1] for iso in grounded]),
                              excitation=excitation, method=used)
+
+
+def _resultant(values: NDArray[np.complex128], points: NDArray[np.float64],
+               about: ArrayLike) -> NDArray[np.complex128]:
+    """``(..., nfreq, 6)`` total force and moment about ``about`` of the forces ``values``,
+    ``(..., nfreq, nisolators, 6)``, at ``points``."""
+    arms = points - np.asarray(about, dtype=float)
+    forces, moments = values[..., :3], values[..., 3:]
+    total_moment = (moments + np.cross(arms, forces)).sum(axis=-2)
+    return np.concatenate([forces.sum(axis=-2), total_moment], axis=-1)
+
+
+def _load(system: System, excitation: Mapping[str, complex]) -> NDArray[np.complex128]:
+    """``(ndof,)`` the generalised load of a load case."""
+    load = sum(amp * load_vector(system, label) for label, amp in excitation.items())
+    return np.asarray(load, dtype=complex)
+
+
+def _grounded(system: System, isolators: Sequence[str] | None) -> list:
+    """The grounded isolators, or those of them named in ``isolators``, in that order."""
+    grounded = [iso for iso in system.isolators if iso.grounded]
+    if not grounded:
+        raise AnalysisError("the model has no isolator to the ground (body_b = \"ground\")")
+    if isolators is not None:
+        names = [iso.name for iso in grounded]
+        grounded = [grounded[label_index(names, name, "grounded isolator")]
+                    for name in _labels(isolators, "isolators")]
+    return grounded
 
 
 def _excitation(inputs: str | Mapping[str, complex]) -> dict[str, complex]:
@@ -432,32 +448,102 @@ class TransmittedSummary:
 
 
 def transmitted_summary(system: System, frequencies_hz: ArrayLike | None = None,
-                        inputs: str | Mapping[str, complex] | None = None,
+                        inputs: str | Mapping[str, complex]
+                        | Sequence[str | Mapping[str, complex]] | None = None,
                         isolators: Sequence[str] | None = None, *,
                         about: ArrayLike = (0.0, 0.0, 0.0), method: str = "auto",
-                        chunk: int = 500) -> TransmittedSummary:
+                        chunk: int = 500
+                        ) -> TransmittedSummary | tuple[TransmittedSummary, ...]:
     """Summed and resultant forces on the foundation, computed ``chunk`` frequencies at
     a time so that memory does not grow with the number of isolators times frequencies.
 
     Parameters are those of :func:`transmitted_forces`, plus ``about`` (the
     reference point of the resultant moment) and ``chunk``; the defaults are
-    those of :func:`transmitted_forces`.
+    those of :func:`transmitted_forces`.  ``inputs`` may also be a sequence of
+    inputs (load labels or load cases): they are solved together, in one solve
+    per chunk, and a tuple of one summary per input is returned, each what that
+    input alone gives.
     """
     inputs = _default_load_case(system) if inputs is None else inputs
     frequencies_hz = model_frequencies(system) if frequencies_hz is None else frequencies_hz
+    several = not isinstance(inputs, (str, Mapping))
+    cases = [_excitation(case) for case in (_inputs(inputs) if several else [inputs])]
+    _check_method(method)
+    grounded = _grounded(system, isolators)
     freq = frequency_grid(frequencies_hz)
+    _, out, _ = _summaries(system, freq, cases, grounded, [], about, method, chunk)
+    return out if several else out[0]
+
+
+def frf_and_transmitted_summary(system: System, frequencies_hz: ArrayLike,
+                                inputs: Sequence[str], outputs: Sequence[str], *,
+                                about: ArrayLike = (0.0, 0.0, 0.0), method: str = "auto",
+                                chunk: int = 500
+                                ) -> tuple[FrequencyResponse, tuple[TransmittedSummary, ...]]:
+    """The receptances ``frf(system, frequencies_hz, inputs, outputs)`` and the
+    :func:`transmitted_summary` of each input, from one solve per ``chunk`` frequencies
+    that observes both (the design report's response step).
+
+    Parameters are those of :func:`frf` and :func:`transmitted_summary`.  A model
+    with no isolator to the ground has no summaries (an empty tuple).
+    """
+    _check_method(method)
+    inputs, outputs = _labels(inputs, "inputs"), _labels(outputs, "outputs")
+    rows = [label_index(system.dof_labels, label, "output") for label in outputs]
+    cases = [_excitation(label) for label in inputs]
+    freq = frequency_grid(frequencies_hz)
+    grounded = [iso for iso in system.isolators if iso.grounded]
+    values, summaries, used = _summaries(system, freq, cases, grounded, rows, about, method,
+                                         chunk)
+    return FrequencyResponse(frequencies_hz=freq, values=values, outputs=outputs, inputs=inputs,
+                             kind="receptance", method=used), summaries
+
+
+def _summaries(system: System, freq: NDArray[np.float64], cases: list[dict[str, complex]],
+               grounded: list, rows: list[int], about: ArrayLike, method: str, chunk: int
+               ) -> tuple[NDArray[np.complex128], tuple[TransmittedSummary, ...], str]:
+    """``(nfreq, nrows, ncases)`` the DOFs ``rows``, the summary of the forces of
+    ``grounded`` for every load case (none without ``grounded``) and the solver path: one
+    solve of them all per ``chunk`` frequencies."""
     if chunk < 1:
         raise AnalysisError(f"chunk must be >= 1, got {chunk}")
-    summed = np.empty((len(freq), 6))
-    resultant = np.empty((len(freq), 6), dtype=complex)
+    loads = np.column_stack([_load(system, case) for case in cases])
+    force_map = elements.ground_force_map(system, grounded) if grounded else None
+    select = scipy.sparse.csr_matrix((np.ones(len(rows)), (np.arange(len(rows)), rows)),
+                                     shape=(len(rows), system.ndof))
+    observe = select if force_map is None else force_map.observe if not rows else \
+        scipy.sparse.vstack([select, force_map.observe]).tocsr()
+    nout, nin, nf = len(rows), len(cases), len(freq)
+    receptance = np.empty((nf, nout, nin), dtype=complex)
+    summed = np.empty((nin, nf, 6))
+    resultant = np.empty((nin, nf, 6), dtype=complex)
+    points = np.array([iso.force_points[1] for iso in grounded]).reshape(-1, 3)
     elements.warn_outside_tables(system.isolators, freq)  # once for the whole grid
-    for start in range(0, len(freq), chunk):
+    used = "-"
+    for start in range(0, nf, chunk):
         part = slice(start, start + chunk)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", FrequencyTableWarning)
-            forces = transmitted_forces(system, freq[part], inputs, isolators, method=method)
-        summed[part] = np.abs(forces.values).sum(axis=1)
-        resultant[part] = forces.resultant(about)
-    return TransmittedSummary(frequencies_hz=freq, summed_magnitude=summed, resultant=resultant,
-                              isolators=forces.isolators, about=np.asarray(about, dtype=float),
-                              method=forces.method)
+            observed, used = solvers.solve(system, freq[part], loads, observe, method)
+        receptance[part] = observed[:, :nout]
+        if force_map is None:
+            continue
+        # (ninputs, nchunk, ngrounded, 6): each input's forces, as transmitted_forces's values
+        forces = np.moveaxis(force_map.forces(angular(freq[part]), observed[:, nout:]), 3, 0)
+        summed[:, part] = np.abs(forces).sum(axis=2)
+        resultant[:, part] = _resultant(forces, points, about)
+    names = tuple(iso.name for iso in grounded)
+    summaries = () if force_map is None else tuple(
+        TransmittedSummary(frequencies_hz=freq, summed_magnitude=summed[n],
+                           resultant=resultant[n], isolators=names,
+                           about=np.asarray(about, dtype=float), method=used)
+        for n in range(nin))
+    return receptance, summaries, used
+
+
+def _inputs(inputs: object) -> list:
+    """Several inputs as a list; an AnalysisError if there are none."""
+    if not isinstance(inputs, Sequence) or not inputs:
+        raise AnalysisError("give at least one input: a load label or a mapping of labels "
+                            "to complex amplitudes, or a sequence of them")
+    return list(inputs)
