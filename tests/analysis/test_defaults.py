@@ -29,7 +29,7 @@ ANALYSES = {
     "solve_modes": None, "assemble": None, "solve_static": None, "check_forcing": None,
     "frf": None, "transmitted_forces": None, "transmitted_summary": None,
     "load_response": None, "acceleration_transmissibility": None,
-    "rigid_insertion_loss": None, "effective_mass": None,
+    "rigid_insertion_loss": None, "effective_mass": None, "strain_energy": None,
     "check_decoupling": None, "elastic_centre": None, "principal_axes": None,
     "frame_energy": None, "purity": None,
     "foundation_response": "foundation", "insertion_loss": "foundation",

@@ -508,13 +508,14 @@ def effective_mass(system: System, modes: Modes | None = None, *,
                          method=modes.method)
 
 
-def strain_energy(system: System, modes: Modes) -> NDArray[np.float64]:
+def strain_energy(system: System, modes: Modes | None = None) -> NDArray[np.float64]:
     """``(nisolators, nmodes)`` share of each mode's strain energy in each isolator.
 
     Each column sums to 1 for a mode with non-zero frequency (the isolators'
     energies ``d^T K_e d / 2`` add up to the mode's ``omega^2 / 2``); a
-    rigid-body mode's column is zero.
+    rigid-body mode's column is zero.  ``modes`` default to ``solve_modes(system)``.
     """
+    modes = solve_modes(system) if modes is None else modes
     energy = np.empty((len(system.isolators), len(modes)))
     columns, local = element_maps(system)
     for n, iso in enumerate(system.isolators):
