@@ -92,6 +92,7 @@ if TYPE_CHECKING:  # the same names, imported on first use by __getattr__ below
     from .engine.assembly import Matrices, assemble
     from .engine.elements import ElementMap
     from .engine.modes import EffectiveMass, Modes, effective_mass, solve_modes
+    from .engine.plan import Plan
     from .engine.tangent import SystemTangent
     from .io.design_spectrum_csv import read_design_spectra
     from .io.expressions import Expression
@@ -170,6 +171,7 @@ _LAZY = {
     "EffectiveMass": ".engine.modes",
     "solve_modes": ".engine.modes",
     "effective_mass": ".engine.modes",
+    "Plan": ".engine.plan",
     "LoadCase": ".analysis.static",
     "StaticResult": ".analysis.static",
     "IsolatorLoads": ".analysis.static",
@@ -328,6 +330,7 @@ __all__ = [
     "EffectiveMass",
     "solve_modes",
     "effective_mass",
+    "Plan",
     "LoadCase",
     "StaticResult",
     "IsolatorLoads",

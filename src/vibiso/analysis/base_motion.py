@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..engine import elements
+from ..engine.plan import Plan, plan_for
 from ..errors import AnalysisError, ModelError, did_you_mean
 from ..model import coerce
 from ..model.geometry import point_transfer
@@ -104,7 +105,7 @@ class BaseMotion:
 
 def base_motion_response(system: System, frequencies_hz: ArrayLike,
                          motion: BaseMotion | Mapping[str, BaseMotion], *,
-                         method: str = "auto") -> LoadResponse:
+                         method: str = "auto", plan: Plan | None = None) -> LoadResponse:
     """Response of the bodies to a prescribed harmonic foundation acceleration.
 
     Each grounded isolator's deflection is its body side's motion minus the
@@ -126,6 +127,7 @@ def base_motion_response(system: System, frequencies_hz: ArrayLike,
         Absolute motion of the bodies; ``motion(..., kind="acceleration")``
         per unit base acceleration is the acceleration transmissibility.
     """
+    plan = plan_for(system, plan)
     named = {"base": motion} if isinstance(motion, BaseMotion) else dict(motion)
     if not named or not all(isinstance(m, BaseMotion) for m in named.values()):
         raise AnalysisError("expected a BaseMotion or a non-empty mapping of names to them")
@@ -142,19 +144,21 @@ def base_motion_response(system: System, frequencies_hz: ArrayLike,
     flat = pull.reshape(nf, 6 * ng, nin).transpose(1, 0, 2).reshape(6 * ng, nf * nin)
     deflection_map = elements.deflection_map(system, grounded)
     rhs = np.asarray(deflection_map.T @ flat).reshape(system.ndof, nf, nin).transpose(1, 0, 2)
-    return element_response(system, freq, rhs, tuple(named), method, ground=d_ground)
+    return element_response(system, freq, rhs, tuple(named), method, ground=d_ground,
+                            plan=plan)
 
 
 def acceleration_transmissibility(system: System, frequencies_hz: ArrayLike, *,
                                   about: ArrayLike = (0.0, 0.0, 0.0),
-                                  method: str = "auto") -> LoadResponse:
+                                  method: str = "auto", plan: Plan | None = None) -> LoadResponse:
     """Response to a unit acceleration of the rigid foundation in each of its six directions.
 
     Inputs are :data:`BASE_INPUTS` (``"ground.x"`` ... ``"ground.rz"``,
     about the point ``about``); ``result.motion("machine.z", "ground.z",
     kind="acceleration")`` is the vertical acceleration transmissibility.
     """
+    plan = plan_for(system, plan)
     about = coerce.as_vector(about, "about")
     motions = {label: BaseMotion(acceleration=np.eye(6)[n], about=about)
                for n, label in enumerate(BASE_INPUTS)}
-    return base_motion_response(system, frequencies_hz, motions, method=method)
+    return base_motion_response(system, frequencies_hz, motions, method=method, plan=plan)

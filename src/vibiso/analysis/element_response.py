@@ -12,10 +12,10 @@ from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse
 from numpy.typing import NDArray
 
 from ..engine import elements, solvers
+from ..engine.plan import Plan, plan_for
 from ..errors import AnalysisError, did_you_mean
 from ..model.geometry import block_rotation
 from ..model.labels import LOAD_NAMES
@@ -160,7 +160,8 @@ class LoadResponse(HarmonicResponse):
 
 def element_response(system: System, freq: NDArray[np.float64], loads: NDArray[np.complex128],
                      inputs: tuple[str, ...], method: str = "auto",
-                     ground: NDArray[np.complex128] | None = None) -> LoadResponse:
+                     ground: NDArray[np.complex128] | None = None, *,
+                     plan: Plan | None = None) -> LoadResponse:
     """The :class:`LoadResponse` to ``loads``, by one call of the dispatch.
 
     Parameters
@@ -174,18 +175,21 @@ def element_response(system: System, freq: NDArray[np.float64], loads: NDArray[n
     ground : (nfreq, ngrounded, 6, ninputs) complex ndarray, optional
         The part of each grounded isolator's local deflection made by the
         ground's motion (base motion), or None for a still foundation.
+    plan : Plan, optional
+        The solver plan of ``system``.
     """
+    plan = plan_for(system, plan)
     isolators = system.isolators
     grounded = [n for n, iso in enumerate(isolators) if iso.grounded]
     ndof, niso, nf = system.ndof, len(isolators), len(freq)
-    observe = _observe_all(system)
-    observed, used = solvers.solve(system, freq, loads, observe, method)
+    observe = plan.observe_all
+    observed, used = solvers.solve(system, freq, loads, observe, method, plan=plan)
     nin = observed.shape[2]
     deflections = observed[:, ndof:].reshape(nf, niso, 6, nin)
     if ground is not None:
         deflections[:, grounded] += ground
     omega = angular(freq)
-    forces = elements.isolator_forces(isolators, omega, deflections, _types(system))
+    forces = elements.isolator_forces(isolators, omega, deflections, plan.mount_types)
     g_isolators = [isolators[n] for n in grounded]
     # on the foundation: the opposite of the force on body_a, in global axes
     rotations = np.array([block_rotation(iso.axes) for iso in g_isolators]).reshape(-1, 6, 6)
@@ -201,23 +205,3 @@ def element_response(system: System, freq: NDArray[np.float64], loads: NDArray[n
         dof_labels=system.dof_labels, isolators=tuple(iso.name for iso in isolators),
         grounded=tuple(iso.name for iso in g_isolators),
         points=np.array([iso.force_points[1] for iso in g_isolators]).reshape(-1, 3))
-
-
-def _observe_all(system: System) -> scipy.sparse.csr_matrix:
-    """Every DOF, then every isolator's local deflection (built once per system)."""
-    cache = system.__dict__.setdefault("_solver_cache", {})
-    if "observe all" not in cache:
-        cache["observe all"] = scipy.sparse.vstack([
-            scipy.sparse.identity(system.ndof, format="csr"),
-            elements.deflection_map(system, system.isolators)]).tocsr()
-    return cache["observe all"]
-
-
-def _types(system: System) -> elements.MountTypes:
-    """The mount types of the system's isolators (found once per system)."""
-    cache = system.__dict__.setdefault("_solver_cache", {})
-    if "mount types" not in cache:
-        cache["mount types"] = elements.mount_types(system.isolators)
-    return cache["mount types"]
-
-

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..engine.plan import Plan, plan_for
 from ..errors import AnalysisError, ModelError, did_you_mean
 from ..model import coerce
 from ..model.geometry import point_transfer
@@ -306,7 +307,7 @@ def load_columns(system: System, loads: object) -> NDArray[np.complex128]:
 
 def load_response(system: System, frequencies_hz: ArrayLike,
                   loads: PointLoad | Sequence[PointLoad] | ArrayLike | Mapping[str, object],
-                  *, method: str = "auto") -> LoadResponse:
+                  *, method: str = "auto", plan: Plan | None = None) -> LoadResponse:
     """Response of the DOFs and isolators to arbitrary generalised loads.
 
     Parameters
@@ -325,6 +326,7 @@ def load_response(system: System, frequencies_hz: ArrayLike,
     LoadResponse
         Inputs named by the mapping's keys, else ``"load"`` or ``"load 1"``, ...
     """
+    plan = plan_for(system, plan)
     if isinstance(loads, Mapping):
         if not loads:
             raise AnalysisError("give at least one load")
@@ -337,7 +339,7 @@ def load_response(system: System, frequencies_hz: ArrayLike,
         inputs = ("load",) if columns.shape[1] == 1 else \
             tuple(f"load {n + 1}" for n in range(columns.shape[1]))
     freq = frequency_grid(frequencies_hz, "frequencies_hz")
-    return element_response(system, freq, columns, inputs, method)
+    return element_response(system, freq, columns, inputs, method, plan=plan)
 
 
 def _speeds(speeds_rpm: ArrayLike, function: str, what: type) -> NDArray[np.float64]:
@@ -351,7 +353,7 @@ def _speeds(speeds_rpm: ArrayLike, function: str, what: type) -> NDArray[np.floa
 
 def unbalance_response(system: System, speeds_rpm: ArrayLike,
                        unbalance: Unbalance | Sequence[Unbalance], *,
-                       method: str = "auto") -> LoadResponse:
+                       method: str = "auto", plan: Plan | None = None) -> LoadResponse:
     """Response and transmitted forces against shaft speed of rotating unbalance.
 
     Parameters
@@ -369,6 +371,7 @@ def unbalance_response(system: System, speeds_rpm: ArrayLike,
         Against ``frequencies_hz = speeds_rpm / 60``, with ``speeds_rpm`` set;
         one input, ``"unbalance"``.
     """
+    plan = plan_for(system, plan)
     speeds = _speeds(speeds_rpm, "unbalance_response", Unbalance)
     items = [unbalance] if isinstance(unbalance, Unbalance) else list(unbalance)
     if not items or not all(isinstance(u, Unbalance) for u in items):
@@ -376,7 +379,7 @@ def unbalance_response(system: System, speeds_rpm: ArrayLike,
     load = np.sum([u.vector(system) for u in items], axis=0)
     freq = speeds / 60
     loads = angular(freq)[:, None, None] ** 2 * load[None, :, None]  # m e w^2
-    return replace(element_response(system, freq, loads, ("unbalance",), method),
+    return replace(element_response(system, freq, loads, ("unbalance",), method, plan=plan),
                    speeds_rpm=speeds)
 
 
@@ -446,7 +449,7 @@ class OrderResponse(LoadResponse):
 
 def order_response(system: System, speeds_rpm: ArrayLike,
                    orders: EngineOrder | Sequence[EngineOrder], *,
-                   method: str = "auto") -> OrderResponse:
+                   method: str = "auto", plan: Plan | None = None) -> OrderResponse:
     """Response and transmitted forces against shaft speed for each engine order.
 
     All orders are solved in one call of the dispatch: each at its own
@@ -465,6 +468,7 @@ def order_response(system: System, speeds_rpm: ArrayLike,
     OrderResponse
         ``values`` is ``(nspeed, noutputs, norders)``.
     """
+    plan = plan_for(system, plan)
     speeds = _speeds(speeds_rpm, "order_response", EngineOrder)
     orders = (orders,) if isinstance(orders, EngineOrder) else tuple(orders)
     if not orders or not all(isinstance(o, EngineOrder) for o in orders):
@@ -477,7 +481,7 @@ def order_response(system: System, speeds_rpm: ArrayLike,
         freqs.append(order.order * speeds / 60)
         loads.append((_point_loads(system, order.body, point) @ amplitudes.T).T[:, :, None])
     everything = element_response(system, np.concatenate(freqs), np.concatenate(loads),
-                                  ("order",), method)
+                                  ("order",), method, plan=plan)
     n, nout = len(speeds), len(everything.outputs)
     # (norders * nspeed, nout, 1), order-major, to speed first and one column per order
     values = everything.values.reshape(len(orders), n, nout).transpose(1, 2, 0)

@@ -11,6 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..engine.modes import solve_modes
+from ..engine.plan import Plan, plan_for
 from ..errors import ModelError
 from ..model import coerce
 from ..model.labels import LOAD_NAMES
@@ -125,7 +126,8 @@ def _excited(modes: Modes, load: NDArray[np.complex128]) -> NDArray[np.bool_]:
 
 
 def check_forcing(system: System, forcing: Forcing | Sequence[Forcing] | None = None, *,
-                  modes: Modes | None = None) -> tuple[ForcingCheck, ...]:
+                  modes: Modes | None = None,
+                  plan: Plan | None = None) -> tuple[ForcingCheck, ...]:
     """Check forcing frequencies: nearby excited modes and the isolation achieved.
 
     Parameters
@@ -142,15 +144,16 @@ def check_forcing(system: System, forcing: Forcing | Sequence[Forcing] | None = 
     tuple of ForcingCheck
         One per forcing entry, in order.
     """
+    plan = plan_for(system, plan)
     entries = system.forcing if forcing is None else (
         (forcing,) if isinstance(forcing, Forcing) else tuple(forcing))
     if not entries:
         return ()
-    modes = solve_modes(system) if modes is None else modes
-    return tuple(_check_one(system, entry, modes) for entry in entries)
+    modes = solve_modes(system, plan=plan) if modes is None else modes
+    return tuple(_check_one(system, entry, modes, plan) for entry in entries)
 
 
-def _check_one(system: System, forcing: Forcing, modes: Modes) -> ForcingCheck:
+def _check_one(system: System, forcing: Forcing, modes: Modes, plan: Plan) -> ForcingCheck:
     excitation = forcing.excitation
     load = sum(amp * load_vector(system, label) for label, amp in excitation.items())
     freq = modes.frequencies_hz
@@ -164,7 +167,7 @@ def _check_one(system: System, forcing: Forcing, modes: Modes) -> ForcingCheck:
     resonant = [(int(k), float(freq[k]), float(ratio[k]), modes.descriptions[k])
                 for k in np.flatnonzero(inside)]
 
-    result = transmitted_forces(system, [forcing.frequency_hz], excitation)
+    result = transmitted_forces(system, [forcing.frequency_hz], excitation, plan=plan)
     bodies = {label.rpartition(".")[0] for label in excitation}
     kinds = {label.rpartition(".")[2] for label in excitation}
     moments = kinds <= set(LOAD_NAMES[3:])

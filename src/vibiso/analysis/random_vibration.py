@@ -16,6 +16,7 @@ import numpy as np
 import scipy.integrate
 from numpy.typing import ArrayLike, NDArray
 
+from ..engine.plan import Plan, plan_for
 from ..errors import AnalysisError
 from ..model.units import angular
 from .base_motion import BaseMotion, base_motion_response
@@ -146,7 +147,7 @@ class RandomResponse:
 
 def random_response(system: System, frequencies_hz: ArrayLike, psd: ArrayLike,
                     excitation: BaseMotion | PointLoad | Sequence[PointLoad] | ArrayLike, *,
-                    method: str = "auto") -> RandomResponse:
+                    method: str = "auto", plan: Plan | None = None) -> RandomResponse:
     """Response PSDs and RMS values ``|H|^2 S`` for one random input.
 
     Parameters
@@ -168,6 +169,7 @@ def random_response(system: System, frequencies_hz: ArrayLike, psd: ArrayLike,
     -------
     RandomResponse
     """
+    plan = plan_for(system, plan)
     freq = frequency_grid(frequencies_hz, "frequencies_hz",
                           positive=isinstance(excitation, BaseMotion))
     if freq.size < 2 or np.any(np.diff(freq) <= 0):
@@ -185,12 +187,12 @@ def random_response(system: System, frequencies_hz: ArrayLike, psd: ArrayLike,
     if not np.all(np.isfinite(spectrum)) or np.any(spectrum < 0):
         raise AnalysisError("the PSD must be finite and >= 0")
     if isinstance(excitation, BaseMotion):
-        h = base_motion_response(system, freq, excitation, method=method)
+        h = base_motion_response(system, freq, excitation, method=method, plan=plan)
     else:
         columns = load_columns(system, excitation)
         if columns.shape[1] != 1:
             raise AnalysisError("a random analysis takes one input: give one load column")
-        h = load_response(system, freq, columns, method=method)
+        h = load_response(system, freq, columns, method=method, plan=plan)
     return RandomResponse(response=h, input_psd=spectrum)
 
 

@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..engine import elements, solvers
+from ..engine.plan import Plan, plan_for
 from ..engine.solvers import check_static
 from ..errors import AnalysisError, FrequencyTableWarning, did_you_mean
 from ..model.geometry import block_rotation
@@ -195,7 +196,7 @@ def frequency_grid(values: ArrayLike, key: str = "frequencies_hz", *,
 
 def frf(system: System, frequencies_hz: ArrayLike, inputs: Sequence[str],
         outputs: Sequence[str], *, kind: str = "receptance",
-        method: str = "auto") -> FrequencyResponse:
+        method: str = "auto", plan: Plan | None = None) -> FrequencyResponse:
     """Frequency response functions between unit loads at CoGs and DOFs.
 
     Parameters
@@ -217,6 +218,7 @@ def frf(system: System, frequencies_hz: ArrayLike, inputs: Sequence[str],
     -------
     FrequencyResponse
     """
+    plan = plan_for(system, plan)
     if kind not in KINDS:
         raise AnalysisError(f'unknown kind "{kind}"{did_you_mean(kind, KINDS)}; '
                             f"use one of {', '.join(KINDS)}")
@@ -227,7 +229,7 @@ def frf(system: System, frequencies_hz: ArrayLike, inputs: Sequence[str],
     freq = frequency_grid(frequencies_hz)
     observe = np.zeros((len(rows), system.ndof))
     observe[np.arange(len(rows)), rows] = 1.0
-    response, used = solvers.solve(system, freq, loads, observe, method)
+    response, used = solvers.solve(system, freq, loads, observe, method, plan=plan)
     response *= ((1j * angular(freq)) ** KINDS[kind])[:, None, None]
     return FrequencyResponse(frequencies_hz=freq, values=response, outputs=outputs,
                              inputs=inputs, kind=kind, method=used)
@@ -249,7 +251,7 @@ def _labels(labels: Sequence[str] | str, what: str) -> tuple[str, ...]:
 def transmitted_forces(system: System, frequencies_hz: ArrayLike,
                        inputs: str | Mapping[str, complex],
                        isolators: Sequence[str] | None = None, *,
-                       method: str = "auto") -> TransmittedForces:
+                       method: str = "auto", plan: Plan | None = None) -> TransmittedForces:
     """Forces and moments that each grounded isolator applies to the foundation.
 
     Parameters
@@ -274,6 +276,7 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
         table's) times its deflection, the force on the ground: the opposite
         of the isolator's force on its body_a, ``-Z_e(w) d``.
     """
+    plan = plan_for(system, plan)
     _check_method(method)
     excitation = _excitation(inputs)
     load = sum(amp * load_vector(system, label) for label, amp in excitation.items())
@@ -287,7 +290,7 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike,
     freq = frequency_grid(frequencies_hz)
     force_map = elements.ground_force_map(system, grounded)
     observed, used = solvers.solve(system, freq, np.asarray(load, dtype=complex)[:, None],
-                                   force_map.observe, method)
+                                   force_map.observe, method, plan=plan)
     values = force_map.forces(angular(freq), observed)[..., 0]
     return TransmittedForces(frequencies_hz=freq, values=values,
                              isolators=tuple(iso.name for iso in grounded),
@@ -357,13 +360,14 @@ def transmitted_summary(system: System, frequencies_hz: ArrayLike,
                         inputs: str | Mapping[str, complex],
                         isolators: Sequence[str] | None = None, *,
                         about: ArrayLike = (0.0, 0.0, 0.0), method: str = "auto",
-                        chunk: int = 500) -> TransmittedSummary:
+                        chunk: int = 500, plan: Plan | None = None) -> TransmittedSummary:
     """Summed and resultant forces on the foundation, computed ``chunk`` frequencies at
     a time so that memory does not grow with the number of isolators times frequencies.
 
     Parameters are those of :func:`transmitted_forces`, plus ``about`` (the
     reference point of the resultant moment) and ``chunk``.
     """
+    plan = plan_for(system, plan)
     freq = frequency_grid(frequencies_hz)
     if chunk < 1:
         raise AnalysisError(f"chunk must be >= 1, got {chunk}")
@@ -374,7 +378,8 @@ def transmitted_summary(system: System, frequencies_hz: ArrayLike,
         part = slice(start, start + chunk)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", FrequencyTableWarning)
-            forces = transmitted_forces(system, freq[part], inputs, isolators, method=method)
+            forces = transmitted_forces(system, freq[part], inputs, isolators, method=method,
+                                        plan=plan)
         summed[part] = np.abs(forces.values).sum(axis=1)
         resultant[part] = forces.resultant(about)
     return TransmittedSummary(frequencies_hz=freq, summed_magnitude=summed, resultant=resultant,

@@ -52,9 +52,8 @@ import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from ..engine import solvers
-from ..engine.assembly import assemble
-from ..engine.elements import element_maps
 from ..engine.modes import solve_modes
+from ..engine.plan import Plan
 from ..engine.tangent import (
     dynamic_action,
     element_dynamic_derivatives,
@@ -232,10 +231,11 @@ def sensitivities(model: ParametrisedModel, parameters: Sequence[str] | None = N
                             f"({MAX_DOF // 6} bodies); this model has {system.ndof}")
     dlocal = local_map_derivatives(system, tangent) if system.isolators else None
     dmass, dstiff, _, _ = matrix_derivatives(system, tangent, dlocal)
-    modal = _modal(system, dmass, dstiff, float(cluster_tolerance))
-    statics = _static(system, tangent, dlocal, dstiff) if static else _no_static(system, names)
+    plan = Plan(system)  # one plan for the model at these values, shared by the three parts
+    modal = _modal(plan, dmass, dstiff, float(cluster_tolerance))
+    statics = _static(plan, tangent, dlocal, dstiff) if static else _no_static(system, names)
     if frequencies_hz is not None:
-        forces = _transmitted(system, tangent, dlocal, frequency_grid(frequencies_hz), inputs)
+        forces = _transmitted(plan, tangent, dlocal, frequency_grid(frequencies_hz), inputs)
     else:
         grounded = tuple(iso.name for iso in system.isolators if iso.grounded)
         forces = (np.zeros(0), grounded, np.zeros((0, len(grounded), 6), dtype=complex),
@@ -274,10 +274,11 @@ def _clusters(eigenvalues: NDArray[np.float64], nrigid: int, tolerance: float
     return groups
 
 
-def _modal(system: System, dmass, dstiff, tolerance: float) -> dict:
-    modes = solve_modes(system)
-    mass = assemble(system).mass
-    stiffness = assemble(system).stiffness
+def _modal(plan: Plan, dmass, dstiff, tolerance: float) -> dict:
+    system = plan.system
+    modes = solve_modes(system, plan=plan)
+    mass = plan.matrices.mass
+    stiffness = plan.matrices.stiffness
     phi = modes.shapes
     lam = np.zeros(len(modes.frequencies_hz))
     lam[modes.nrigid:] = angular(modes.frequencies_hz[modes.nrigid:]) ** 2
@@ -356,8 +357,9 @@ def _no_static(system: System, names: tuple[str, ...]) -> dict:
                 static_forces=np.zeros((0, n, 6)), d_static_forces=np.zeros((0, n, 6, p)))
 
 
-def _static(system: System, tangent: SystemTangent, dlocal, dstiff) -> dict:
-    results = solve_static(system)
+def _static(plan: Plan, tangent: SystemTangent, dlocal, dstiff) -> dict:
+    system = plan.system
+    results = solve_static(system, plan=plan)
     u = np.array([r.displacements for r in results])                 # (ncases, ndof)
     npar = len(tangent.parameters)
     cases = [(system.gravity, tangent.gravity, np.zeros((npar, system.ndof)))]
@@ -373,14 +375,14 @@ def _static(system: System, tangent: SystemTangent, dlocal, dstiff) -> dict:
         dforce[c] += dloads.T
     rhs = dforce - np.einsum("pij,cj->cip", dstiff, u)
     ncases, ndof = u.shape
-    du = scipy.linalg.solve(assemble(system).stiffness,
+    du = scipy.linalg.solve(plan.matrices.stiffness,
                             rhs.transpose(1, 0, 2).reshape(ndof, -1), assume_a="sym")
     du = du.reshape(ndof, ncases, npar).transpose(1, 0, 2)
     deflections = np.array([[iso.deflection for iso in r.isolators] for r in results])
     forces = np.array([[iso.forces for iso in r.isolators] for r in results])
     niso = len(system.isolators)
     if niso:
-        columns, local = element_maps(system)
+        columns, local = plan.element_maps
         pad = np.concatenate([u, np.zeros((ncases, 1))], axis=1)[:, columns]
         dpad = np.concatenate([du, np.zeros((ncases, 1, npar))], axis=1)[:, columns]
         ddefl = (np.einsum("pnij,cnj->cnip", dlocal, pad)
@@ -396,17 +398,18 @@ def _static(system: System, tangent: SystemTangent, dlocal, dstiff) -> dict:
                 d_static_deflections=ddefl, static_forces=forces, d_static_forces=dforces)
 
 
-def _transmitted(system: System, tangent: SystemTangent, dlocal, freq, inputs):
-    values = transmitted_forces(system, freq, inputs, method="direct")
+def _transmitted(plan: Plan, tangent: SystemTangent, dlocal, freq, inputs):
+    system = plan.system
+    values = transmitted_forces(system, freq, inputs, method="direct", plan=plan)
     load = sum(amp * load_vector(system, label) for label, amp in values.excitation.items())
     identity = np.eye(system.ndof)
     motion, _ = solvers.solve(system, freq, np.asarray(load, dtype=complex)[:, None], identity,
-                              "direct")
+                              "direct", plan=plan)
     motion = motion[:, :, 0]
     omega = angular(freq)
     elements = element_dynamic_derivatives(system, tangent, omega)
     action = dynamic_action(system, tangent, omega, motion, dlocal, elements)
-    dmotion, _ = solvers.solve(system, freq, -action, identity, "direct")
+    dmotion, _ = solvers.solve(system, freq, -action, identity, "direct", plan=plan)
     grounded = np.array([n for n, iso in enumerate(system.isolators) if iso.grounded],
                         dtype=np.intp)
     dforces = transmitted_derivatives(system, tangent, grounded, omega, motion, dmotion,

@@ -7,20 +7,16 @@ tension or deflects too much; :func:`solve_static` flags each.
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.linalg
-import scipy.sparse.linalg
 from numpy.typing import ArrayLike, NDArray
 
-from ..engine.assembly import assemble
-from ..engine.elements import element_maps
-from ..engine.solvers import SPARSE_LIMIT, SPLU_OPTIONS, check_static, sparse_stiffness
-from ..errors import AnalysisError, IllConditionedWarning, ModelError
+from ..engine.plan import Plan, plan_for
+from ..engine.solvers import check_static
+from ..errors import AnalysisError, ModelError
 from ..model import coerce
 from ..model.geometry import block_rotation
 from ..model.units import GRAVITY
@@ -128,8 +124,9 @@ class StaticResult:
         Total applied force and moment about the global origin.
     method : str
         How ``K u = f`` was solved: ``"dense symmetric"`` (one LAPACK
-        symmetric-indefinite solve for all load cases) or, above
-        :data:`~vibiso.engine.solvers.SPARSE_LIMIT` DOFs, ``"sparse LU"``.
+        symmetric-indefinite solve for all load cases) or ``"sparse LU"`` (one
+        factorisation of the sparse ``K``), whichever the plan estimates cheaper
+        (:meth:`~vibiso.engine.plan.Plan.solve_static`).
     """
 
     case: str
@@ -174,7 +171,8 @@ def _load_vector(system: System, acceleration: NDArray[np.float64],
 
 
 def solve_static(system: System, gravity: ArrayLike | None = None,
-                 load_cases: Sequence[LoadCase] | None = None) -> tuple[StaticResult, ...]:
+                 load_cases: Sequence[LoadCase] | None = None, *,
+                 plan: Plan | None = None) -> tuple[StaticResult, ...]:
     """Static equilibrium ``K u = f`` under gravity and each load case.
 
     Parameters
@@ -191,6 +189,7 @@ def solve_static(system: System, gravity: ArrayLike | None = None,
     -------
     tuple of StaticResult
     """
+    plan = plan_for(system, plan)
     gravity = system.gravity if gravity is None else coerce.as_vector(gravity, "gravity")
     load_cases = system.load_cases if load_cases is None else load_cases
     try:
@@ -202,9 +201,9 @@ def solve_static(system: System, gravity: ArrayLike | None = None,
         (case.name, case.acceleration + (gravity if case.gravity else 0.0), case.loads)
         for case in load_cases]
     rhs = np.column_stack([_load_vector(system, acc, loads) for _, acc, loads in cases])
-    displacements, method = _solve_stiffness(system, rhs)
+    displacements, method = plan.solve_static(rhs)
     isolators = system.isolators
-    columns, local = element_maps(system)
+    columns, local = plan.element_maps
     stiffness = np.array([iso.stiffness for iso in isolators], dtype=float).reshape(-1, 6, 6)
     # every isolator's local deflection and force on body_a (the spring resists its
     # deflection), batched over isolators: (ncases, nisolators, 6)
@@ -232,34 +231,6 @@ def solve_static(system: System, gravity: ArrayLike | None = None,
                                     ground_reaction=reactions[n], applied=applied,
                                     method=method))
     return tuple(results)
-
-
-def _solve_stiffness(system: System, rhs: NDArray[np.float64]
-                     ) -> tuple[NDArray[np.float64], str]:
-    """``(K^-1 rhs, method)``: a dense symmetric solve, or for models of more than
-    :data:`~vibiso.engine.solvers.SPARSE_LIMIT` DOFs a sparse LU of the sparse ``K``."""
-    singular = AnalysisError("no static equilibrium: the stiffness matrix is numerically "
-                             "singular (its stiffnesses, or their lever arms, span more "
-                             "orders of magnitude than double precision holds)")
-    if system.ndof > SPARSE_LIMIT:
-        stiffness = sparse_stiffness(system)
-        try:
-            lu = scipy.sparse.linalg.splu(stiffness.tocsc(), **SPLU_OPTIONS)
-        except RuntimeError:
-            raise singular from None
-        return lu.solve(rhs), "sparse LU"
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", scipy.linalg.LinAlgWarning)
-        try:
-            displacements = scipy.linalg.solve(assemble(system).stiffness, rhs, assume_a="sym")
-        except np.linalg.LinAlgError:
-            raise singular from None
-    if any(issubclass(w.category, scipy.linalg.LinAlgWarning) for w in caught):
-        warnings.warn(
-            "the stiffness matrix is ill-conditioned (its stiffnesses, or their lever arms, "
-            "span more orders of magnitude than double precision holds): the static "
-            "displacements may have lost digits", IllConditionedWarning, stacklevel=3)
-    return displacements, "dense symmetric"
 
 
 def _flags(iso: Isolator, axial: float, local: NDArray[np.float64]) -> tuple[str, ...]:

@@ -92,11 +92,8 @@ def two_stage_plan(system: System):
     Applies when every intermediate mass has exactly two isolators: one from
     an ordinary body to it (``body_b`` is the mass) and one from it to an
     ordinary body or the ground (``body_a`` is the mass), as two-stage
-    isolators are built.
+    isolators are built.  :attr:`vibiso.engine.plan.Plan.two_stage` holds it.
     """
-    cache = system.__dict__.setdefault("_solver_cache", {})
-    if "plan" in cache:
-        return cache["plan"]
     bodies, index = system.bodies, system.body_index
     inner = [n for n, b in enumerate(bodies) if b.intermediate_of is not None]
     outer = [n for n, b in enumerate(bodies) if b.intermediate_of is None]
@@ -111,10 +108,8 @@ def two_stage_plan(system: System):
         elif a in where and (b is None or b in where):
             others.append(e)
         else:
-            cache["plan"] = None
             return None
     if not inner or set(upper) != set(inner) or set(lower) != set(inner):
-        cache["plan"] = None
         return None
     isos = system.isolators
     maps = [element_map(system, iso) for iso in isos]
@@ -138,7 +133,6 @@ def two_stage_plan(system: System):
             "a": np.array(a_of), "b": np.array(b_of),
             **{k: np.array(v) for k, v in g.items()},
             "mass": np.array([bodies[i].mass_matrix for i in inner])}
-    cache["plan"] = plan
     return plan
 
 
@@ -154,11 +148,8 @@ def mount_groups(system: System, plan) -> dict | None:
     factor, table), intermediate mass and own-side maps are equal; a *group*
     is a type between the same two bodies.  For each group the sums
     ``sum_i A_i^T X B_i`` over its mounts are linear in ``X``: a real 36x36
-    operator, built here once.
+    operator, built here once (:attr:`vibiso.engine.plan.Plan.groups` holds it).
     """
-    cache = system.__dict__.setdefault("_solver_cache", {})
-    if "groups" in cache:
-        return cache["groups"]
     types: dict[bytes, int] = {}
     type_of = []
     for n in range(len(plan["inner"])):
@@ -186,9 +177,7 @@ def mount_groups(system: System, plan) -> dict | None:
                 groups.append({"type": t, "a": int(a_body), "b": int(b_body),
                                "aa": operator(au, au, members), "ab": operator(au, bl, members),
                                "ba": operator(bl, au, members), "bb": operator(bl, bl, members)})
-    result = {"type_of": type_of, "first": first, "groups": groups, "count": len(types)}
-    cache["groups"] = result
-    return result
+    return {"type_of": type_of, "first": first, "groups": groups, "count": len(types)}
 
 
 def _add_outer(system, plan, omega, schur) -> None:
@@ -210,11 +199,13 @@ def _add_outer(system, plan, omega, schur) -> None:
                 schur[kr, kc] += block[:, 6 * r:6 * r + 6, 6 * c:6 * c + 6]
 
 
-def outer_positions(system: System, dofs: NDArray[np.intp]) -> NDArray[np.intp] | None:
+def outer_positions(system: System, dofs: NDArray[np.intp], *,
+                    plan=None) -> NDArray[np.intp] | None:
     """The rows of the condensed (ordinary bodies') matrix of the global ``dofs``, or None
     when the condensed path cannot take a stiffness added there (no two-stage plan, or a
-    DOF of an intermediate mass)."""
-    plan = two_stage_plan(system)
+    DOF of an intermediate mass).  ``plan``: the solver plan, which holds the two-stage
+    plan."""
+    plan = two_stage_plan(system) if plan is None else plan.two_stage
     if plan is None:
         return None
     body = np.asarray(dofs) // 6
@@ -297,18 +288,20 @@ def _condensed_by_type(system, plan, groups, freq, loads, observe, added=None):
     return out
 
 
-def solve_condensed(system, freq, loads, observe, added=None):
+def solve_condensed(system, freq, loads, observe, added=None, *, plan=None):
     """The condensed solve; ``added``, ``(positions, (nfreq, k, k) matrices)`` from
     :func:`outer_positions`, is a dynamic stiffness added at ordinary bodies' DOFs (a
-    flexible foundation's, seen through the grounded isolators)."""
-    plan = two_stage_plan(system)
+    flexible foundation's, seen through the grounded isolators).  ``plan``: the solver
+    plan (:class:`vibiso.engine.plan.Plan`), which holds the two-stage plan and groups."""
+    solver_plan = plan
+    plan = two_stage_plan(system) if solver_plan is None else solver_plan.two_stage
     if plan is None:
         if added is not None:
             raise ValueError("a stiffness added to the condensed path needs a two-stage plan")
         return _condensed_generic(system, freq, loads, observe)
     if not np.any(loads.reshape(*loads.shape[:-2], -1, 6, loads.shape[-1])[..., plan["inner"],
                                                                           :, :]):
-        groups = mount_groups(system, plan)
+        groups = mount_groups(system, plan) if solver_plan is None else solver_plan.groups
         if groups["count"] < len(plan["inner"]):  # worth it: some mounts are alike
             return _condensed_by_type(system, plan, groups, freq, loads, observe, added)
     inner, outer, a, b = plan["inner"], plan["outer"], plan["a"], plan["b"]

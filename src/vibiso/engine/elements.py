@@ -118,26 +118,20 @@ def element_maps(system: System) -> tuple[NDArray[np.intp], NDArray[np.float64]]
     local : (nisolators, 6, 12) ndarray
         The local deflection ``local @ [q_a; q_b]`` (the ground's columns zero).
     """
-    cache = system.__dict__.setdefault("_solver_cache", {})  # a System is immutable
-    if "element_maps" not in cache:
-        cache["element_maps"] = _element_maps(system)
-    return cache["element_maps"]
+    return _element_maps(system)  # held by vibiso.engine.plan.Plan.element_maps
 
 
 def element_points(system: System) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
     """``(nisolators, 2)`` the body index of each isolator's sides (-1: the ground) and
     ``(nisolators, 2, 3)`` the points where they act (:attr:`Isolator.force_points`),
-    gathered once per system."""
-    cache = system.__dict__.setdefault("_solver_cache", {})
-    if "element_points" not in cache:
-        isolators = system.isolators
-        n = len(isolators)
-        index = system.body_index
-        bodies = np.array([[index[i.body_a], index.get(i.body_b, -1)] for i in isolators],
-                          dtype=np.intp).reshape(n, 2)
-        points = np.array([i.force_points for i in isolators], dtype=float).reshape(n, 2, 3)
-        cache["element_points"] = bodies, points
-    return cache["element_points"]
+    held by :attr:`vibiso.engine.plan.Plan.element_points`."""
+    isolators = system.isolators
+    n = len(isolators)
+    index = system.body_index
+    bodies = np.array([[index[i.body_a], index.get(i.body_b, -1)] for i in isolators],
+                      dtype=np.intp).reshape(n, 2)
+    points = np.array([i.force_points for i in isolators], dtype=float).reshape(n, 2, 3)
+    return bodies, points
 
 
 def _element_maps(system: System) -> tuple[NDArray[np.intp], NDArray[np.float64]]:

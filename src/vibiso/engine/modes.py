@@ -31,8 +31,9 @@ from ..errors import AnalysisError, RepeatedModeWarning, RigidBodyModeWarning, d
 from ..model.geometry import point_transfer
 from ..model.labels import DOF_NAMES
 from ..model.units import hertz
-from .assembly import assemble, element_map
+from .assembly import Matrices, assemble, element_map
 from .describe import describe_mode
+from .plan import Plan, plan_for
 from .rigid import (
     LDL_OPTIONS,
     RigidMotions,
@@ -188,7 +189,7 @@ def _check_frequency(value: object, key: str) -> float | None:
 
 
 def solve_modes(system: System, *, reference_hz: float | None = None, n: int | None = None,
-                fmax: float | None = None) -> Modes:
+                fmax: float | None = None, plan: Plan | None = None) -> Modes:
     """Natural frequencies and mass-normalised mode shapes of ``system``.
 
     Warns with :class:`~vibiso.errors.RigidBodyModeWarning` when the model has
@@ -210,12 +211,16 @@ def solve_modes(system: System, *, reference_hz: float | None = None, n: int | N
         solver finds them (without ``n`` or ``fmax`` then the lowest
         :data:`SPARSE_DEFAULT_MODES`), unless they are all or nearly all of
         the model's modes, which the dense solver finds.
+    plan : Plan, optional
+        The solver plan of ``system`` (:class:`~vibiso.engine.plan.Plan`): its
+        eigen-solution is kept there for the next analysis.
 
     Returns
     -------
     Modes
         Its ``method`` says which solver ran.
     """
+    plan = plan_for(system, plan)
     n = _check_count(n, system.ndof)
     fmax = _check_frequency(fmax, "fmax")
     reference_hz = _check_frequency(reference_hz, "reference_hz")
@@ -225,9 +230,9 @@ def solve_modes(system: System, *, reference_hz: float | None = None, n: int | N
         if reference_hz is not None:
             raise AnalysisError(f"reference_hz goes with the dense solver, which takes at most "
                                 f"{DENSE_LIMIT} DOFs; this model has {system.ndof}")
-        pairs, mass = _sparse_modes(system, n, fmax)
+        pairs, mass = _sparse_modes(system, n, fmax, plan)
     if pairs is None:
-        pairs, mass = solve_eigenpairs(system, reference_hz), assemble(system).mass
+        pairs, mass = plan.eigenpairs(reference_hz), plan.matrices.mass
     sparse = pairs.method == "sparse shift-invert"
     eigenvalues, shapes = pairs.eigenvalues, pairs.shapes
     if not sparse and (n is not None or fmax is not None):
@@ -257,7 +262,8 @@ def _mass_roots(system: System) -> tuple[NDArray[np.float64], NDArray[np.float64
     return out, out_inv
 
 
-def solve_eigenpairs(system: System, reference_hz: float | None = None) -> Eigenpairs:
+def solve_eigenpairs(system: System, reference_hz: float | None = None, *,
+                     matrices: Matrices | None = None) -> Eigenpairs:
     """All eigenpairs of ``(K, M)``, rigid-body modes exact and first.
 
     The one dense eigen-solution of vibiso: the modes and the modal solver
@@ -274,12 +280,14 @@ def solve_eigenpairs(system: System, reference_hz: float | None = None) -> Eigen
     system : System
     reference_hz : float, optional
         Frequency at which isolators with a frequency table take their stiffness.
+    matrices : Matrices, optional
+        ``system``'s assembled matrices, if in hand (:attr:`Plan.matrices`).
 
     Returns
     -------
     Eigenpairs
     """
-    mats = assemble(system)
+    mats = assemble(system) if matrices is None else matrices
     stiffness = mats.stiffness if reference_hz is None else mats.stiffness_at(reference_hz)
     rigid = rigid_motions(system)
     basis = rigid.basis
@@ -310,15 +318,13 @@ def solve_eigenpairs(system: System, reference_hz: float | None = None) -> Eigen
                       rigid=rigid)
 
 
-def _sparse_modes(system: System, n: int | None, fmax: float | None):
+def _sparse_modes(system: System, n: int | None, fmax: float | None, plan: Plan):
     """``(Eigenpairs, sparse mass)``: the lowest modes by shift-invert Lanczos on the
     sparse matrices; ``(None, None)`` when ``fmax`` takes in (nearly) every mode of a
     model small enough for the dense solver."""
     from scipy.sparse.linalg import ArpackError, eigsh
 
-    from .assembly import assemble_sparse
-
-    mass, stiffness = assemble_sparse(system)
+    mass, stiffness = plan.sparse.mass, plan.sparse.stiffness
     rigid = rigid_motions(system)
     nrigid = len(rigid)
     limit = system.ndof - 1
@@ -483,7 +489,8 @@ class EffectiveMass:
 
 
 def effective_mass(system: System, modes: Modes, *,
-                   about: NDArray[np.float64] | None = None) -> EffectiveMass:
+                   about: NDArray[np.float64] | None = None,
+                   plan: Plan | None = None) -> EffectiveMass:
     """Effective modal masses of ``modes`` for base motion in the six directions.
 
     The base-motion influence vectors ``R`` (ndof, 6) move every body rigidly
@@ -498,8 +505,10 @@ def effective_mass(system: System, modes: Modes, *,
         The system's modes (all of them, for the sums to reach the totals).
     about : (3,) array_like, optional
         Reference point for the rotations; default the system's CoG.
+    plan : Plan, optional
+        The solver plan of ``system``, which holds its mass matrix.
     """
-    mats = assemble(system)
+    mats = plan_for(system, plan).matrices
     bodies = system.bodies
     if about is None:
         about = sum(b.mass * b.cog for b in bodies) / system.total_mass

@@ -23,9 +23,12 @@ does not grow with the number of frequencies beyond the outputs themselves.
     The dynamic stiffness of all DOFs, batched over frequency.
 ``"sparse"``
     A sparse LU (``scipy.sparse.linalg.splu``) of the assembled sparse
-    ``Z(w)`` at each frequency: chosen for models of more than
-    :data:`SPARSE_LIMIT` DOFs that the condensed path does not serve, where a
-    dense matrix (and a dense eigen-decomposition) would not fit in time.
+    ``Z(w)`` at each frequency: chosen when its estimated cost (from the fill of
+    the sparse factors, :attr:`vibiso.engine.plan.Plan.sparse_fill`) is below the
+    dense paths' (a dense solve per frequency, or a dense eigen-solution).
+
+``"auto"`` takes the cheapest of the accurate paths by the plan's estimate
+(:func:`choose_method`, :meth:`vibiso.engine.plan.Plan.costs`).
 
 Every path agrees with ``"direct"`` to rounding (tests/engine/test_solvers.py,
 tests/engine/test_dispatch.py), with one limit: the modal paths add up modes whose
@@ -61,7 +64,6 @@ from numpy.typing import NDArray
 
 from ..errors import AnalysisError
 from ..model.units import angular, hertz
-from .assembly import assemble, sparse_matrices
 from .condensed import (
     CHUNK_ENTRIES,
     condensable,
@@ -73,7 +75,7 @@ from .condensed import (
     two_stage_plan,
 )
 from .elements import complex_stiffness, warn_outside_tables
-from .modes import solve_eigenpairs
+from .plan import Plan, plan_for
 from .rigid import has_rigid_body_modes
 
 if TYPE_CHECKING:
@@ -112,10 +114,11 @@ PROPORTIONAL_TOLERANCE = 1e-10
 COMPLEX_BASIS_TOLERANCE = 1e-12
 
 
-def _modal_basis(system: System):
-    """Real modes and the modal damping, if the damping is proportional."""
-    mats = assemble(system)
-    pairs = _eigenpairs(system)
+def modal_basis(plan: Plan):
+    """Real modes and the modal damping, if the damping is proportional (else None);
+    :attr:`Plan.modal_basis` holds it."""
+    mats = plan.matrices
+    pairs = plan.eigenpairs()
     eigenvalues, shapes = pairs.eigenvalues, pairs.shapes
     out = {}
     for name, matrix in (("structural", mats.structural), ("damping", mats.damping)):
@@ -129,53 +132,57 @@ def _modal_basis(system: System):
     return eigenvalues, shapes, out["structural"], out["damping"]
 
 
-def choose_method(system: System, frequencies_hz: NDArray[np.float64] | None = None) -> str:
+def choose_method(system: System, frequencies_hz: NDArray[np.float64] | None = None, *,
+                  nout: int = 1, nin: int = 1, plan: Plan | None = None) -> str:
     """The path :func:`solve` takes for ``system`` with ``method="auto"``.
 
-    With ``frequencies_hz``, a grid on which the modal paths would lose
-    digits (:data:`MODAL_ACCURACY`) or an undamped model near resonance
-    (:data:`NEAR_RESONANCE`) is not given to the modal paths.
+    The cheapest path by the plan's estimate (:meth:`Plan.costs`, from the number of
+    DOFs, the sparse factors' fill, the numbers of frequencies, outputs ``nout`` and
+    loads ``nin``, and whether the eigenpairs are in hand; without ``frequencies_hz``
+    a grid of :data:`~vibiso.engine.plan.DEFAULT_NFREQ`), among those that are
+    accurate: the modal paths need no frequency table and proportional damping (or,
+    for the complex modes, structural damping only and an M-orthonormal basis), and
+    with ``frequencies_hz``, a grid on which they would lose digits
+    (:data:`MODAL_ACCURACY`) or an undamped model near resonance
+    (:data:`NEAR_RESONANCE`) is not given to them.  The choice and its reason are
+    appended to ``plan.decisions``.
     """
-    tabled = any(iso.table is not None for iso in system.isolators)
-    intermediate = sum(1 for b in system.bodies if b.intermediate_of is not None)
-    condenses = 6 * intermediate >= system.ndof / 2 and condensable(system)
-    if system.ndof > SPARSE_LIMIT:
-        return "condensed" if condenses else "sparse"
-    if not tabled and not _beyond_modal_limit(system, frequencies_hz) \
-            and not _resonant(system, frequencies_hz, NEAR_RESONANCE):
-        if _cached(system, "modal") is not None:
-            return "modal"
-        if not np.any(assemble(system).damping) and _cached(system, "complex") is not None:
-            return "complex-modal"
-    if condenses:
-        return "condensed"
-    return "direct"
+    plan = plan_for(system, plan)
+    nfreq = None if frequencies_hz is None else len(frequencies_hz)
+    costs = plan.costs(nfreq, nout, nin)
+    skipped = []
+    for path in sorted(costs, key=costs.get):
+        if path in ("modal", "complex-modal"):
+            if _beyond_modal_limit(plan, frequencies_hz):
+                skipped.append(f"{path}: would lose digits at the highest frequency")
+                continue
+            if _resonant(plan, frequencies_hz, NEAR_RESONANCE):
+                skipped.append(f"{path}: near an undamped resonance")
+                continue
+            basis = plan.modal_basis if path == "modal" else plan.complex_basis
+            if basis is None:
+                skipped.append(f"{path}: no such basis for this damping")
+                continue
+        estimate = ", ".join(f"{p} {costs[p]:.2g}" for p in sorted(costs, key=costs.get))
+        reason = f"auto chose {path!r} by estimated cost ({estimate} flop-equivalents)"
+        if skipped:
+            reason += "; skipped " + "; ".join(skipped)
+        plan.decisions.append(reason)
+        return path
+    raise AssertionError("the direct path is always eligible")  # pragma: no cover
 
 
-def _beyond_modal_limit(system: System, frequencies_hz) -> bool:
+def _beyond_modal_limit(plan: Plan, frequencies_hz) -> bool:
     if frequencies_hz is None or not len(frequencies_hz):
         return False
-    elastic = _eigenvalues(system)[_eigenpairs(system).nrigid:]
+    pairs = plan.eigenpairs()
+    elastic = pairs.eigenvalues[pairs.nrigid:]
     if not elastic.size:
         return False
     if elastic[0] <= 0:  # a numerically zero elastic mode: the modal sum cannot be trusted
         return True
     predicted = np.finfo(float).eps * angular(np.max(frequencies_hz)) ** 2 / elastic[0]
     return bool(predicted > MODAL_ACCURACY)
-
-
-def _eigenpairs(system: System):
-    """The dense eigenpairs of (K, M), rigid-body modes exact and first (computed once
-    per system): :func:`vibiso.engine.modes.solve_eigenpairs`, the one eigen-solution."""
-    cache = system.__dict__.setdefault("_solver_cache", {})
-    if "pairs" not in cache:
-        cache["pairs"] = solve_eigenpairs(system)
-    return cache["pairs"]
-
-
-def _eigenvalues(system: System) -> NDArray[np.float64]:
-    """The generalised eigenvalues of (K, M), ascending, rigid-body modes exactly 0."""
-    return _eigenpairs(system).eigenvalues
 
 
 def check_static(system: System, freq: NDArray[np.float64]) -> None:
@@ -193,14 +200,16 @@ def _undamped(system: System) -> bool:
                    for iso in system.isolators)
 
 
-def _resonant(system: System, freq, tolerance: float):
+def _resonant(plan: Plan, freq, tolerance: float):
     """``(frequency index, mode index)`` of an undamped model driven within ``tolerance``
     of a natural frequency, or None (also for models too large for dense modes)."""
+    system = plan.system
     if freq is None or system.ndof > SPARSE_LIMIT or not _undamped(system):
         return None
     freq = np.asarray(freq, dtype=float)
-    eigenvalues = _eigenvalues(system)
-    elastic = np.arange(_eigenpairs(system).nrigid, len(eigenvalues))
+    pairs = plan.eigenpairs()
+    eigenvalues = pairs.eigenvalues
+    elastic = np.arange(pairs.nrigid, len(eigenvalues))
     w2 = angular(freq) ** 2
     lam = eigenvalues[elastic]
     hit = (np.abs(lam[None, :] - w2[:, None]) <= tolerance * lam[None, :]) & (w2[:, None] > 0)
@@ -211,28 +220,24 @@ def _resonant(system: System, freq, tolerance: float):
     return int(f), int(elastic[k])
 
 
-def check_resonance(system: System, freq: NDArray[np.float64]) -> None:
+def check_resonance(system: System, freq: NDArray[np.float64], *,
+                    plan: Plan | None = None) -> None:
     """Refuse to drive an undamped model exactly at a natural frequency (infinite response)."""
-    hit = _resonant(system, freq, RESONANCE_TOLERANCE)
+    plan = plan_for(system, plan)
+    hit = _resonant(plan, freq, RESONANCE_TOLERANCE)
     if hit is not None:
         f, mode = hit
-        natural = hertz(np.sqrt(_eigenvalues(system)[mode]))
+        natural = hertz(np.sqrt(plan.eigenpairs().eigenvalues[mode]))
         raise AnalysisError(
             f"the model is undamped and {freq[f]:.17g} Hz is the natural frequency of mode "
             f"{mode + 1} ({natural:.17g} Hz): the response there is infinite; add damping "
             "(a loss factor) or leave out that frequency")
 
 
-def _cached(system: System, kind: str):
-    """Modal bases are computed once per system (it is immutable)."""
-    cache = system.__dict__.setdefault("_solver_cache", {})
-    if kind not in cache:
-        cache[kind] = _modal_basis(system) if kind == "modal" else _complex_basis(system)
-    return cache[kind]
-
-
-def _complex_basis(system: System):
-    mats = assemble(system)
+def complex_basis(plan: Plan):
+    """The complex modes of ``(K + iD, M)``, M-orthonormal, or None;
+    :attr:`Plan.complex_basis` holds it."""
+    mats = plan.matrices
     eigenvalues, shapes = scipy.linalg.eig(mats.stiffness + 1j * mats.structural, mats.mass)
     norms = np.sqrt(np.einsum("ik,ij,jk->k", shapes, mats.mass, shapes))
     if np.any(norms == 0):
@@ -246,8 +251,8 @@ def _complex_basis(system: System):
 
 def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np.complex128],
           observe: NDArray[np.float64], method: str = "auto",
-          added: tuple[NDArray[np.intp], NDArray[np.complex128]] | None = None
-          ) -> tuple[NDArray, str]:
+          added: tuple[NDArray[np.intp], NDArray[np.complex128]] | None = None, *,
+          plan: Plan | None = None) -> tuple[NDArray, str]:
     """Outputs ``observe @ q`` of the response ``q`` to each load column.
 
     Parameters
@@ -265,13 +270,18 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
         bodies and ``(nfreq, k, k)`` complex matrices (a flexible foundation seen
         through the grounded isolators).  Served by the condensed path only
         (:func:`vibiso.engine.condensed.outer_positions`).
+    plan : Plan, optional
+        The solver plan of ``system`` (:func:`vibiso.engine.plan.plan_for`), which holds
+        its matrices, eigenpairs and factorisations for the next call.
 
     Returns
     -------
     values : (nfreq, nout, nloads) complex ndarray
     method : str
-        The path taken.
+        The path taken (the path's name alone; with ``"auto"`` the reason for the
+        choice is in ``plan.decisions``).
     """
+    plan = plan_for(system, plan)
     freq = np.asarray(frequencies_hz, dtype=float)
     if freq.ndim != 1 or not np.all(np.isfinite(freq)) or np.any(freq < 0):
         raise AnalysisError("frequencies_hz must be a 1-D array of finite frequencies >= 0")
@@ -290,30 +300,33 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
     if method not in METHODS:
         raise AnalysisError(f"unknown method {method!r}; use one of {', '.join(METHODS)}")
     check_static(system, freq)
-    check_resonance(system, freq)
+    check_resonance(system, freq, plan=plan)
     warn_outside_tables(system.isolators, freq)
-    chosen = choose_method(system, freq) if method == "auto" else method
+    chosen = method if method != "auto" else choose_method(
+        system, freq, nout=observe.shape[0], nin=loads.shape[-1], plan=plan)
     tabled = any(iso.table is not None for iso in system.isolators)
     if added is not None:
-        positions = outer_positions(system, added[0]) if chosen == "condensed" else None
+        positions = outer_positions(system, added[0], plan=plan) \
+            if chosen == "condensed" else None
         if positions is None:
             raise AnalysisError("a stiffness added at the interface needs the condensed path "
                                 "with the DOFs on ordinary bodies")
         added = (positions, np.asarray(added[1], dtype=complex))
     try:
         if added is not None:
-            return solve_condensed(system, freq, loads, observe, added), chosen
-        return _dispatch(system, freq, loads, observe, chosen, tabled)
+            return solve_condensed(system, freq, loads, observe, added, plan=plan), chosen
+        return _dispatch(plan, freq, loads, observe, chosen, tabled)
     except np.linalg.LinAlgError:
-        raise _singular_error(system, freq, chosen) from None
+        raise _singular_error(plan, freq, chosen) from None
 
 
-def _singular_error(system: System, freq: NDArray[np.float64], chosen: str) -> AnalysisError:
+def _singular_error(plan: Plan, freq: NDArray[np.float64], chosen: str) -> AnalysisError:
     """The AnalysisError for a solve that LAPACK found exactly singular, naming the first
     frequency at which the dynamic stiffness is (numerically) singular."""
     where = None
+    system = plan.system
     if system.ndof <= SPARSE_LIMIT:
-        mats = assemble(system)
+        mats = plan.matrices
         chunk = max(1, CHUNK_ENTRIES // system.ndof**2)
         for start in range(0, len(freq), chunk):
             part = freq[start:start + chunk]
@@ -338,15 +351,16 @@ def _singular_error(system: System, freq: NDArray[np.float64], chosen: str) -> A
         "values")
 
 
-def _dispatch(system, freq, loads, observe, chosen, tabled):
+def _dispatch(plan, freq, loads, observe, chosen, tabled):
+    system = plan.system
     if chosen == "modal":
-        basis = None if tabled else _cached(system, "modal")
+        basis = None if tabled else plan.modal_basis
         if basis is None:
             raise AnalysisError("the modal path needs proportional damping and no "
                                 "frequency table; use method='auto'")
         return _modal(basis, freq, loads, observe), chosen
     if chosen == "complex-modal":
-        basis = None if tabled or np.any(assemble(system).damping) else _cached(system, "complex")
+        basis = None if tabled or np.any(plan.matrices.damping) else plan.complex_basis
         if basis is None:
             raise AnalysisError("the complex-modal path needs structural damping only, no "
                                 "frequency table and well-separated complex modes; use "
@@ -354,17 +368,17 @@ def _dispatch(system, freq, loads, observe, chosen, tabled):
         values = _complex_modal(basis, freq, loads, observe)
         static = freq == 0
         if static.any():
-            values[static] = _direct(system, freq[static],
+            values[static] = _direct(plan, freq[static],
                                      loads[static] if loads.ndim == 3 else loads, observe)
         return values, chosen
     if chosen == "condensed" and not condensable(system):
         raise AnalysisError("the condensed path needs every intermediate mass to join only "
                             "ordinary bodies or the ground; use method='auto'")
     if chosen == "condensed":
-        return solve_condensed(system, freq, loads, observe), chosen
+        return solve_condensed(system, freq, loads, observe, plan=plan), chosen
     if chosen == "sparse":
-        return _sparse(system, freq, loads, observe), chosen
-    return _direct(system, freq, loads, observe), chosen
+        return _sparse(plan, freq, loads, observe), chosen
+    return _direct(plan, freq, loads, observe), chosen
 
 
 def _modal(basis, freq, loads, observe):
@@ -418,8 +432,8 @@ def _complex_modal(basis, freq, loads, observe):
                       shapes.T @ loads)
 
 
-def _direct(system, freq, loads, observe):
-    mats = assemble(system)
+def _direct(plan, freq, loads, observe):
+    system, mats = plan.system, plan.matrices
     omega = angular(freq)
     out = np.empty((len(freq), observe.shape[0], loads.shape[-1]), dtype=complex)
     chunk = max(1, CHUNK_ENTRIES // system.ndof**2)
@@ -431,22 +445,14 @@ def _direct(system, freq, loads, observe):
     return out
 
 
-def _sparse_matrices(system: System):
-    """The sparse matrices of ``system``, assembled once per system."""
-    cache = system.__dict__.setdefault("_solver_cache", {})
-    if "sparse" not in cache:
-        cache["sparse"] = sparse_matrices(system)
-    return cache["sparse"]
+def sparse_stiffness(system: System, *, plan: Plan | None = None) -> scipy.sparse.csr_matrix:
+    """The static stiffness as a sparse matrix (held by the plan)."""
+    return plan_for(system, plan).sparse.stiffness
 
 
-def sparse_stiffness(system: System) -> scipy.sparse.csr_matrix:
-    """The static stiffness as a sparse matrix (assembled once per system)."""
-    return _sparse_matrices(system).stiffness
-
-
-def _sparse(system, freq, loads, observe):
+def _sparse(plan, freq, loads, observe):
     """One sparse LU of ``Z(w)`` per frequency."""
-    mats = _sparse_matrices(system)
+    mats = plan.sparse
     omega = angular(freq)
     out = np.empty((len(freq), observe.shape[0], loads.shape[-1]), dtype=complex)
     for f, w in enumerate(omega):

@@ -23,6 +23,7 @@ from ..analysis.decoupling import purity
 from ..analysis.forcing import check_forcing
 from ..analysis.static import solve_static
 from ..engine.modes import Modes, solve_modes
+from ..engine.plan import Plan
 from ..errors import VibisoError, VibisoWarning
 from .catalogue import apply_part
 from .spec import Study
@@ -260,23 +261,24 @@ def _guarded(build, study: Study, full: dict[str, float], parts: dict[str, str])
 def _evaluate(system: System, study: Study, full: dict[str, float],
               parts: dict[str, str]) -> Evaluation:
     objective, constraints = study.objective, study.constraints
-    modes = solve_modes(system)
+    plan = Plan(system)  # one plan per design evaluation, shared by all its terms
+    modes = solve_modes(system, plan=plan)
     freq = modes.frequencies_hz[modes.nrigid:]
     pure: dict[str, float] = {}
     if objective.decouple:
         share = purity(system, modes, objective.decouple, frame=objective.frame,
-                       torque_axis=objective.torque_axis)
+                       torque_axis=objective.torque_axis, plan=plan)
         pure = dict(zip(share.dofs, share.values.tolist()))
     forcing_hz = np.array([f.frequency_hz for f in system.forcing])
     transmissibility: dict[str, float] = {}
     if objective.transmitted is not None:
-        transmissibility = _transmissibility(system, modes, objective.transmitted)
+        transmissibility = _transmissibility(system, modes, objective.transmitted, plan)
     deflection = ratio = None
     needs_static = (objective.deflection or constraints.rated_load
                     or constraints.max_deflection not in (None, False))
     margins: dict[str, float] = {}
     if needs_static:
-        deflection, ratio, own = _static(system)
+        deflection, ratio, own = _static(system, plan)
         if constraints.rated_load:
             margins["rated_load"] = 1.0 - ratio if ratio is not None else math.inf
         if constraints.max_deflection is True:
@@ -313,7 +315,8 @@ def _evaluate(system: System, study: Study, full: dict[str, float],
                       method=modes.method)
 
 
-def _transmissibility(system: System, modes: Modes, spec: dict) -> dict[str, float]:
+def _transmissibility(system: System, modes: Modes, spec: dict, plan: Plan
+                      ) -> dict[str, float]:
     """The transmissibility of each forcing at its frequency, or its largest over a band."""
     out = {}
     for forcing in system.forcing:
@@ -321,20 +324,20 @@ def _transmissibility(system: System, modes: Modes, spec: dict) -> dict[str, flo
             lo, hi = spec["band"]
             grid = np.geomspace(lo, hi, spec["points"])
             checks = check_forcing(system, [dataclasses.replace(forcing, frequency_hz=float(f))
-                                            for f in grid], modes=modes)
+                                            for f in grid], modes=modes, plan=plan)
             out[forcing.name] = max(check.transmissibility for check in checks)
         else:
-            (check,) = check_forcing(system, forcing, modes=modes)
+            (check,) = check_forcing(system, forcing, modes=modes, plan=plan)
             out[forcing.name] = check.transmissibility
     return out
 
 
-def _static(system: System) -> tuple[float, float | None, float]:
+def _static(system: System, plan: Plan) -> tuple[float, float | None, float]:
     """(largest translation m, largest load over rating, smallest margin to own max_deflection)."""
     rated = {iso.name: iso.rated_load for iso in system.isolators if iso.rated_load}
     limits = {iso.name: iso.max_deflection for iso in system.isolators if iso.max_deflection}
     deflection, ratio, own = 0.0, None, math.inf
-    for case in solve_static(system):
+    for case in solve_static(system, plan=plan):
         for iso in case.isolators:
             deflection = max(deflection, iso.translation)
             if iso.name in rated:

@@ -27,6 +27,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ...engine.plan import Plan, plan_for
 from ...errors import AnalysisError, did_you_mean
 from ...model.geometry import block_rotation
 from .frames import frame_axes
@@ -114,7 +115,8 @@ def _dof_index(labels: tuple[str, ...], dof: object) -> int:
 
 
 def frame_energy(system: System, modes: Modes, *, frame: str | ArrayLike = "global",
-                 torque_axis: ArrayLike | str | None = None) -> FrameEnergy:
+                 torque_axis: ArrayLike | str | None = None,
+                 plan: Plan | None = None) -> FrameEnergy:
     """The kinetic-energy distribution of ``modes`` with each body's DOFs along ``frame``.
 
     Each body that is not an intermediate mass is taken in its own frame:
@@ -139,6 +141,7 @@ def frame_energy(system: System, modes: Modes, *, frame: str | ArrayLike = "glob
     -------
     FrameEnergy
     """
+    plan = plan_for(system, plan)
     if tuple(modes.dof_labels) != tuple(system.dof_labels):
         raise AnalysisError("modes: these are not the modes of this system (their DOF labels "
                             "differ); pass solve_modes(system)")
@@ -146,7 +149,7 @@ def frame_energy(system: System, modes: Modes, *, frame: str | ArrayLike = "glob
     axes = np.empty((len(system.bodies), 3, 3))
     for n, body in enumerate(system.bodies):
         axes[n] = np.eye(3) if body.intermediate_of else frame_axes(
-            system, body.name, frame, torque_axis=torque_axis)
+            system, body.name, frame, torque_axis=torque_axis, plan=plan)
     common = dict(frequencies_hz=modes.frequencies_hz, dof_labels=modes.dof_labels,
                   body_names=modes.body_names, axes=axes, frame=name, method=modes.method)
     if name == "global":
@@ -163,7 +166,7 @@ def frame_energy(system: System, modes: Modes, *, frame: str | ArrayLike = "glob
 
 def purity(system: System, modes: Modes, dofs: str | Sequence[str], *,
            frame: str | ArrayLike = "global",
-           torque_axis: ArrayLike | str | None = None) -> Purity:
+           torque_axis: ArrayLike | str | None = None, plan: Plan | None = None) -> Purity:
     """The kinetic-energy purity of the modes dominated by the DOFs ``dofs``.
 
     For each DOF ``d``: ``max over modes k of E[d, k]``, where ``E`` is
@@ -187,11 +190,12 @@ def purity(system: System, modes: Modes, dofs: str | Sequence[str], *,
     -------
     Purity
     """
+    plan = plan_for(system, plan)
     names = (dofs,) if isinstance(dofs, str) else tuple(dofs)
     if not names:
         raise AnalysisError('dofs: give at least one DOF label, e.g. "machine.z"')
     rows = [_dof_index(system.dof_labels, dof) for dof in names]
-    energy = frame_energy(system, modes, frame=frame, torque_axis=torque_axis)
+    energy = frame_energy(system, modes, frame=frame, torque_axis=torque_axis, plan=plan)
     if not len(modes):
         raise AnalysisError("modes: there are no modes to judge")
     table = energy.kinetic_energy[rows]

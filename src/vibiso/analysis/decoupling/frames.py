@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ...engine.assembly import assemble
+from ...engine.plan import Plan, plan_for
 from ...errors import AnalysisError, did_you_mean
 from ...model.geometry import point_transfer
 
@@ -104,9 +104,9 @@ class TorqueRollAxis:
     method: str = "inverse inertia"
 
 
-def rigid_matrices(system: System, body: str | None) -> tuple[str, NDArray[np.float64],
-                                                              NDArray[np.float64],
-                                                              NDArray[np.float64]]:
+def rigid_matrices(system: System, body: str | None, *, plan: Plan | None = None
+                   ) -> tuple[str, NDArray[np.float64], NDArray[np.float64],
+                              NDArray[np.float64]]:
     """``(name, cog, mass, stiffness)`` of one body, or of the whole system as a rigid body.
 
     For a body: its (6, 6) mass matrix and the (6, 6) diagonal block of the
@@ -117,7 +117,7 @@ def rigid_matrices(system: System, body: str | None) -> tuple[str, NDArray[np.fl
     isolators to the ground; those between two bodies are strained only when
     their points differ).  Both in global axes.
     """
-    mats = assemble(system)
+    mats = plan_for(system, plan).matrices
     if body is None:
         about = sum(b.mass * b.cog for b in system.bodies) / system.total_mass
         rigid = np.vstack([point_transfer(b.cog - about) for b in system.bodies])
@@ -172,7 +172,8 @@ def aligned_eigh(matrix: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.flo
     return values, axes
 
 
-def principal_axes(system: System, body: str | None = None) -> PrincipalAxes:
+def principal_axes(system: System, body: str | None = None, *,
+                   plan: Plan | None = None) -> PrincipalAxes:
     """The principal axes of inertia of ``body`` about its CoG.
 
     Parameters
@@ -185,7 +186,8 @@ def principal_axes(system: System, body: str | None = None) -> PrincipalAxes:
     -------
     PrincipalAxes
     """
-    name, cog, mass, _ = rigid_matrices(system, body)
+    plan = plan_for(system, plan)
+    name, cog, mass, _ = rigid_matrices(system, body, plan=plan)
     moments, axes = aligned_eigh(mass[3:, 3:])
     return PrincipalAxes(body=name, point=cog, moments=moments, axes=axes)
 
@@ -213,7 +215,7 @@ def _direction(value: object, key: str) -> NDArray[np.float64]:
 
 
 def torque_roll_axis(system: System, torque_axis: ArrayLike | str,
-                     body: str | None = None) -> TorqueRollAxis:
+                     body: str | None = None, *, plan: Plan | None = None) -> TorqueRollAxis:
     """The torque-roll axis of ``body`` for a torque about ``torque_axis``.
 
     Parameters
@@ -229,8 +231,9 @@ def torque_roll_axis(system: System, torque_axis: ArrayLike | str,
     TorqueRollAxis
         Along ``I^-1 T``, through the CoG.
     """
+    plan = plan_for(system, plan)
     t = _direction(torque_axis, "torque_axis")
-    name, cog, mass, _ = rigid_matrices(system, body)
+    name, cog, mass, _ = rigid_matrices(system, body, plan=plan)
     roll = np.linalg.solve(mass[3:, 3:], t)
     roll /= np.linalg.norm(roll)
     angle = float(np.degrees(np.arccos(np.clip(roll @ t, -1.0, 1.0))))
@@ -286,7 +289,8 @@ def _user_frame(axes: ArrayLike) -> NDArray[np.float64]:
 
 
 def frame_axes(system: System, body: str | None, frame: str | ArrayLike, *,
-               torque_axis: ArrayLike | str | None = None) -> NDArray[np.float64]:
+               torque_axis: ArrayLike | str | None = None,
+               plan: Plan | None = None) -> NDArray[np.float64]:
     """The (3, 3) axes (columns) of ``frame`` for ``body``.
 
     Parameters
@@ -306,19 +310,20 @@ def frame_axes(system: System, body: str | None, frame: str | ArrayLike, *,
     -------
     (3, 3) ndarray
     """
+    plan = plan_for(system, plan)
     if isinstance(frame, str):
         if frame == "global":
-            rigid_matrices(system, body)  # the body must exist whatever the frame
+            rigid_matrices(system, body, plan=plan)  # the body must exist whatever the frame
             return np.eye(3)
         if frame == "principal":
-            return principal_axes(system, body).axes
+            return principal_axes(system, body, plan=plan).axes
         if frame == "tra":
             if torque_axis is None:
                 raise AnalysisError('frame "tra" needs the torque direction: give torque_axis, '
                                     'e.g. "x" or [1, 0, 0] for a crankshaft along x')
-            return torque_roll_axis(system, torque_axis, body).frame
+            return torque_roll_axis(system, torque_axis, body, plan=plan).frame
         choices = ", ".join(f'"{f}"' for f in FRAMES)
         raise AnalysisError(f'unknown frame "{frame}"{did_you_mean(frame, FRAMES)}; use '
                             f"{choices} or three direction vectors")
-    rigid_matrices(system, body)
+    rigid_matrices(system, body, plan=plan)
     return _user_frame(frame)

@@ -32,6 +32,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ...engine.plan import Plan, plan_for
 from ...errors import AnalysisError
 from ...model.geometry import block_rotation
 from ...model.labels import DOF_NAMES
@@ -178,7 +179,8 @@ def _vector(matrix: NDArray[np.float64]) -> NDArray[np.float64]:
                      matrix[1, 0] - matrix[0, 1]]) / 2
 
 
-def elastic_centre(system: System, body: str | None = None) -> ElasticCentre:
+def elastic_centre(system: System, body: str | None = None, *,
+                   plan: Plan | None = None) -> ElasticCentre:
     """The elastic centre, force lines and elastic axes of ``body``'s mounting.
 
     Parameters
@@ -199,7 +201,8 @@ def elastic_centre(system: System, body: str | None = None) -> ElasticCentre:
         When the mounting gives no stiffness along some translation (a rigid-body
         motion), which leaves the elastic centre undefined.
     """
-    name, cog, _, stiffness = rigid_matrices(system, body)
+    plan = plan_for(system, plan)
+    name, cog, _, stiffness = rigid_matrices(system, body, plan=plan)
     ktt, ktr, krt, krr = stiffness[:3, :3], stiffness[:3, 3:], stiffness[3:, :3], stiffness[3:, 3:]
     kt, t_axes = aligned_eigh(ktt)
     if kt.min() <= 1e-12 * max(kt.max(), 0.0) or kt.max() <= 0:
@@ -257,7 +260,7 @@ def _angle_deg(a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
 def check_decoupling(system: System, body: str | None = None, *,
                      frame: str | ArrayLike = "principal",
                      torque_axis: ArrayLike | str | None = None,
-                     tolerance: float = 1e-6) -> DecouplingCheck:
+                     tolerance: float = 1e-6, plan: Plan | None = None) -> DecouplingCheck:
     """Whether the mounting of ``body`` decouples its rigid-body modes in ``frame``, and why not.
 
     Parameters
@@ -278,12 +281,13 @@ def check_decoupling(system: System, body: str | None = None, *,
     -------
     DecouplingCheck
     """
+    plan = plan_for(system, plan)
     if isinstance(tolerance, bool) or not isinstance(tolerance, (int, float)) \
             or not 0 < tolerance < 1:
         raise AnalysisError(f"tolerance must be a number between 0 and 1, got {tolerance!r}")
-    centre = elastic_centre(system, body)
-    name, _, mass, stiffness = rigid_matrices(system, body)
-    axes = frame_axes(system, body, frame, torque_axis=torque_axis)
+    centre = elastic_centre(system, body, plan=plan)
+    name, _, mass, stiffness = rigid_matrices(system, body, plan=plan)
+    axes = frame_axes(system, body, frame, torque_axis=torque_axis, plan=plan)
     turn = block_rotation(axes)
     k_f, m_f = turn.T @ stiffness @ turn, turn.T @ mass @ turn
     coupling = _coupling(k_f, m_f)

@@ -23,6 +23,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ...engine.condensed import outer_positions
 from ...engine.elements import deflection_map, ground_map, mount_types, type_stiffness
+from ...engine.plan import Plan, plan_for
 from ...engine.solvers import CHUNK_ENTRIES, choose_method, solve
 from ...errors import AnalysisError, FrequencyTableWarning, did_you_mean
 from ...model.labels import LOAD_NAMES
@@ -180,7 +181,7 @@ def interface_maps(system: System, foundation: Foundation):
 
 def foundation_response(system: System, foundation: Foundation, frequencies_hz: ArrayLike,
                         inputs: str | Mapping[str, complex], *,
-                        method: str = "auto") -> FoundationResponse:
+                        method: str = "auto", plan: Plan | None = None) -> FoundationResponse:
     """The system on the flexible foundation: forces, velocities and power into it.
 
     The grounded isolators' lower ends move with the foundation, ``u = R_f f``
@@ -214,6 +215,7 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     -------
     FoundationResponse
     """
+    plan = plan_for(system, plan)
     excitation = excitation_of(inputs)
     load = combined_load(system, excitation)
     att = attachments(system, foundation)
@@ -226,10 +228,10 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     ground = ground.astype(complex)  # matmul of mixed real and complex stacks skips BLAS
     types = mount_types(att.isolators)
     ndof, nc, ng = system.ndof, foundation.size, len(att.isolators)
-    primal = _primal(system, freq, body, method)
+    primal = _primal(system, freq, body, method, plan)
     if primal is not None:
         return _foundation_primal(system, foundation, att, freq, excitation, load, recept,
-                                  body, ground, types, primal)
+                                  body, ground, types, primal, plan)
     f = np.empty((len(freq), nc), dtype=complex)
     on_bodies = np.empty((len(freq), ndof, 1), dtype=complex)
     chunk = max(1, CHUNK_ENTRIES // ((ndof + 6 * ng) * (1 + nc) + nc * 6 * ng))
@@ -249,7 +251,7 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
         with warnings.catch_warnings():
             if start:  # one warning per analysis about frequency tables, not per solve
                 warnings.simplefilter("ignore", FrequencyTableWarning)
-            values, _ = solve(system, freq[part], loads, body, method)
+            values, _ = solve(system, freq[part], loads, body, method, plan=plan)
         _check_finite(values, freq[part])
         # values: L H F and L H L^T Z_e G, so that
         #   Y = G^T Z_e G - G^T Z_e L H L^T Z_e G,   f_0 = -G^T Z_e L H F
@@ -268,25 +270,26 @@ def foundation_response(system: System, foundation: Foundation, frequencies_hz: 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FrequencyTableWarning)
         motion, chosen = solve(system, freq, on_bodies,
-                               scipy.sparse.identity(ndof, format="csr"), method)
+                               scipy.sparse.identity(ndof, format="csr"), method, plan=plan)
     q = motion[..., 0]
     return _response(system, foundation, att, freq, recept, f, q, load, excitation, chosen)
 
 
-def _primal(system, freq, body, method):
+def _primal(system, freq, body, method, plan):
     """The DOFs at which the foundation's stiffness is added to the condensed solve, or
     None where the dual form is used (another path, or a grounded intermediate mass)."""
-    if method not in ("auto", "condensed") or choose_method(system, freq) != "condensed":
+    if method not in ("auto", "condensed") \
+            or choose_method(system, freq, nin=1, plan=plan) != "condensed":
         return None
     dofs = np.unique(body.indices) if scipy.sparse.issparse(body) else \
         np.flatnonzero(np.any(body, axis=0))
-    if not len(dofs) or outer_positions(system, dofs) is None:
+    if not len(dofs) or outer_positions(system, dofs, plan=plan) is None:
         return None
     return dofs
 
 
 def _foundation_primal(system, foundation, att, freq, excitation, load, recept, body, ground,
-                       types, dofs):
+                       types, dofs, plan):
     """The primal (Schur) form: the foundation seen through the grounded isolators is the
     dynamic stiffness ``-L^T Z_e G R_f (I + S R_f)^-1 G^T Z_e L`` at the bodies' DOFs they
     join (``S = G^T Z_e G``), added inside the one solve, which then has one load column
@@ -334,7 +337,7 @@ def _foundation_primal(system, foundation, att, freq, excitation, load, recept, 
         added[part] = -(d @ (recept[part] @ x))
     motion, chosen = solve(system, freq, load[:, None],
                            scipy.sparse.identity(system.ndof, format="csr"), "condensed",
-                           added=(dofs, added))
+                           added=(dofs, added), plan=plan)
     q = motion[..., 0]
     _check_finite(motion, freq)
     f = -(solved @ q[:, dofs, None])[..., 0]      # -(I + S R_f)^-1 G^T Z_e L q

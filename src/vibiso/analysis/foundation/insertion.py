@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ...engine.plan import Plan, plan_for
 from ...engine.solvers import solve
 from ...errors import AnalysisError, did_you_mean
 from ...model.geometry import point_transfer
@@ -205,7 +206,8 @@ def _measure(response: FoundationResponse, measure: str) -> NDArray[np.float64]:
 
 def insertion_loss(system: System, foundation: Foundation, frequencies_hz: ArrayLike,
                    inputs: str | Mapping[str, complex], *, measure: str = "power",
-                   body: str | None = None, method: str = "auto") -> InsertionLoss:
+                   body: str | None = None, method: str = "auto",
+                   plan: Plan | None = None) -> InsertionLoss:
     """Insertion loss of the mounting on a flexible foundation, dB.
 
     The reference is :func:`bolted_response`: the machine bolted directly to
@@ -224,10 +226,12 @@ def insertion_loss(system: System, foundation: Foundation, frequencies_hz: Array
     method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
         The solver path for the mounted machine (:func:`foundation_response`).
     """
+    plan = plan_for(system, plan)
     if measure not in _MEASURES:
         raise AnalysisError(f'unknown measure "{measure}"{did_you_mean(measure, _MEASURES)}; '
                             f"use one of {', '.join(_MEASURES)}")
-    mounted = foundation_response(system, foundation, frequencies_hz, inputs, method=method)
+    mounted = foundation_response(system, foundation, frequencies_hz, inputs, method=method,
+                                  plan=plan)
     isolated = _measure(mounted, measure)
     reference = _measure(bolted_response(system, foundation, frequencies_hz, inputs, body=body),
                          measure)
@@ -239,7 +243,7 @@ def insertion_loss(system: System, foundation: Foundation, frequencies_hz: Array
 def rigid_insertion_loss(system: System, frequencies_hz: ArrayLike,
                          inputs: str | Mapping[str, complex], *, measure: str = "force",
                          about: ArrayLike = (0.0, 0.0, 0.0),
-                         method: str = "auto") -> InsertionLoss:
+                         method: str = "auto", plan: Plan | None = None) -> InsertionLoss:
     """Insertion loss of the mounting on a rigid foundation, in terms of force, dB.
 
     On a rigid foundation nothing moves and no power flows into it.  A
@@ -260,6 +264,7 @@ def rigid_insertion_loss(system: System, frequencies_hz: ArrayLike,
     method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
         The solver path of the transmitted forces.
     """
+    plan = plan_for(system, plan)
     choices = ("force", "moment", *LOAD_NAMES)
     if measure not in choices:
         raise AnalysisError(f'unknown measure "{measure}"{did_you_mean(measure, choices)}; '
@@ -274,7 +279,7 @@ def rigid_insertion_loss(system: System, frequencies_hz: ArrayLike,
     if reference_value == 0:
         raise AnalysisError(f'the load has no resultant {measure}: a machine bolted down passes '
                             f"none, and the insertion loss of that {measure} is undefined")
-    forces = transmitted_forces(system, frequencies_hz, excitation, method=method)
+    forces = transmitted_forces(system, frequencies_hz, excitation, method=method, plan=plan)
     isolated = forces.resultant(about)[:, rows]
     isolated_value = (np.abs(isolated) ** 2).sum(axis=1)
     reference = np.full(isolated_value.shape, reference_value)

@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...engine.modes import DENSE_LIMIT, Modes, solve_modes
+from ...engine.plan import Plan, plan_for
 from ...errors import ModelError
 from ...model import coerce
 from ...model.labels import DOF_NAMES
@@ -80,7 +81,8 @@ class ShockCase:
 
 
 def run_shock_cases(system: System, *, method: str = "auto",
-                    modes: Modes | None = None) -> tuple[ShockResponse, ...]:
+                    modes: Modes | None = None,
+                    plan: Plan | None = None) -> tuple[ShockResponse, ...]:
     """The response to each of ``system.shock``, in order.
 
     Parameters
@@ -96,6 +98,10 @@ def run_shock_cases(system: System, *, method: str = "auto",
     -------
     tuple of ShockResponse
     """
+    plan = plan_for(system, plan)
     if modes is None and system.shock and system.ndof <= DENSE_LIMIT:
-        modes = solve_modes(system)
-    return tuple(case.run(system, method=method, modes=modes) for case in system.shock)
+        modes = solve_modes(system, plan=plan)
+    return tuple(shock_response(system, case.excitation, case.direction, about=case.about,
+                                end_s=case.end_s, time_step_s=case.time_step_s, method=method,
+                                modes=modes, name=case.name, plan=plan)
+                 for case in system.shock)

@@ -39,6 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ...engine import elements
 from ...engine.modes import Modes, solve_modes
+from ...engine.plan import Plan, plan_for
 from ...errors import AnalysisError, ModelError, did_you_mean
 from ...model import coerce
 from ...model.geometry import point_transfer
@@ -403,7 +404,8 @@ def _exceeded(kind: str, name: str, peaks: NDArray[np.float64],
 def response_spectrum_check(system: System, spectra: DesignSpectrum | Sequence[DesignSpectrum],
                             points: Sequence[Point] | None = None, *,
                             combination: str = "nrl", damping_ratio: ArrayLike = 0.05,
-                            modes: Modes | None = None) -> ResponseSpectrumCheck:
+                            modes: Modes | None = None,
+                            plan: Plan | None = None) -> ResponseSpectrumCheck:
     """Peak isolator deflections and forces, body accelerations and sway from design spectra.
 
     Parameters
@@ -431,9 +433,10 @@ def response_spectrum_check(system: System, spectra: DesignSpectrum | Sequence[D
     ResponseSpectrumCheck
         Each isolator's deflection is checked against its ``max_shock_deflection``.
     """
+    plan = plan_for(system, plan)
     spectra = _spectra(spectra)
     _check_combination(combination)
-    modes = solve_modes(system) if modes is None else modes
+    modes = solve_modes(system, plan=plan) if modes is None else modes
     if modes.dof_labels != system.dof_labels:
         raise AnalysisError("modes: these are the modes of another model (their DOF labels "
                             "differ from the system's)")

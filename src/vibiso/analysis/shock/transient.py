@@ -46,8 +46,8 @@ import scipy.sparse.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from ...engine import elements
-from ...engine.assembly import assemble, sparse_matrices
 from ...engine.modes import DENSE_LIMIT, Modes, solve_modes
+from ...engine.plan import Plan, plan_for
 from ...errors import AnalysisError, ModelError, ShockBasisWarning, did_you_mean
 from ...model import coerce
 from ...model.geometry import point_transfer
@@ -166,13 +166,14 @@ def shock_grid(excitation: Pulse | Record, frequencies_hz: ArrayLike, *,
 
 
 def _large_basis(system: System, excitation: Pulse | Record,
-                 basis_fmax_hz: float | None) -> Modes:
+                 basis_fmax_hz: float | None, plan: Plan) -> Modes:
     """The modal basis of a model beyond the dense solver (see :func:`shock_response`)."""
     if basis_fmax_hz is not None:
         return solve_modes(system, fmax=coerce.as_scalar(basis_fmax_hz, "basis_fmax_hz",
-                                                         minimum=0.0, strict=True))
+                                                         minimum=0.0, strict=True),
+                           plan=plan)
     wanted = BASIS_FACTOR / _shortest_part(excitation)
-    modes = solve_modes(system, n=min(BASIS_MODES, system.ndof))
+    modes = solve_modes(system, n=min(BASIS_MODES, system.ndof), plan=plan)
     keep = modes.frequencies_hz <= wanted
     if keep.all():
         warnings.warn(f"the {len(modes)} lowest modes (the default basis) reach "
@@ -299,7 +300,7 @@ def shock_response(system: System, excitation: Pulse | Record,
                    about: ArrayLike = (0.0, 0.0, 0.0), end_s: float | None = None,
                    time_step_s: float | None = None, method: str = "auto",
                    basis_fmax_hz: float | None = None, modes: Modes | None = None,
-                   name: str = "") -> ShockResponse:
+                   name: str = "", plan: Plan | None = None) -> ShockResponse:
     """Time response of ``system`` to a shock of its rigid foundation.
 
     Parameters
@@ -339,6 +340,7 @@ def shock_response(system: System, excitation: Pulse | Record,
         Its ``method`` says which integrator ran and ``damping`` how the
         damping was taken.
     """
+    plan = plan_for(system, plan)
     if not isinstance(excitation, (Pulse, Record)):
         raise AnalysisError(f"expected a Pulse or a Record as the excitation, got "
                             f"{type(excitation).__name__}")
@@ -354,12 +356,12 @@ def shock_response(system: System, excitation: Pulse | Record,
         if not isinstance(modes, Modes) or modes.dof_labels != system.dof_labels:
             raise AnalysisError("modes: expected the Modes of this system (solve_modes(system))")
     elif system.ndof > DENSE_LIMIT:
-        modes = _large_basis(system, excitation, basis_fmax_hz)
+        modes = _large_basis(system, excitation, basis_fmax_hz, plan)
     else:
-        modes = solve_modes(system)
+        modes = solve_modes(system, plan=plan)
     phi, omega = modes.shapes, angular(modes.frequencies_hz)
     complete = phi.shape[1] == system.ndof
-    mats = assemble(system) if system.ndof <= DENSE_LIMIT else sparse_matrices(system)
+    mats = plan.matrices if system.ndof <= DENSE_LIMIT else plan.sparse
     inv_root = np.where(omega > 0, 1 / np.sqrt(np.where(omega > 0, omega, 1.0)), 0.0)
     hysteretic = inv_root[:, None] * (phi.T @ (mats.structural @ phi)) * inv_root[None, :]
     D = phi.T @ (mats.damping @ phi) + hysteretic

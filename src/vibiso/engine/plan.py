@@ -1,0 +1,269 @@
+"""The solver plan: what the analyses of one System share, computed once and held.
+
+A :class:`~vibiso.model.system.System` is a frozen value and nothing is ever
+written into it.  What several analyses of it need (the assembled matrices,
+the eigen-solution, factorisations, ...) is held instead by a :class:`Plan`,
+which the caller creates and passes on (``frf(system, ..., plan=plan)``), as
+scipy's ``splu`` returns a factorisation that the caller holds and reuses.
+Every public analysis takes ``plan=None`` and starts with
+``plan = plan_for(system, plan)``.
+
+The plan also chooses the frequency-response path for ``method="auto"`` by
+estimated cost (:meth:`Plan.costs`); the rules that are about accuracy rather
+than cost live in :func:`vibiso.engine.solvers.choose_method`.
+"""
+
+from __future__ import annotations
+
+import warnings
+from functools import cached_property
+from typing import TYPE_CHECKING
+
+import numpy as np
+import scipy.linalg
+import scipy.sparse
+import scipy.sparse.linalg
+from numpy.typing import NDArray
+
+from ..errors import AnalysisError, IllConditionedWarning
+from .assembly import Matrices, SparseMatrices, assemble, sparse_matrices
+from .condensed import condensable, mount_groups, two_stage_plan
+from .elements import MountTypes, deflection_map, element_maps, element_points, mount_types
+
+if TYPE_CHECKING:
+    from ..model.system import System
+    from .modes import Eigenpairs
+
+__all__ = ["Plan", "plan_for", "SPARSE_OVERHEAD", "SPARSE_MIN_DOF", "DEFAULT_NFREQ"]
+
+#: The fixed cost of one sparse LU call (building ``Z(w)`` as CSC, SuperLU's set-up), in
+#: flop-equivalents: what keeps small models on the dense paths, where BLAS wins.
+SPARSE_OVERHEAD = 2e6
+#: Below this many DOFs the sparse path is not costed (its overhead always loses).
+SPARSE_MIN_DOF = 200
+#: The grid length assumed when the cost is asked without frequencies.
+DEFAULT_NFREQ = 200
+#: A complex flop is about four real ones.
+_COMPLEX = 4.0
+
+
+class Plan:
+    """What the analyses of one :class:`~vibiso.model.system.System` share.
+
+    Every piece is computed on first use and kept here, never in the System
+    (which therefore pickles to the same bytes before and after it is analysed).
+
+    Attributes
+    ----------
+    system : System
+        The model this plan is for.
+    matrices : Matrices
+        The assembled dense matrices (:func:`~vibiso.engine.assembly.assemble`).
+    sparse : SparseMatrices
+        The same as scipy CSR (:func:`~vibiso.engine.assembly.sparse_matrices`).
+    element_maps, element_points : tuple of ndarray
+        The batched element maps and isolator points (:mod:`vibiso.engine.elements`).
+    mount_types : MountTypes
+        The isolators grouped by mount type.
+    observe_all : scipy.sparse.csr_matrix
+        The output map "every DOF, then every isolator's local deflection".
+    two_stage, groups : dict or None
+        The condensed path's two-stage plan and its mount groups.
+    modal_basis, complex_basis : tuple or None
+        The real modal basis with the modal damping (None when the damping is not
+        proportional) and the complex modes of ``(K + iD, M)`` (None when they are
+        not M-orthonormal).
+    sparse_fill : int
+        Entries of the sparse LU factors of the matrices' pattern (measured once):
+        the cost model's measure of a sparse solve.
+    decisions : list of str
+        What ``method="auto"`` chose in this plan and why, one line per choice.
+    eigen_solutions : int
+        How many dense eigen-solutions this plan has computed.
+    """
+
+    def __init__(self, system: System) -> None:
+        self.system = system
+        self._eigenpairs: dict[float | None, Eigenpairs] = {}
+        self._static: tuple[str, object] | None = None
+        self.decisions: list[str] = []
+        self.eigen_solutions = 0
+
+    def __repr__(self) -> str:
+        held = [name for name in ("matrices", "sparse", "modal_basis", "complex_basis",
+                                  "two_stage") if name in self.__dict__]
+        return (f"Plan({self.system.ndof} DOF; holds {', '.join(held) or 'nothing yet'}; "
+                f"{len(self._eigenpairs)} eigen-solution(s))")
+
+    # ----- assembled matrices and element data
+    @cached_property
+    def matrices(self) -> Matrices:
+        return assemble(self.system)
+
+    @cached_property
+    def sparse(self) -> SparseMatrices:
+        return sparse_matrices(self.system)
+
+    @cached_property
+    def element_maps(self) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+        return element_maps(self.system)
+
+    @cached_property
+    def element_points(self) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+        return element_points(self.system)
+
+    @cached_property
+    def mount_types(self) -> MountTypes:
+        return mount_types(self.system.isolators)
+
+    @cached_property
+    def observe_all(self) -> scipy.sparse.csr_matrix:
+        system = self.system
+        return scipy.sparse.vstack([
+            scipy.sparse.identity(system.ndof, format="csr"),
+            deflection_map(system, system.isolators)]).tocsr()
+
+    # ----- the condensed path
+    @cached_property
+    def two_stage(self) -> dict | None:
+        return two_stage_plan(self.system)
+
+    @cached_property
+    def groups(self) -> dict | None:
+        return None if self.two_stage is None else mount_groups(self.system, self.two_stage)
+
+    # ----- eigen-solutions and modal bases
+    def eigenpairs(self, reference_hz: float | None = None) -> Eigenpairs:
+        """The dense eigenpairs of ``(K, M)`` (:func:`~vibiso.engine.modes.solve_eigenpairs`),
+        once per ``reference_hz``."""
+        if reference_hz not in self._eigenpairs:
+            from . import modes  # the module, so that a patched solve_eigenpairs is seen
+
+            self._eigenpairs[reference_hz] = modes.solve_eigenpairs(self.system, reference_hz,
+                                                                    matrices=self.matrices)
+            self.eigen_solutions += 1
+        return self._eigenpairs[reference_hz]
+
+    def has_eigenpairs(self, reference_hz: float | None = None) -> bool:
+        return reference_hz in self._eigenpairs
+
+    @cached_property
+    def modal_basis(self):
+        from .solvers import modal_basis
+
+        return modal_basis(self)
+
+    @cached_property
+    def complex_basis(self):
+        from .solvers import complex_basis
+
+        return complex_basis(self)
+
+    # ----- statics
+    def solve_static(self, rhs: NDArray[np.float64]) -> tuple[NDArray[np.float64], str]:
+        """``(K^-1 rhs, method)`` with the static stiffness: a sparse LU of the sparse
+        ``K`` (``"sparse LU"``, factorised once and kept) or a dense symmetric solve
+        (``"dense symmetric"``), whichever :meth:`static_method` estimates cheaper."""
+        singular = AnalysisError("no static equilibrium: the stiffness matrix is numerically "
+                                 "singular (its stiffnesses, or their lever arms, span more "
+                                 "orders of magnitude than double precision holds)")
+        from .solvers import SPLU_OPTIONS
+
+        if self.static_method() == "sparse LU":
+            if self._static is None:
+                try:
+                    lu = scipy.sparse.linalg.splu(self.sparse.stiffness.tocsc(), **SPLU_OPTIONS)
+                except RuntimeError:
+                    raise singular from None
+                self._static = ("sparse LU", lu)
+            return self._static[1].solve(np.asarray(rhs, dtype=float)), "sparse LU"
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", scipy.linalg.LinAlgWarning)
+            try:
+                displacements = scipy.linalg.solve(self.matrices.stiffness, rhs, assume_a="sym")
+            except np.linalg.LinAlgError:
+                raise singular from None
+        if any(issubclass(w.category, scipy.linalg.LinAlgWarning) for w in caught):
+            warnings.warn(
+                "the stiffness matrix is ill-conditioned (its stiffnesses, or their lever "
+                "arms, span more orders of magnitude than double precision holds): the static "
+                "displacements may have lost digits", IllConditionedWarning, stacklevel=4)
+        return displacements, "dense symmetric"
+
+    def static_method(self, nrhs: int = 1) -> str:
+        """``"sparse LU"`` or ``"dense symmetric"``, by estimated cost (real arithmetic)."""
+        n = self.system.ndof
+        dense = n**3 / 3 + n**2 * nrhs
+        sparse = self._sparse_solve_cost(nrhs, complex_=False)
+        return "sparse LU" if sparse < dense else "dense symmetric"
+
+    # ----- the cost model
+    @cached_property
+    def sparse_fill(self) -> int:
+        """Entries of the L and U factors of the matrices' pattern, measured once by one
+        real sparse LU of a matrix with that pattern (positive definite, so it factorises
+        whatever the model)."""
+        from .solvers import SPLU_OPTIONS
+
+        mats = self.sparse
+        pattern = abs(mats.stiffness) + abs(mats.damping) + abs(mats.mass)
+        pattern = (pattern != 0).astype(float)
+        n = pattern.shape[0]
+        rows = np.asarray(pattern.sum(axis=1)).ravel()
+        # diagonally dominant: a valid (pivot-free) factorisation with the same pattern
+        lu = scipy.sparse.linalg.splu(
+            (pattern + scipy.sparse.diags(rows + 1.0)).tocsc(), **SPLU_OPTIONS)
+        return int(lu.L.nnz + lu.U.nnz - n)
+
+    def _sparse_solve_cost(self, nrhs: int, complex_: bool = True) -> float:
+        n = self.system.ndof
+        if n < SPARSE_MIN_DOF:
+            return np.inf
+        fill = self.sparse_fill
+        # a sparse LU's work is about the sum of its column counts squared: fill^2 / n
+        factor = fill**2 / n + 2.0 * fill * nrhs
+        return (_COMPLEX if complex_ else 1.0) * factor + SPARSE_OVERHEAD
+
+    def costs(self, nfreq: int | None, nout: int, nin: int,
+              reference_hz: float | None = None) -> dict[str, float]:
+        """Estimated flop-equivalents of each frequency-response path eligible by structure
+        for ``nfreq`` frequencies, ``nout`` outputs and ``nin`` loads.
+
+        A dense eigen-solution is ~10 n^3 (plus ~4 n^3 for the modal damping), a dense
+        solve per frequency ~n^3/3 + n^2 nin, a sparse LU per frequency ~fill^2 / n
+        (:attr:`sparse_fill`), modal superposition ~nfreq nmodes (nout + nin) once the
+        eigen-solution is in hand.
+        """
+        system = self.system
+        n = system.ndof
+        nf = DEFAULT_NFREQ if nfreq is None else max(int(nfreq), 1)
+        tabled = any(iso.table is not None for iso in system.isolators)
+        out: dict[str, float] = {}
+        out["direct"] = nf * _COMPLEX * (n**3 / 3 + n**2 * nin) + n * nout * nin * nf
+        out["sparse"] = nf * self._sparse_solve_cost(nin)
+        if not tabled:
+            eigen = 0.0 if self.has_eigenpairs(reference_hz) else 10.0 * n**3
+            basis = 0.0 if "modal_basis" in self.__dict__ else 4.0 * n**3
+            superpose = _COMPLEX * nf * n * (nout + nin) + 2.0 * n * n * (nout + nin)
+            out["modal"] = eigen + basis + superpose
+            if not np.any(self.matrices.damping):
+                complex_eigen = 0.0 if "complex_basis" in self.__dict__ else 100.0 * n**3
+                out["complex-modal"] = complex_eigen + superpose * 2
+        intermediate = [b for b in system.bodies if b.intermediate_of is not None]
+        if 6 * len(intermediate) >= n / 2 and condensable(system):
+            outer = 6 * (len(system.bodies) - len(intermediate))
+            out["condensed"] = nf * _COMPLEX * (len(intermediate) * 2 * 216 + outer**3 / 3
+                                                + outer**2 * nin)
+        return out
+
+
+def plan_for(system: System, plan: Plan | None = None) -> Plan:
+    """``plan`` (checked to be ``system``'s) or a new :class:`Plan` for ``system``."""
+    if plan is None:
+        return Plan(system)
+    if not isinstance(plan, Plan):
+        raise AnalysisError(f"plan must be a vibiso Plan, got {type(plan).__name__}")
+    if plan.system is not system:
+        raise AnalysisError("this plan is for another System: a plan holds one model's "
+                            "matrices and modes; make one with Plan(system) for each model")
+    return plan
