@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 import vibiso
 from tests.strategies import off_resonance_frequencies, systems
 from vibiso.engine import solvers
+from vibiso.engine.plan import Plan
 from vibiso.model.frequency_table import FrequencyTable
 
 RTOL = 1e-9
@@ -64,7 +65,7 @@ def test_modal_path_on_proportionally_damped_models(system, eta, data):
 def test_complex_modal_path_on_structurally_damped_models(system, data):
     system = dataclasses.replace(system, isolators=tuple(
         dataclasses.replace(i, damping=np.zeros(6)) for i in system.isolators))
-    if solvers._cached(system, "complex") is None:
+    if Plan(system).complex_basis is None:
         return  # repeated eigenvalues without an M-orthonormal basis: not this path
     freq = np.concatenate([[0.0], data.draw(off_resonance_frequencies(system, count=3))])
     _compare(system, freq, "complex-modal")
@@ -106,7 +107,9 @@ def test_the_paper_examples_choose_and_agree(two_stage, rafted):
 
 
 def test_results_say_which_path(two_stage):
-    result = vibiso.transmitted_forces(_one_loss_factor(two_stage, 0.1), [10.0], "machine.Fz")
+    # a grid long enough that the eigen-solution pays (for one frequency a solve is cheaper)
+    freq = np.geomspace(1.0, 100.0, 400)
+    result = vibiso.transmitted_forces(_one_loss_factor(two_stage, 0.1), freq, "machine.Fz")
     assert result.method == "modal"
     assert vibiso.frf(two_stage, [1.0], ["machine.Fz"], ["machine.z"],
                       method="direct").method == "direct"

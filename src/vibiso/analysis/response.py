@@ -374,6 +374,11 @@ def transmitted_summary(system: System, frequencies_hz: ArrayLike,
     summed = np.empty((len(freq), 6))
     resultant = np.empty((len(freq), 6), dtype=complex)
     elements.warn_outside_tables(system.isolators, freq)  # once for the whole grid
+    if method == "auto":  # one path for the whole grid, as the full result would take
+        _check_method(method)
+        grounded = sum(1 for iso in system.isolators if iso.grounded) if isolators is None \
+            else len(_labels(isolators, "isolators"))
+        method = solvers.choose_method(system, freq, nout=6 * grounded, nin=1, plan=plan)
     for start in range(0, len(freq), chunk):
         part = slice(start, start + chunk)
         with warnings.catch_warnings():
