@@ -65,3 +65,8 @@ def against_speed(function, system, speeds_rpm, excitation, **options):
     if first == "speeds_rpm":
         return function(system, speeds_rpm, excitation, **options)
     return function(system, excitation, speeds_rpm, **options)
+
+
+#: SuperLU's options for vibiso's symmetric matrices, for a sparse LU baseline that
+#: factorises exactly as vibiso's sparse path does.
+SPLU_OPTIONS = _find("SPLU_OPTIONS", "vibiso.engine.solvers") or {}

@@ -138,3 +138,27 @@ def large_grid(nx: int = 40, ny: int = 25, isolators: int = 100_000,
                                        loss_factor=0.05))
     return vibiso.System(bodies=tuple(bodies), isolators=tuple(out),
                          name=f"{len(bodies)} bodies on {len(out)} isolators")
+
+
+def chain(bodies: int = 250, per_body: int = 20) -> vibiso.System:
+    """``bodies`` blocks of 1 t in a row (250: 1,500 DOF), each on ``per_body`` isolators
+    (5,000 in all): the even ones to the ground, the odd ones to the previous block (the
+    first block's all to the ground), spread under it; loss factor 0.05.  A banded K: the
+    case the cost-based method choice is for (issue 17 item 3)."""
+    pitch, mass = 1.5, 1000.0
+    out_bodies, isolators = [], []
+    k_vertical = mass * (2 * np.pi * 8.0) ** 2 / per_body
+    offsets = _grid(5, int(np.ceil(per_body / 5)), 0.9, 0.9)[:per_body]
+    for n in range(bodies):
+        body = vibiso.RigidBody(f"B{n}", mass, _block(mass, 1.0, 1.0, 0.5),
+                                [n * pitch, 0.0, 0.0])
+        out_bodies.append(body)
+        for m, (x, y) in enumerate(offsets):
+            to_previous = n > 0 and m % 2 == 1
+            point = body.cog + np.array([x - (0.75 if to_previous else 0.0), y, -0.25])
+            isolators.append(vibiso.Isolator(
+                f"{body.name}.I{m}", body.name, point,
+                [k_vertical, k_vertical / 3, k_vertical / 3, 1e3, 1e3, 1e3],
+                body_b=f"B{n - 1}" if to_previous else vibiso.GROUND, loss_factor=0.05))
+    return vibiso.System(bodies=tuple(out_bodies), isolators=tuple(isolators),
+                         name=f"a chain of {bodies} bodies on {len(isolators)} isolators")

@@ -226,7 +226,7 @@ def work_large(quick: bool, step: str) -> None:
         return
     system = pickle.loads(LARGE_PICKLE.read_bytes())
     if step == "static":
-        t, _ = _timed(system.static)
+        t, _ = _timed(lambda: vibiso.solve_static(system))
         _emit(case="large static", seconds=t, peak_mb=_peak_mb())
     elif step == "frf":
         f = [5.0, 12.0]
@@ -244,6 +244,52 @@ def work_large(quick: bool, step: str) -> None:
         t, modes = _timed(lambda: vibiso.solve_modes(system, n=30))
         _emit(case="large modes", seconds=t, lowest_hz=float(modes.frequencies_hz[0]),
               method=getattr(modes, "method", "-"), peak_mb=_peak_mb())
+
+
+def work_chain(quick: bool) -> None:
+    """A chain of 250 bodies on 5,000 isolators (1,500 DOF, banded K): statics and a
+    4-frequency frf by vibiso (a new plan each call: assembly and the method choice
+    included) against a sparse LU of the same matrices, assembled beforehand."""
+    import scipy.sparse.linalg
+
+    import models
+    from _compat import SPLU_OPTIONS
+
+    system = models.chain()
+    freq = [2.0, 5.0, 11.0, 23.0]
+    inputs, outputs = ["B0.Fz", "B125.Fx"], ["B0.z", "B125.x", "B249.ry"]
+    repeat = 3 if quick else 7
+    vibiso.solve_static(system)  # imports and first-call costs out of the timings
+    static_s, (gravity,) = _timed(lambda: vibiso.solve_static(system), repeat)
+    mats = vibiso.Plan(system).sparse  # the same matrices, assembled outside the timing
+    rhs = np.asarray(mats.stiffness @ gravity.displacements)[:, None]  # gravity's loads
+    options = SPLU_OPTIONS
+
+    def static_lu():
+        return scipy.sparse.linalg.splu(mats.stiffness.tocsc(), **options).solve(rhs)
+
+    lu_s, solved = _timed(static_lu, repeat)
+    frf_s, result = _timed(lambda: vibiso.frf(system, freq, inputs, outputs), repeat)
+    rows = [system.dof_labels.index(label) for label in outputs]
+    loads = np.zeros((system.ndof, len(inputs)), dtype=complex)
+    for n, label in enumerate(inputs):
+        body, load = label.split(".")
+        loads[6 * system.body_index[body] + "Fx Fy Fz Mx My Mz".split().index(load), n] = 1.0
+
+    def frf_lu():
+        out = np.empty((len(freq), len(rows), len(inputs)), dtype=complex)
+        for f, w in enumerate(2 * np.pi * np.asarray(freq)):
+            lu = scipy.sparse.linalg.splu(mats.dynamic_stiffness(w), **options)
+            out[f] = lu.solve(loads)[rows]
+        return out
+
+    lu_frf_s, reference = _timed(frf_lu, repeat)
+    _emit(case="chain", ndof=system.ndof, isolators=len(system.isolators),
+          static_seconds=static_s, static_method=gravity.method, static_lu_seconds=lu_s,
+          static_agreement=_relative(gravity.displacements, solved[:, 0]),
+          frf_seconds=frf_s, frf_method=result.method, frf_lu_seconds=lu_frf_s,
+          frf_frequencies=len(freq), frf_agreement=_relative(result.values, reference),
+          peak_mb=_peak_mb())
 
 
 def work_exudyn(quick: bool) -> None:
@@ -305,6 +351,7 @@ WORKERS = {
     "large_static": lambda q: work_large(q, "static"),
     "large_frf": lambda q: work_large(q, "frf"), "large_modes": lambda q: work_large(q, "modes"),
     "exudyn": work_exudyn,
+    "chain": work_chain,  # issue 17: the cost-based method choice on a banded model
     "study": lambda q: [_emit(**__import__("study").measure(q, g))
                         for g in ("auto", "differences")],
     "sensitivity": lambda q: work_sensitivity(q),
@@ -464,6 +511,10 @@ def main() -> None:
     parser.add_argument("--json", type=Path, help="also save every record to this file")
     parser.add_argument("--report-from", type=Path, metavar="JSON",
                         help="rewrite the docs from records saved with --json, running nothing")
+    parser.add_argument("--case", choices=sorted(WORKERS), metavar="NAME",
+                        help="run only this case (its own process and time bound) and print "
+                             "its records; the docs are not written. One of: "
+                             + ", ".join(sorted(WORKERS)))
     parser.add_argument("--worker", help=argparse.SUPPRESS)
     parser.add_argument("--scaling", type=int, help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -472,6 +523,9 @@ def main() -> None:
             work_scaling(args.quick, args.scaling)
         else:
             WORKERS[args.worker](args.quick)
+        return
+    if args.case:
+        run_worker(args.case, 600, args.quick)
         return
     if args.report_from:
         import report
@@ -484,7 +538,8 @@ def main() -> None:
     records: list[dict] = []
     plan = [("p1", 120), ("p2", 240), ("p2_forces", 120), ("p3_modes", 60),
             ("p3_summary", 120), ("p3_forces", 120 if quick else 180), ("exudyn", 120),
-            ("study", 300), ("sensitivity", 120), ("shock", 300), ("srs", 120)]
+            ("study", 300), ("sensitivity", 120), ("shock", 300), ("srs", 120),
+            ("chain", 180)]
     if quick:
         plan = [p for p in plan if p[0] not in ("p2_forces", "p3_modes", "p3_forces")]
     else:

@@ -193,7 +193,7 @@ def solve_static(system: System, gravity: ArrayLike | None = None,
     gravity = system.gravity if gravity is None else coerce.as_vector(gravity, "gravity")
     load_cases = system.load_cases if load_cases is None else load_cases
     try:
-        check_static(system, np.zeros(1))
+        check_static(system, np.zeros(1), plan=plan)
     except AnalysisError:
         raise AnalysisError("no static equilibrium: the model has rigid-body modes "
                             "(some motion meets no spring)") from None

@@ -112,7 +112,7 @@ def _table_changes(tabled, omega):
     return out
 
 
-def assemble(system: System) -> Matrices:
+def assemble(system: System, maps=None) -> Matrices:
     """Assemble the global matrices of ``system``.
 
     Parameters
@@ -131,7 +131,7 @@ def assemble(system: System) -> Matrices:
     if isolators:
         # every element's G^T K G at once, scattered by one bincount per matrix (the
         # contributions to each entry are summed in isolator order, as a loop would)
-        columns, local = element_maps(system)
+        columns, local = element_maps(system) if maps is None else maps
         flat = columns[:, :, None] * ndof + columns[:, None, :]
         keep = (columns[:, :, None] >= 0) & (columns[:, None, :] >= 0)
         local_t = local.transpose(0, 2, 1)
@@ -178,7 +178,7 @@ class SparseMatrices:
         return z.tocsc()
 
 
-def sparse_matrices(system: System) -> SparseMatrices:
+def sparse_matrices(system: System, maps=None) -> SparseMatrices:
     """Assemble ``system`` into :class:`SparseMatrices` (the same element rule as
     :func:`assemble`): a body couples only to the bodies its isolators join."""
     rows, cols, mass_values = [], [], []
@@ -193,7 +193,8 @@ def sparse_matrices(system: System) -> SparseMatrices:
     if not system.isolators:
         empty = scipy.sparse.csr_matrix(shape)
         return SparseMatrices(mass, empty, empty, empty)
-    columns, local = element_maps(system)  # batched: no Python loop over isolators
+    # batched: no Python loop over isolators (``maps``: the plan's, if in hand)
+    columns, local = element_maps(system) if maps is None else maps
     keep = (columns[:, :, None] >= 0) & (columns[:, None, :] >= 0)
     e_rows = np.broadcast_to(columns[:, :, None], keep.shape)[keep]
     e_cols = np.broadcast_to(columns[:, None, :], keep.shape)[keep]

@@ -107,7 +107,7 @@ def element_map(system: System, isolator: Isolator) -> ElementMap:
     return ElementMap(dofs=dofs, local=local)
 
 
-def element_maps(system: System) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+def element_maps(system: System, points=None) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
     """Every isolator's :func:`element_map`, batched over the isolators.
 
     Returns
@@ -118,7 +118,7 @@ def element_maps(system: System) -> tuple[NDArray[np.intp], NDArray[np.float64]]
     local : (nisolators, 6, 12) ndarray
         The local deflection ``local @ [q_a; q_b]`` (the ground's columns zero).
     """
-    return _element_maps(system)  # held by vibiso.engine.plan.Plan.element_maps
+    return _element_maps(system, points)  # held by vibiso.engine.plan.Plan.element_maps
 
 
 def element_points(system: System) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
@@ -130,14 +130,16 @@ def element_points(system: System) -> tuple[NDArray[np.intp], NDArray[np.float64
     index = system.body_index
     bodies = np.array([[index[i.body_a], index.get(i.body_b, -1)] for i in isolators],
                       dtype=np.intp).reshape(n, 2)
-    points = np.array([i.force_points for i in isolators], dtype=float).reshape(n, 2, 3)
+    # one flat list of (3,) arrays stacks far faster than a list of pairs of them
+    points = np.array([p for i in isolators for p in i.force_points],
+                      dtype=float).reshape(n, 2, 3)
     return bodies, points
 
 
-def _element_maps(system: System) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+def _element_maps(system: System, points=None) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
     isolators = system.isolators
     n = len(isolators)
-    bodies, points = element_points(system)
+    bodies, points = element_points(system) if points is None else points
     axes_t = np.array([i.axes for i in isolators], dtype=float).reshape(n, 3, 3) \
         .transpose(0, 2, 1)
     cogs = np.array([b.cog for b in system.bodies], dtype=float).reshape(-1, 3)

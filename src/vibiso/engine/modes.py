@@ -263,7 +263,8 @@ def _mass_roots(system: System) -> tuple[NDArray[np.float64], NDArray[np.float64
 
 
 def solve_eigenpairs(system: System, reference_hz: float | None = None, *,
-                     matrices: Matrices | None = None) -> Eigenpairs:
+                     matrices: Matrices | None = None,
+                     rigid: RigidMotions | None = None) -> Eigenpairs:
     """All eigenpairs of ``(K, M)``, rigid-body modes exact and first.
 
     The one dense eigen-solution of vibiso: the modes and the modal solver
@@ -282,6 +283,8 @@ def solve_eigenpairs(system: System, reference_hz: float | None = None, *,
         Frequency at which isolators with a frequency table take their stiffness.
     matrices : Matrices, optional
         ``system``'s assembled matrices, if in hand (:attr:`Plan.matrices`).
+    rigid : RigidMotions, optional
+        Its rigid-body motions, if in hand (:attr:`Plan.rigid`).
 
     Returns
     -------
@@ -289,7 +292,7 @@ def solve_eigenpairs(system: System, reference_hz: float | None = None, *,
     """
     mats = assemble(system) if matrices is None else matrices
     stiffness = mats.stiffness if reference_hz is None else mats.stiffness_at(reference_hz)
-    rigid = rigid_motions(system)
+    rigid = rigid_motions(system) if rigid is None else rigid
     basis = rigid.basis
     nrigid = basis.shape[1]
     lower, to_shapes = _mass_roots(system)
@@ -325,7 +328,7 @@ def _sparse_modes(system: System, n: int | None, fmax: float | None, plan: Plan)
     from scipy.sparse.linalg import ArpackError, eigsh
 
     mass, stiffness = plan.sparse.mass, plan.sparse.stiffness
-    rigid = rigid_motions(system)
+    rigid = plan.rigid
     nrigid = len(rigid)
     limit = system.ndof - 1
     count = min(n or SPARSE_DEFAULT_MODES, limit)

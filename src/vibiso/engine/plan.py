@@ -29,6 +29,7 @@ from ..errors import AnalysisError, IllConditionedWarning
 from .assembly import Matrices, SparseMatrices, assemble, sparse_matrices
 from .condensed import condensable, mount_groups, two_stage_plan
 from .elements import MountTypes, deflection_map, element_maps, element_points, mount_types
+from .rigid import rigid_motions
 
 if TYPE_CHECKING:
     from ..model.system import System
@@ -41,6 +42,8 @@ __all__ = ["Plan", "plan_for", "SPARSE_OVERHEAD", "SPARSE_MIN_DOF", "DEFAULT_NFR
 SPARSE_OVERHEAD = 2e6
 #: Below this many DOFs the sparse path is not costed (its overhead always loses).
 SPARSE_MIN_DOF = 200
+#: Above this share of non-zeros in ``K`` the sparse path is not costed (nor factorised).
+SPARSE_MAX_DENSITY = 0.2
 #: The grid length assumed when the cost is asked without frequencies.
 DEFAULT_NFREQ = 200
 #: A complex flop is about four real ones.
@@ -67,12 +70,18 @@ class Plan:
         The isolators grouped by mount type.
     observe_all : scipy.sparse.csr_matrix
         The output map "every DOF, then every isolator's local deflection".
+    rigid : RigidMotions
+        The rigid-body motions (:func:`~vibiso.engine.rigid.rigid_motions`).
     two_stage, groups : dict or None
         The condensed path's two-stage plan and its mount groups.
+    eigenpairs(reference_hz) : Eigenpairs
+        The dense eigen-solution, one per ``reference_hz`` (a method: keyed).
     modal_basis, complex_basis : tuple or None
         The real modal basis with the modal damping (None when the damping is not
         proportional) and the complex modes of ``(K + iD, M)`` (None when they are
         not M-orthonormal).
+    static_factor : scipy.sparse.linalg.SuperLU or None
+        The sparse LU of the static stiffness (:meth:`solve_static` uses it).
     sparse_fill : int
         Entries of the sparse LU factors of the matrices' pattern (measured once):
         the cost model's measure of a sparse solve.
@@ -85,7 +94,6 @@ class Plan:
     def __init__(self, system: System) -> None:
         self.system = system
         self._eigenpairs: dict[float | None, Eigenpairs] = {}
-        self._static: tuple[str, object] | None = None
         self.decisions: list[str] = []
         self.eigen_solutions = 0
 
@@ -98,15 +106,15 @@ class Plan:
     # ----- assembled matrices and element data
     @cached_property
     def matrices(self) -> Matrices:
-        return assemble(self.system)
+        return assemble(self.system, self.element_maps)
 
     @cached_property
     def sparse(self) -> SparseMatrices:
-        return sparse_matrices(self.system)
+        return sparse_matrices(self.system, self.element_maps)
 
     @cached_property
     def element_maps(self) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
-        return element_maps(self.system)
+        return element_maps(self.system, self.element_points)
 
     @cached_property
     def element_points(self) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
@@ -122,6 +130,11 @@ class Plan:
         return scipy.sparse.vstack([
             scipy.sparse.identity(system.ndof, format="csr"),
             deflection_map(system, system.isolators)]).tocsr()
+
+    @cached_property
+    def rigid(self):
+        """The rigid-body motions (:func:`~vibiso.engine.rigid.rigid_motions`)."""
+        return rigid_motions(self.system, maps=self.element_maps, points=self.element_points)
 
     # ----- the condensed path
     @cached_property
@@ -139,8 +152,8 @@ class Plan:
         if reference_hz not in self._eigenpairs:
             from . import modes  # the module, so that a patched solve_eigenpairs is seen
 
-            self._eigenpairs[reference_hz] = modes.solve_eigenpairs(self.system, reference_hz,
-                                                                    matrices=self.matrices)
+            self._eigenpairs[reference_hz] = modes.solve_eigenpairs(
+                self.system, reference_hz, matrices=self.matrices, rigid=self.rigid)
             self.eigen_solutions += 1
         return self._eigenpairs[reference_hz]
 
@@ -167,16 +180,10 @@ class Plan:
         singular = AnalysisError("no static equilibrium: the stiffness matrix is numerically "
                                  "singular (its stiffnesses, or their lever arms, span more "
                                  "orders of magnitude than double precision holds)")
-        from .solvers import SPLU_OPTIONS
-
         if self.static_method() == "sparse LU":
-            if self._static is None:
-                try:
-                    lu = scipy.sparse.linalg.splu(self.sparse.stiffness.tocsc(), **SPLU_OPTIONS)
-                except RuntimeError:
-                    raise singular from None
-                self._static = ("sparse LU", lu)
-            return self._static[1].solve(np.asarray(rhs, dtype=float)), "sparse LU"
+            if self.static_factor is None:
+                raise singular
+            return self.static_factor.solve(np.asarray(rhs, dtype=float)), "sparse LU"
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", scipy.linalg.LinAlgWarning)
             try:
@@ -197,14 +204,29 @@ class Plan:
         sparse = self._sparse_solve_cost(nrhs, complex_=False)
         return "sparse LU" if sparse < dense else "dense symmetric"
 
+    @cached_property
+    def static_factor(self):
+        """The sparse LU (``scipy.sparse.linalg.splu``) of the static stiffness, or None
+        when it is exactly singular."""
+        from .solvers import SPLU_OPTIONS
+
+        try:
+            return scipy.sparse.linalg.splu(self.sparse.stiffness.tocsc(), **SPLU_OPTIONS)
+        except RuntimeError:
+            return None
+
     # ----- the cost model
     @cached_property
     def sparse_fill(self) -> int:
-        """Entries of the L and U factors of the matrices' pattern, measured once by one
-        real sparse LU of a matrix with that pattern (positive definite, so it factorises
-        whatever the model)."""
+        """Entries of the sparse LU factors (beyond the diagonal's), measured once: from
+        the static stiffness's factorisation (:attr:`static_factor`, kept for statics),
+        or, if that is singular, from one of a matrix with the pattern of the matrices.
+        The mass only adds 6x6 blocks on the diagonal, inside the stiffness's pattern
+        for a body with an isolator, so ``Z(w)`` fills as ``K`` does."""
         from .solvers import SPLU_OPTIONS
 
+        if self.static_factor is not None:
+            return int(self.static_factor.L.nnz + self.static_factor.U.nnz - self.system.ndof)
         mats = self.sparse
         pattern = abs(mats.stiffness) + abs(mats.damping) + abs(mats.mass)
         pattern = (pattern != 0).astype(float)
@@ -217,7 +239,7 @@ class Plan:
 
     def _sparse_solve_cost(self, nrhs: int, complex_: bool = True) -> float:
         n = self.system.ndof
-        if n < SPARSE_MIN_DOF:
+        if n < SPARSE_MIN_DOF or self.sparse.stiffness.nnz > SPARSE_MAX_DENSITY * n * n:
             return np.inf
         fill = self.sparse_fill
         # a sparse LU's work is about the sum of its column counts squared: fill^2 / n
@@ -246,7 +268,9 @@ class Plan:
             basis = 0.0 if "modal_basis" in self.__dict__ else 4.0 * n**3
             superpose = _COMPLEX * nf * n * (nout + nin) + 2.0 * n * n * (nout + nin)
             out["modal"] = eigen + basis + superpose
-            if not np.any(self.matrices.damping):
+            viscous = np.any(self.matrices.damping) if "matrices" in self.__dict__ \
+                else self.sparse.damping.count_nonzero() > 0  # no dense assembly to ask
+            if not viscous:
                 complex_eigen = 0.0 if "complex_basis" in self.__dict__ else 100.0 * n**3
                 out["complex-modal"] = complex_eigen + superpose * 2
         intermediate = [b for b in system.bodies if b.intermediate_of is not None]

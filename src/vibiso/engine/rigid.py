@@ -121,12 +121,14 @@ class RigidMotions:
         return "; ".join(parts)
 
 
-def length_scale(system: System) -> float:
+def length_scale(system: System, points=None) -> float:
     """The model's length (m) that turns rotations into displacements: the largest
-    distance of an attachment point from its body's CoG, or 1 m if all are zero."""
+    distance of an attachment point from its body's CoG, or 1 m if all are zero.
+    ``points``: :func:`~vibiso.engine.elements.element_points`, if in hand."""
     if not system.isolators:
         return 1.0
-    bodies, points = element_points(system)  # batched (10^5 isolators in a second)
+    # batched (10^5 isolators in a second)
+    bodies, points = element_points(system) if points is None else points
     cogs = np.array([b.cog for b in system.bodies], dtype=float).reshape(-1, 3)
     arms = np.abs(points - cogs[np.maximum(bodies, 0)]).max(axis=2)
     largest = float(arms[bodies >= 0].max(initial=0.0))
@@ -155,7 +157,7 @@ def _skew_batch(r: NDArray[np.float64]) -> NDArray[np.float64]:
     return out
 
 
-def _element_maps(system: System):
+def _element_maps(system: System, maps=None):
     """Every isolator's deflection map, batched.
 
     Returns
@@ -166,7 +168,7 @@ def _element_maps(system: System):
         ``d_local = local @ [q_a; q_b]`` (the ground side's columns are zero);
         the same map as :func:`vibiso.engine.assembly.element_map`.
     """
-    columns, local = element_maps(system)  # the element layer's maps, cached per system
+    columns, local = element_maps(system) if maps is None else maps  # the element layer's
     bodies = np.where(columns[:, [0, 6]] >= 0, columns[:, [0, 6]] // 6, -1)
     return bodies, local
 
@@ -335,7 +337,7 @@ def _null_space(matrix, dofs: int) -> NDArray[np.float64]:
         count *= 2
 
 
-def rigid_motions(system: System) -> RigidMotions:
+def rigid_motions(system: System, *, maps=None, points=None) -> RigidMotions:
     """The motions of ``system`` that meet no stiffness, group by group.
 
     Needs no eigen-solution of the whole model: each connected group of
@@ -346,6 +348,10 @@ def rigid_motions(system: System) -> RigidMotions:
     Parameters
     ----------
     system : System
+    maps, points : tuple of ndarray, optional
+        :func:`~vibiso.engine.elements.element_maps` and
+        :func:`~vibiso.engine.elements.element_points` of ``system``, if in hand (the
+        solver plan holds them and this result: :attr:`vibiso.engine.plan.Plan.rigid`).
 
     Returns
     -------
@@ -353,9 +359,9 @@ def rigid_motions(system: System) -> RigidMotions:
     """
     ndof = system.ndof
     nbodies = len(system.bodies)
-    scale = length_scale(system)
+    scale = length_scale(system, points)
     if system.isolators:
-        bodies, local = _element_maps(system)
+        bodies, local = _element_maps(system, maps)
         roots, directions, softest = _element_roots(system, scale)
     else:
         bodies, local = np.zeros((0, 2), dtype=np.intp), np.zeros((0, 6, 12))
@@ -397,9 +403,10 @@ def rigid_motions(system: System) -> RigidMotions:
             free = free * np.tile(unscale[:6], len(members))[:, None]  # back to radians
             if root_rows is None:
                 root_rows = _root_rows(system, bodies, local, roots)
-            free = _energy_filter(system, root_rows, dofs, free, softest[in_group], members)
+            free = _energy_filter(system, root_rows, dofs, free, softest[in_group], members,
+                                  scale)
         count = free.shape[1]
-        whole = _whole_motions(system, members, free) if count else 0
+        whole = _whole_motions(system, members, free, scale) if count else 0
         groups.append(RigidGroup(bodies=names, grounded=grounded, count=count, whole=whole))
         if count:
             embedded = np.zeros((ndof, count))
@@ -421,7 +428,7 @@ def _root_rows(system, bodies, local, roots):
                                    shape=(6 * n, system.ndof))
 
 
-def _energy_filter(system, root_rows, dofs, free, softest, members):
+def _energy_filter(system, root_rows, dofs, free, softest, members, scale):
     """Keep the free candidates whose Rayleigh quotient is negligible on the group's
     own scale; return them M-orthonormal."""
     mass = scipy.linalg.block_diag(*(system.bodies[n].mass_matrix for n in members))
@@ -429,7 +436,6 @@ def _energy_filter(system, root_rows, dofs, free, softest, members):
     stiffness = strain.T @ strain
     modal_mass = free.T @ mass @ free
     values, vectors = scipy.linalg.eigh(stiffness, modal_mass)
-    scale = length_scale(system)
     heaviest = max(max(system.bodies[n].mass, np.linalg.eigvalsh(system.bodies[n].inertia)[-1]
                        / scale**2) for n in members)
     soft = softest.min(initial=np.inf)
@@ -439,14 +445,14 @@ def _energy_filter(system, root_rows, dofs, free, softest, members):
     return free @ vectors[:, rigid]
 
 
-def _whole_motions(system, members, free) -> int:
+def _whole_motions(system, members, free, scale) -> int:
     """How many of the free motions the group's six rigid motions span."""
     from ..model.geometry import point_transfer
 
     cogs = np.array([system.bodies[n].cog for n in members])
     centre = cogs.mean(axis=0)
     # Compare in metres (rotations times the length scale), where angles mean something.
-    metres = np.tile(np.r_[np.ones(3), np.full(3, length_scale(system))], len(members))
+    metres = np.tile(np.r_[np.ones(3), np.full(3, scale)], len(members))
     whole = metres[:, None] * np.vstack([point_transfer(c - centre) for c in cogs])
     basis = scipy.linalg.orth(metres[:, None] * free)
     inside = basis.T @ scipy.linalg.orth(whole)

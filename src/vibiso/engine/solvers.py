@@ -76,7 +76,6 @@ from .condensed import (
 )
 from .elements import complex_stiffness, warn_outside_tables
 from .plan import Plan, plan_for
-from .rigid import has_rigid_body_modes
 
 if TYPE_CHECKING:
     from ..model.system import System
@@ -185,11 +184,12 @@ def _beyond_modal_limit(plan: Plan, frequencies_hz) -> bool:
     return bool(predicted > MODAL_ACCURACY)
 
 
-def check_static(system: System, freq: NDArray[np.float64]) -> None:
+def check_static(system: System, freq: NDArray[np.float64], *,
+                 plan: Plan | None = None) -> None:
     """Refuse 0 Hz for a model with rigid-body modes (its stiffness is singular)."""
     if not np.any(np.asarray(freq) == 0):
         return
-    if has_rigid_body_modes(system):
+    if len(plan_for(system, plan).rigid):
         raise AnalysisError(
             "the response at 0 Hz is undefined: the model has rigid-body modes "
             "(some motion meets no spring), so its stiffness matrix is singular")
@@ -299,7 +299,7 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
         observe = observe.toarray()
     if method not in METHODS:
         raise AnalysisError(f"unknown method {method!r}; use one of {', '.join(METHODS)}")
-    check_static(system, freq)
+    check_static(system, freq, plan=plan)
     check_resonance(system, freq, plan=plan)
     warn_outside_tables(system.isolators, freq)
     chosen = method if method != "auto" else choose_method(
