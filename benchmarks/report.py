@@ -12,6 +12,11 @@ import numpy as np
 # Why a target is missed, as profiled after the engine rework (issue 8); shown only for
 # a missed row, so a row that comes to be met drops its text by itself.
 CAUSES = {
+    "chain static": "profiled: the factorisation is a few ms; the rest is per-isolator work "
+                    "that does not depend on the solver (assembling 5,000 elements, the "
+                    "rigid-body check, one IsolatorLoads with its flags per isolator)",
+    "chain frf": "profiled: assembling the 5,000 elements and measuring the fill (one sparse "
+                 "LU of K) are paid once per call; with a plan held they are not",
     "P1 floor": "profiled: the modal product runs on the interleaved complex output map, "
                 "about twice the floor's arithmetic; the floor's layout would change the "
                 "bits of chunked sweeps, which tests compare exactly",
@@ -140,6 +145,21 @@ def target_rows(records: list[dict]) -> list[str]:
                 _verdict(False, CAUSES[f"large {step}"]))
         elif not build:
             row(case, target, "not run (the model was not built)", "-")
+    chain = _find(records, "chain")
+    if chain:  # issue 17 item 3: the cost-based method choice on a banded model
+        what = (f"chain of {chain['ndof'] // 6} bodies on {chain['isolators']:,} isolators "
+                f"({chain['ndof']:,} DOF)")
+        ratio = chain["static_seconds"] / chain["static_lu_seconds"]
+        row(f"{what}: static", "<= 20x a sparse LU of K",
+            f"{_fmt(chain['static_seconds'])} ({chain['static_method']}); sparse LU "
+            f"{_fmt(chain['static_lu_seconds'])}: {ratio:.0f}x",
+            _verdict(ratio <= 20, CAUSES["chain static"]))
+        ratio = chain["frf_seconds"] / chain["frf_lu_seconds"]
+        row(f"{what}: frf at {chain['frf_frequencies']} frequencies",
+            "<= 5x a sparse LU of Z(w) per frequency",
+            f"{_fmt(chain['frf_seconds'])} ({chain['frf_method']}); sparse LUs "
+            f"{_fmt(chain['frf_lu_seconds'])}: {ratio:.1f}x",
+            _verdict(ratio <= 5, CAUSES["chain frf"]))
     for name in ("single_stage", "two_stage", "rafted"):
         r = _find(records, f"exudyn {name}")
         if not r:

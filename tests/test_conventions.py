@@ -44,6 +44,8 @@ NOT_SOLVER_RESULTS |= {"ParametrisedModel", "ExpressionSite", "Expression", "Sys
 NOT_SOLVER_RESULTS |= {"Study", "Variable", "CatalogueChoice", "Objective", "Constraints",
                        "ParetoSpec", "Catalogue", "CataloguePart", "DesignModel", "Perturbation",
                        "Runner", "LocalSolve", "Statistics"}
+# The solver plan (issue 17 item 3): what analyses share, not a result.
+NOT_SOLVER_RESULTS |= {"Plan"}
 
 
 def _has_method(cls: type) -> bool:

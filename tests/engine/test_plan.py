@@ -12,7 +12,7 @@ import pytest
 
 import vibiso
 from tests.conftest import EXAMPLES
-from vibiso.engine import modes as engine_modes
+from vibiso.engine import eigen as engine_eigen
 from vibiso.engine import solvers
 from vibiso.engine.plan import Plan, plan_for
 from vibiso.study.evaluate import evaluate_system
@@ -94,13 +94,13 @@ def test_a_plan_of_another_system_is_refused():
 def test_analyses_sharing_a_plan_solve_the_eigenproblem_once(monkeypatch):
     system = vibiso.load(EXAMPLES / "paper_two_stage.toml")
     calls = []
-    original = engine_modes.solve_eigenpairs
+    original = engine_eigen.solve_eigenpairs
 
     def counted(*args, **kwargs):
         calls.append(args[1:])
         return original(*args, **kwargs)
 
-    monkeypatch.setattr(engine_modes, "solve_eigenpairs", counted)
+    monkeypatch.setattr(engine_eigen, "solve_eigenpairs", counted)
     plan = Plan(system)
     modes = vibiso.solve_modes(system, plan=plan)
     grid = np.geomspace(1.0, 100.0, 400)

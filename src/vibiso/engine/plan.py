@@ -26,6 +26,7 @@ import scipy.sparse.linalg
 from numpy.typing import NDArray
 
 from ..errors import AnalysisError, IllConditionedWarning
+from . import eigen  # the module: a patched eigen.solve_eigenpairs is the one called
 from .assembly import Matrices, SparseMatrices, assemble, sparse_matrices
 from .condensed import condensable, mount_groups, two_stage_plan
 from .elements import MountTypes, deflection_map, element_maps, element_points, mount_types
@@ -33,15 +34,28 @@ from .rigid import rigid_motions
 
 if TYPE_CHECKING:
     from ..model.system import System
-    from .modes import Eigenpairs
+    from .eigen import Eigenpairs
 
-__all__ = ["Plan", "plan_for", "SPARSE_OVERHEAD", "SPARSE_MIN_DOF", "DEFAULT_NFREQ"]
+__all__ = ["Plan", "plan_for", "SPLU_OPTIONS", "SPARSE_OVERHEAD", "SPARSE_MIN_DOF",
+           "DEFAULT_NFREQ"]
 
 #: The fixed cost of one sparse LU call (building ``Z(w)`` as CSC, SuperLU's set-up), in
 #: flop-equivalents: what keeps small models on the dense paths, where BLAS wins.
 SPARSE_OVERHEAD = 2e6
 #: Below this many DOFs the sparse path is not costed (its overhead always loses).
 SPARSE_MIN_DOF = 200
+#: SuperLU options for the symmetric ``Z(w)`` (complex symmetric, the structure a body
+#: graph): a minimum-degree ordering of ``Z + Z^T`` and diagonal pivots unless one is
+#: below a tenth of its column's largest entry (threshold partial pivoting, so the
+#: factorisation stays stable).  On the 6,000-DOF grid this fills 0.7 M entries against
+#: COLAMD's 1.3 M and factorises some 30x faster.
+SPLU_OPTIONS = {"permc_spec": "MMD_AT_PLUS_A", "diag_pivot_thresh": 0.1,
+                "options": {"SymmetricMode": True}}
+#: Relative size of off-diagonal modal damping below which damping is proportional.
+PROPORTIONAL_TOLERANCE = 1e-10
+#: Largest deviation of the complex modes from M-orthonormality that is accepted; a
+#: worse basis (nearly repeated eigenvalues) loses digits, so the path is not used.
+COMPLEX_BASIS_TOLERANCE = 1e-12
 #: Above this share of non-zeros in ``K`` the sparse path is not costed (nor factorised).
 SPARSE_MAX_DENSITY = 0.2
 #: The grid length assumed when the cost is asked without frequencies.
@@ -146,13 +160,11 @@ class Plan:
         return None if self.two_stage is None else mount_groups(self.system, self.two_stage)
 
     # ----- eigen-solutions and modal bases
-    def eigenpairs(self, reference_hz: float | None = None) -> Eigenpairs:
-        """The dense eigenpairs of ``(K, M)`` (:func:`~vibiso.engine.modes.solve_eigenpairs`),
-        once per ``reference_hz``."""
+    def eigenpairs(self, reference_hz: float | None = None):
+        """The dense eigenpairs of ``(K, M)`` (an :class:`~vibiso.engine.eigen.Eigenpairs`
+        from :func:`~vibiso.engine.eigen.solve_eigenpairs`), once per ``reference_hz``."""
         if reference_hz not in self._eigenpairs:
-            from . import modes  # the module, so that a patched solve_eigenpairs is seen
-
-            self._eigenpairs[reference_hz] = modes.solve_eigenpairs(
+            self._eigenpairs[reference_hz] = eigen.solve_eigenpairs(
                 self.system, reference_hz, matrices=self.matrices, rigid=self.rigid)
             self.eigen_solutions += 1
         return self._eigenpairs[reference_hz]
@@ -162,14 +174,10 @@ class Plan:
 
     @cached_property
     def modal_basis(self):
-        from .solvers import modal_basis
-
         return modal_basis(self)
 
     @cached_property
     def complex_basis(self):
-        from .solvers import complex_basis
-
         return complex_basis(self)
 
     # ----- statics
@@ -208,8 +216,6 @@ class Plan:
     def static_factor(self):
         """The sparse LU (``scipy.sparse.linalg.splu``) of the static stiffness, or None
         when it is exactly singular."""
-        from .solvers import SPLU_OPTIONS
-
         try:
             return scipy.sparse.linalg.splu(self.sparse.stiffness.tocsc(), **SPLU_OPTIONS)
         except RuntimeError:
@@ -223,8 +229,6 @@ class Plan:
         or, if that is singular, from one of a matrix with the pattern of the matrices.
         The mass only adds 6x6 blocks on the diagonal, inside the stiffness's pattern
         for a body with an isolator, so ``Z(w)`` fills as ``K`` does."""
-        from .solvers import SPLU_OPTIONS
-
         if self.static_factor is not None:
             return int(self.static_factor.L.nnz + self.static_factor.U.nnz - self.system.ndof)
         mats = self.sparse
@@ -279,6 +283,39 @@ class Plan:
             out["condensed"] = nf * _COMPLEX * (len(intermediate) * 2 * 216 + outer**3 / 3
                                                 + outer**2 * nin)
         return out
+
+
+def modal_basis(plan: Plan):
+    """Real modes and the modal damping, if the damping is proportional (else None);
+    :attr:`Plan.modal_basis` holds it."""
+    mats = plan.matrices
+    pairs = plan.eigenpairs()
+    eigenvalues, shapes = pairs.eigenvalues, pairs.shapes
+    out = {}
+    for name, matrix in (("structural", mats.structural), ("damping", mats.damping)):
+        modal = shapes.T @ matrix @ shapes
+        diagonal = np.diag(modal).copy()
+        off = modal - np.diag(diagonal)
+        scale = max(np.abs(diagonal).max(), np.abs(mats.stiffness).max() * 1e-300, 1e-300)
+        if np.abs(off).max() > PROPORTIONAL_TOLERANCE * scale:
+            return None
+        out[name] = diagonal
+    return eigenvalues, shapes, out["structural"], out["damping"]
+
+
+def complex_basis(plan: Plan):
+    """The complex modes of ``(K + iD, M)``, M-orthonormal, or None;
+    :attr:`Plan.complex_basis` holds it."""
+    mats = plan.matrices
+    eigenvalues, shapes = scipy.linalg.eig(mats.stiffness + 1j * mats.structural, mats.mass)
+    norms = np.sqrt(np.einsum("ik,ij,jk->k", shapes, mats.mass, shapes))
+    if np.any(norms == 0):
+        return None
+    shapes = shapes / norms
+    gram = shapes.T @ mats.mass @ shapes
+    if np.abs(gram - np.eye(len(gram))).max() > COMPLEX_BASIS_TOLERANCE:
+        return None  # (nearly) repeated eigenvalues: the basis is ill-conditioned
+    return eigenvalues, shapes
 
 
 def plan_for(system: System, plan: Plan | None = None) -> Plan:

@@ -75,7 +75,7 @@ from .condensed import (
     two_stage_plan,
 )
 from .elements import complex_stiffness, warn_outside_tables
-from .plan import Plan, plan_for
+from .plan import SPLU_OPTIONS, Plan, plan_for
 
 if TYPE_CHECKING:
     from ..model.system import System
@@ -88,13 +88,6 @@ _two_stage_plan, _mount_groups = two_stage_plan, mount_groups
 METHODS = ("auto", "direct", "modal", "complex-modal", "condensed", "sparse")
 #: Above this many DOFs, ``"auto"`` uses the sparse LU unless the model condenses.
 SPARSE_LIMIT = 1500
-#: SuperLU options for the symmetric ``Z(w)`` (complex symmetric, the structure a body
-#: graph): a minimum-degree ordering of ``Z + Z^T`` and diagonal pivots unless one is
-#: below a tenth of its column's largest entry (threshold partial pivoting, so the
-#: factorisation stays stable).  On the 6,000-DOF grid this fills 0.7 M entries against
-#: COLAMD's 1.3 M and factorises some 30x faster.
-SPLU_OPTIONS = {"permc_spec": "MMD_AT_PLUS_A", "diag_pivot_thresh": 0.1,
-                "options": {"SymmetricMode": True}}
 #: ``"auto"`` leaves the modal paths for grids whose predicted relative error
 #: ``eps (f_max / f_1)^2`` is above this (see the module docstring).
 MODAL_ACCURACY = 1e-10
@@ -106,29 +99,6 @@ RESONANCE_TOLERANCE = 0.0
 #: An undamped model driven within this relative distance of ``l_k`` by ``w^2`` is
 #: not given to the modal paths by ``"auto"``.
 NEAR_RESONANCE = 1e-12
-#: Relative size of off-diagonal modal damping below which damping is proportional.
-PROPORTIONAL_TOLERANCE = 1e-10
-#: Largest deviation of the complex modes from M-orthonormality that is accepted; a
-#: worse basis (nearly repeated eigenvalues) loses digits, so the path is not used.
-COMPLEX_BASIS_TOLERANCE = 1e-12
-
-
-def modal_basis(plan: Plan):
-    """Real modes and the modal damping, if the damping is proportional (else None);
-    :attr:`Plan.modal_basis` holds it."""
-    mats = plan.matrices
-    pairs = plan.eigenpairs()
-    eigenvalues, shapes = pairs.eigenvalues, pairs.shapes
-    out = {}
-    for name, matrix in (("structural", mats.structural), ("damping", mats.damping)):
-        modal = shapes.T @ matrix @ shapes
-        diagonal = np.diag(modal).copy()
-        off = modal - np.diag(diagonal)
-        scale = max(np.abs(diagonal).max(), np.abs(mats.stiffness).max() * 1e-300, 1e-300)
-        if np.abs(off).max() > PROPORTIONAL_TOLERANCE * scale:
-            return None
-        out[name] = diagonal
-    return eigenvalues, shapes, out["structural"], out["damping"]
 
 
 def choose_method(system: System, frequencies_hz: NDArray[np.float64] | None = None, *,
@@ -232,21 +202,6 @@ def check_resonance(system: System, freq: NDArray[np.float64], *,
             f"the model is undamped and {freq[f]:.17g} Hz is the natural frequency of mode "
             f"{mode + 1} ({natural:.17g} Hz): the response there is infinite; add damping "
             "(a loss factor) or leave out that frequency")
-
-
-def complex_basis(plan: Plan):
-    """The complex modes of ``(K + iD, M)``, M-orthonormal, or None;
-    :attr:`Plan.complex_basis` holds it."""
-    mats = plan.matrices
-    eigenvalues, shapes = scipy.linalg.eig(mats.stiffness + 1j * mats.structural, mats.mass)
-    norms = np.sqrt(np.einsum("ik,ij,jk->k", shapes, mats.mass, shapes))
-    if np.any(norms == 0):
-        return None
-    shapes = shapes / norms
-    gram = shapes.T @ mats.mass @ shapes
-    if np.abs(gram - np.eye(len(gram))).max() > COMPLEX_BASIS_TOLERANCE:
-        return None  # (nearly) repeated eigenvalues: the basis is ill-conditioned
-    return eigenvalues, shapes
 
 
 def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np.complex128],
