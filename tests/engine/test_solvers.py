@@ -107,9 +107,7 @@ def test_the_paper_examples_choose_and_agree(two_stage, rafted):
 
 
 def test_results_say_which_path(two_stage):
-    # a grid long enough that the eigen-solution pays (for one frequency a solve is cheaper)
-    freq = np.geomspace(1.0, 100.0, 400)
-    result = vibiso.transmitted_forces(_one_loss_factor(two_stage, 0.1), freq, "machine.Fz")
+    result = vibiso.transmitted_forces(_one_loss_factor(two_stage, 0.1), [10.0], "machine.Fz")
     assert result.method == "modal"
     assert vibiso.frf(two_stage, [1.0], ["machine.Fz"], ["machine.z"],
                       method="direct").method == "direct"

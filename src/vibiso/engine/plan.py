@@ -58,7 +58,10 @@ PROPORTIONAL_TOLERANCE = 1e-10
 COMPLEX_BASIS_TOLERANCE = 1e-12
 #: Above this share of non-zeros in ``K`` the sparse path is not costed (nor factorised).
 SPARSE_MAX_DENSITY = 0.2
-#: The grid length assumed when the cost is asked without frequencies.
+#: The shortest grid the cost is estimated for (and the one assumed without frequencies):
+#: a plan serves sweeps run in chunks and several analyses, which share its
+#: eigen-solution, so a short grid is costed as part of a longer one.  It also keeps the
+#: path, and so the last bit of every number, the same however a sweep is chunked.
 DEFAULT_NFREQ = 200
 #: A complex flop is about four real ones.
 _COMPLEX = 4.0
@@ -253,16 +256,18 @@ class Plan:
     def costs(self, nfreq: int | None, nout: int, nin: int,
               reference_hz: float | None = None) -> dict[str, float]:
         """Estimated flop-equivalents of each frequency-response path eligible by structure
-        for ``nfreq`` frequencies, ``nout`` outputs and ``nin`` loads.
+        for ``nfreq`` frequencies (at least :data:`DEFAULT_NFREQ`), ``nout`` outputs and
+        ``nin`` loads.
 
         A dense eigen-solution is ~10 n^3 (plus ~4 n^3 for the modal damping), a dense
         solve per frequency ~n^3/3 + n^2 nin, a sparse LU per frequency ~fill^2 / n
         (:attr:`sparse_fill`), modal superposition ~nfreq nmodes (nout + nin) once the
-        eigen-solution is in hand.
+        eigen-solution is in hand, the condensed path ~12 6x6 products per intermediate
+        mass and a dense solve of the ordinary bodies per frequency.
         """
         system = self.system
         n = system.ndof
-        nf = DEFAULT_NFREQ if nfreq is None else max(int(nfreq), 1)
+        nf = DEFAULT_NFREQ if nfreq is None else max(int(nfreq), DEFAULT_NFREQ)
         tabled = any(iso.table is not None for iso in system.isolators)
         out: dict[str, float] = {}
         out["direct"] = nf * _COMPLEX * (n**3 / 3 + n**2 * nin) + n * nout * nin * nf
@@ -280,7 +285,8 @@ class Plan:
         intermediate = [b for b in system.bodies if b.intermediate_of is not None]
         if 6 * len(intermediate) >= n / 2 and condensable(system):
             outer = 6 * (len(system.bodies) - len(intermediate))
-            out["condensed"] = nf * _COMPLEX * (len(intermediate) * 2 * 216 + outer**3 / 3
+            # per intermediate mass and frequency some dozen 6x6 products and an inverse
+            out["condensed"] = nf * _COMPLEX * (len(intermediate) * 12 * 216 + outer**3 / 3
                                                 + outer**2 * nin)
         return out
 
