@@ -261,7 +261,7 @@ class Plan:
 
         A dense eigen-solution is ~10 n^3 (plus ~4 n^3 for the modal damping), a dense
         solve per frequency ~n^3/3 + n^2 nin, a sparse LU per frequency ~fill^2 / n
-        (:attr:`sparse_fill`), modal superposition ~nfreq nmodes (nout + nin) once the
+        (:attr:`sparse_fill`), modal superposition ~nfreq nmodes (nout + 1) nin once the
         eigen-solution is in hand, the condensed path ~12 6x6 products per intermediate
         mass and a dense solve of the ordinary bodies per frequency.
         """
@@ -270,24 +270,29 @@ class Plan:
         nf = DEFAULT_NFREQ if nfreq is None else max(int(nfreq), DEFAULT_NFREQ)
         tabled = any(iso.table is not None for iso in system.isolators)
         out: dict[str, float] = {}
-        out["direct"] = nf * _COMPLEX * (n**3 / 3 + n**2 * nin) + n * nout * nin * nf
-        out["sparse"] = nf * self._sparse_solve_cost(nin)
+        # every path ends with the outputs, nout x nin at each frequency from n (or nmodes)
+        # values: the same work whichever path, so it does not tilt the choice
+        output = 2.0 * nf * n * nout * nin
+        out["direct"] = nf * _COMPLEX * (n**3 / 3 + n**2 * nin) + output
+        out["sparse"] = nf * self._sparse_solve_cost(nin) + output
         if not tabled:
             eigen = 0.0 if self.has_eigenpairs(reference_hz) else 10.0 * n**3
             basis = 0.0 if "modal_basis" in self.__dict__ else 4.0 * n**3
-            superpose = _COMPLEX * nf * n * (nout + nin) + 2.0 * n * n * (nout + nin)
+            # the modal weights of each load, the products with the outputs, and the
+            # projections of the loads and the output map on the modes (once)
+            superpose = _COMPLEX * nf * n * nin + output + 2.0 * n * n * (nout + nin)
             out["modal"] = eigen + basis + superpose
             viscous = np.any(self.matrices.damping) if "matrices" in self.__dict__ \
                 else self.sparse.damping.count_nonzero() > 0  # no dense assembly to ask
             if not viscous:
                 complex_eigen = 0.0 if "complex_basis" in self.__dict__ else 100.0 * n**3
-                out["complex-modal"] = complex_eigen + superpose * 2
+                out["complex-modal"] = complex_eigen + superpose + 2.0 * n * n * (nout + nin)
         intermediate = [b for b in system.bodies if b.intermediate_of is not None]
         if 6 * len(intermediate) >= n / 2 and condensable(system):
             outer = 6 * (len(system.bodies) - len(intermediate))
             # per intermediate mass and frequency some dozen 6x6 products and an inverse
             out["condensed"] = nf * _COMPLEX * (len(intermediate) * 12 * 216 + outer**3 / 3
-                                                + outer**2 * nin)
+                                                + outer**2 * nin) + output
         return out
 
 
