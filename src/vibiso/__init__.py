@@ -92,6 +92,7 @@ if TYPE_CHECKING:  # the same names, imported on first use by __getattr__ below
     from .engine.assembly import Matrices, SparseMatrices, assemble
     from .engine.elements import ElementMap
     from .engine.modes import EffectiveMass, Modes, effective_mass, solve_modes, strain_energy
+    from .engine.plan import Plan
     from .engine.tangent import SystemTangent
     from .io.catalogue import Catalogue, CataloguePart, read_catalogue
     from .io.design_spectrum_csv import read_design_spectra
@@ -172,6 +173,7 @@ _LAZY = {
     "solve_modes": ".engine.modes",
     "effective_mass": ".engine.modes",
     "strain_energy": ".engine.modes",
+    "Plan": ".engine.plan",
     "LoadCase": ".model.cases",
     "StaticResult": ".analysis.static",
     "IsolatorLoads": ".analysis.static",
@@ -326,6 +328,7 @@ __all__ = [
     "solve_modes",
     "effective_mass",
     "strain_energy",
+    "Plan",
     "LoadCase",
     "StaticResult",
     "IsolatorLoads",

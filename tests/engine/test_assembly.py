@@ -11,7 +11,7 @@ import vibiso
 from vibiso.analysis.response import load_vector
 from vibiso.engine import elements
 from vibiso.engine.assembly import assemble
-from vibiso.engine.static import solve_stiffness
+from vibiso.engine.plan import Plan
 
 
 @pytest.mark.parametrize("name", ["single_stage", "two_stage", "rafted"])
@@ -46,6 +46,6 @@ def test_the_load_response_and_the_transmitted_forces_agree_on_the_foundation(tw
 
 def test_the_static_solve_balances_the_load(two_stage):
     rhs = np.random.default_rng(0).standard_normal((two_stage.ndof, 2))
-    u, method = solve_stiffness(two_stage, rhs)
+    u, method = Plan(two_stage).solve_static(rhs)
     assert method == "dense symmetric"
     np.testing.assert_allclose(assemble(two_stage).stiffness @ u, rhs, atol=1e-9)

@@ -11,6 +11,7 @@ import vibiso
 from tests.strategies import off_resonance_frequencies, systems
 from vibiso.engine import solvers
 from vibiso.engine.condensed import mount_groups, two_stage_plan
+from vibiso.engine.plan import Plan
 from vibiso.model.frequency_table import FrequencyTable
 
 RTOL = 1e-9
@@ -65,7 +66,7 @@ def test_modal_path_on_proportionally_damped_models(system, eta, data):
 def test_complex_modal_path_on_structurally_damped_models(system, data):
     system = dataclasses.replace(system, isolators=tuple(
         dataclasses.replace(i, damping=np.zeros(6)) for i in system.isolators))
-    if solvers._cached(system, "complex") is None:
+    if Plan(system).complex_basis is None:
         return  # repeated eigenvalues without an M-orthonormal basis: not this path
     freq = np.concatenate([[0.0], data.draw(off_resonance_frequencies(system, count=3))])
     _compare(system, freq, "complex-modal")

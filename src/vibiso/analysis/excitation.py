@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..engine.plan import Plan, plan_for
 from ..errors import AnalysisError, ModelError, did_you_mean
 from ..model import coerce
 from ..model.geometry import point_transfer
@@ -306,7 +307,8 @@ def load_columns(system: System, loads: object) -> NDArray[np.complex128]:
 
 def load_response(system: System, frequencies_hz: ArrayLike | None = None,
                   loads: PointLoad | Sequence[PointLoad] | ArrayLike | Mapping[str, object]
-                  | None = None, *, method: str = "auto") -> LoadResponse:
+                  | None = None, *, method: str = "auto", plan: Plan | None = None
+                  ) -> LoadResponse:
     """Response of the DOFs and isolators to arbitrary generalised loads.
 
     Parameters
@@ -327,10 +329,12 @@ def load_response(system: System, frequencies_hz: ArrayLike | None = None,
     LoadResponse
         Inputs named by the mapping's keys, else ``"load"`` or ``"load 1"``, ...
     """
+    plan = plan_for(system, plan)
     if loads is None:
         loads = {name: sum(amp * load_vector(system, label) for label, amp in case.items())
                  for name, case in default_excitation(system).items()}
-    frequencies_hz = model_frequencies(system) if frequencies_hz is None else frequencies_hz
+    if frequencies_hz is None:
+        frequencies_hz = model_frequencies(system, plan=plan)
     if isinstance(loads, Mapping):
         if not loads:
             raise AnalysisError("give at least one load")
@@ -343,12 +347,12 @@ def load_response(system: System, frequencies_hz: ArrayLike | None = None,
         inputs = ("load",) if columns.shape[1] == 1 else \
             tuple(f"load {n + 1}" for n in range(columns.shape[1]))
     freq = frequency_grid(frequencies_hz, "frequencies_hz")
-    return element_response(system, freq, columns, inputs, method)
+    return element_response(system, freq, columns, inputs, method, plan=plan)
 
 
 def unbalance_response(system: System, speeds_rpm: ArrayLike,
                        unbalance: Unbalance | Sequence[Unbalance], *,
-                       method: str = "auto") -> LoadResponse:
+                       method: str = "auto", plan: Plan | None = None) -> LoadResponse:
     """Response and transmitted forces against shaft speed of rotating unbalance.
 
     Parameters
@@ -366,6 +370,7 @@ def unbalance_response(system: System, speeds_rpm: ArrayLike,
         Against ``frequencies_hz = speeds_rpm / 60``, with ``speeds_rpm`` set;
         one input, ``"unbalance"``.
     """
+    plan = plan_for(system, plan)
     speeds = frequency_grid(speeds_rpm, "speeds_rpm", positive=True)
     items = [unbalance] if isinstance(unbalance, Unbalance) else list(unbalance)
     if not items or not all(isinstance(u, Unbalance) for u in items):
@@ -373,7 +378,7 @@ def unbalance_response(system: System, speeds_rpm: ArrayLike,
     load = np.sum([u.vector(system) for u in items], axis=0)
     freq = speeds / 60
     loads = angular(freq)[:, None, None] ** 2 * load[None, :, None]  # m e w^2
-    return replace(element_response(system, freq, loads, ("unbalance",), method),
+    return replace(element_response(system, freq, loads, ("unbalance",), method, plan=plan),
                    speeds_rpm=speeds)
 
 
@@ -443,7 +448,7 @@ class OrderResponse(LoadResponse):
 
 def order_response(system: System, speeds_rpm: ArrayLike,
                    orders: EngineOrder | Sequence[EngineOrder], *,
-                   method: str = "auto") -> OrderResponse:
+                   method: str = "auto", plan: Plan | None = None) -> OrderResponse:
     """Response and transmitted forces against shaft speed for each engine order.
 
     All orders are solved in one call of the dispatch: each at its own
@@ -462,6 +467,7 @@ def order_response(system: System, speeds_rpm: ArrayLike,
     OrderResponse
         ``values`` is ``(nspeed, noutputs, norders)``.
     """
+    plan = plan_for(system, plan)
     speeds = frequency_grid(speeds_rpm, "speeds_rpm", positive=True)
     orders = (orders,) if isinstance(orders, EngineOrder) else tuple(orders)
     if not orders or not all(isinstance(o, EngineOrder) for o in orders):
@@ -474,7 +480,7 @@ def order_response(system: System, speeds_rpm: ArrayLike,
         freqs.append(order.order * speeds / 60)
         loads.append((_point_loads(system, order.body, point) @ amplitudes.T).T[:, :, None])
     everything = element_response(system, np.concatenate(freqs), np.concatenate(loads),
-                                  ("order",), method)
+                                  ("order",), method, plan=plan)
     n, nout = len(speeds), len(everything.outputs)
     # (norders * nspeed, nout, 1), order-major, to speed first and one column per order
     values = everything.values.reshape(len(orders), n, nout).transpose(1, 2, 0)

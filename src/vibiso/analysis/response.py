@@ -19,6 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..engine import elements, solvers
 from ..engine.modes import solve_modes
+from ..engine.plan import Plan, plan_for
 from ..engine.solvers import check_static
 from ..errors import AnalysisError, FrequencyTableWarning, did_you_mean
 from ..model.labels import DOF_NAMES, LOAD_NAMES, label_index, load_index
@@ -165,7 +166,8 @@ def default_frequencies(natural_hz: ArrayLike, forcing_hz: Sequence[float] = (),
 
 
 def model_frequencies(system: System, *, modes: Modes | None = None,
-                      points_per_decade: int = 200) -> NDArray[np.float64]:
+                      points_per_decade: int = 200,
+                      plan: Plan | None = None) -> NDArray[np.float64]:
     """The default frequency grid of an analysis of ``system``.
 
     :func:`default_frequencies` of the system's natural frequencies and its
@@ -178,8 +180,10 @@ def model_frequencies(system: System, *, modes: Modes | None = None,
     modes : Modes, optional
         The system's modes, if already computed (they must span every mode).
     points_per_decade : int
+    plan : Plan, optional
+        The system's solver plan, which solves the modes when they are not given.
     """
-    modes = solve_modes(system) if modes is None else modes
+    modes = solve_modes(system, plan=plan) if modes is None else modes
     return default_frequencies(modes.frequencies_hz, [f.frequency_hz for f in system.forcing],
                                points_per_decade)
 
@@ -271,7 +275,7 @@ def frequency_grid(values: ArrayLike, key: str = "frequencies_hz", *,
 def frf(system: System, frequencies_hz: ArrayLike | None = None,
         inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None, *,
         kind: str = "receptance",
-        method: str = "auto") -> FrequencyResponse:
+        method: str = "auto", plan: Plan | None = None) -> FrequencyResponse:
     """Frequency response functions between unit loads at CoGs and DOFs.
 
     Parameters
@@ -296,20 +300,22 @@ def frf(system: System, frequencies_hz: ArrayLike | None = None,
     -------
     FrequencyResponse
     """
+    plan = plan_for(system, plan)
     if kind not in KINDS:
         raise AnalysisError(f'unknown kind "{kind}"{did_you_mean(kind, KINDS)}; '
                             f"use one of {', '.join(KINDS)}")
     _check_method(method)
     inputs = _default_inputs(system) if inputs is None else inputs
     outputs = default_outputs(system) if outputs is None else outputs
-    frequencies_hz = model_frequencies(system) if frequencies_hz is None else frequencies_hz
+    if frequencies_hz is None:
+        frequencies_hz = model_frequencies(system, plan=plan)
     inputs, outputs = _labels(inputs, "inputs"), _labels(outputs, "outputs")
     rows = [label_index(system.dof_labels, label, "output") for label in outputs]
     loads = np.column_stack([load_vector(system, label) for label in inputs])
     freq = frequency_grid(frequencies_hz)
     observe = np.zeros((len(rows), system.ndof))
     observe[np.arange(len(rows)), rows] = 1.0
-    response, used = solvers.solve(system, freq, loads, observe, method)
+    response, used = solvers.solve(system, freq, loads, observe, method, plan=plan)
     response *= ((1j * angular(freq)) ** KINDS[kind])[:, None, None]
     return FrequencyResponse(frequencies_hz=freq, values=response, outputs=outputs,
                              inputs=inputs, kind=kind, method=used)
@@ -331,7 +337,7 @@ def _labels(labels: Sequence[str] | str, what: str) -> tuple[str, ...]:
 def transmitted_forces(system: System, frequencies_hz: ArrayLike | None = None,
                        inputs: str | Mapping[str, complex] | None = None,
                        isolators: Sequence[str] | None = None, *,
-                       method: str = "auto") -> TransmittedForces:
+                       method: str = "auto", plan: Plan | None = None) -> TransmittedForces:
     """Forces and moments that each grounded isolator applies to the foundation.
 
     Parameters
@@ -358,15 +364,18 @@ def transmitted_forces(system: System, frequencies_hz: ArrayLike | None = None,
         table's) times its deflection, the force on the ground: the opposite
         of the isolator's force on its body_a, ``-Z_e(w) d``.
     """
+    plan = plan_for(system, plan)
     _check_method(method)
     inputs = _default_load_case(system) if inputs is None else inputs
     excitation = _excitation(inputs)
     load = _load(system, excitation)
     grounded = _grounded(system, isolators)
-    frequencies_hz = model_frequencies(system) if frequencies_hz is None else frequencies_hz
+    if frequencies_hz is None:
+        frequencies_hz = model_frequencies(system, plan=plan)
     freq = frequency_grid(frequencies_hz)
     force_map = elements.ground_force_map(system, grounded)
-    observed, used = solvers.solve(system, freq, load[:, None], force_map.observe, method)
+    observed, used = solvers.solve(system, freq, load[:, None], force_map.observe, method,
+                                   plan=plan)
     values = force_map.forces(angular(freq), observed)[..., 0]
     return TransmittedForces(frequencies_hz=freq, values=values,
                              isolators=tuple(iso.name for iso in grounded),
@@ -452,7 +461,7 @@ def transmitted_summary(system: System, frequencies_hz: ArrayLike | None = None,
                         | Sequence[str | Mapping[str, complex]] | None = None,
                         isolators: Sequence[str] | None = None, *,
                         about: ArrayLike = (0.0, 0.0, 0.0), method: str = "auto",
-                        chunk: int = 500
+                        chunk: int = 500, plan: Plan | None = None
                         ) -> TransmittedSummary | tuple[TransmittedSummary, ...]:
     """Summed and resultant forces on the foundation, computed ``chunk`` frequencies at
     a time so that memory does not grow with the number of isolators times frequencies.
@@ -464,21 +473,23 @@ def transmitted_summary(system: System, frequencies_hz: ArrayLike | None = None,
     per chunk, and a tuple of one summary per input is returned, each what that
     input alone gives.
     """
+    plan = plan_for(system, plan)
     inputs = _default_load_case(system) if inputs is None else inputs
-    frequencies_hz = model_frequencies(system) if frequencies_hz is None else frequencies_hz
+    if frequencies_hz is None:
+        frequencies_hz = model_frequencies(system, plan=plan)
     several = not isinstance(inputs, (str, Mapping))
     cases = [_excitation(case) for case in (_inputs(inputs) if several else [inputs])]
     _check_method(method)
     grounded = _grounded(system, isolators)
     freq = frequency_grid(frequencies_hz)
-    _, out, _ = _summaries(system, freq, cases, grounded, [], about, method, chunk)
+    _, out, _ = _summaries(system, freq, cases, grounded, [], about, method, chunk, plan)
     return out if several else out[0]
 
 
 def frf_and_transmitted_summary(system: System, frequencies_hz: ArrayLike,
                                 inputs: Sequence[str], outputs: Sequence[str], *,
                                 about: ArrayLike = (0.0, 0.0, 0.0), method: str = "auto",
-                                chunk: int = 500
+                                chunk: int = 500, plan: Plan | None = None
                                 ) -> tuple[FrequencyResponse, tuple[TransmittedSummary, ...]]:
     """The receptances ``frf(system, frequencies_hz, inputs, outputs)`` and the
     :func:`transmitted_summary` of each input, from one solve per ``chunk`` frequencies
@@ -487,6 +498,7 @@ def frf_and_transmitted_summary(system: System, frequencies_hz: ArrayLike,
     Parameters are those of :func:`frf` and :func:`transmitted_summary`.  A model
     with no isolator to the ground has no summaries (an empty tuple).
     """
+    plan = plan_for(system, plan)
     _check_method(method)
     inputs, outputs = _labels(inputs, "inputs"), _labels(outputs, "outputs")
     rows = [label_index(system.dof_labels, label, "output") for label in outputs]
@@ -494,17 +506,18 @@ def frf_and_transmitted_summary(system: System, frequencies_hz: ArrayLike,
     freq = frequency_grid(frequencies_hz)
     grounded = [iso for iso in system.isolators if iso.grounded]
     values, summaries, used = _summaries(system, freq, cases, grounded, rows, about, method,
-                                         chunk)
+                                         chunk, plan)
     return FrequencyResponse(frequencies_hz=freq, values=values, outputs=outputs, inputs=inputs,
                              kind="receptance", method=used), summaries
 
 
 def _summaries(system: System, freq: NDArray[np.float64], cases: list[dict[str, complex]],
-               grounded: list, rows: list[int], about: ArrayLike, method: str, chunk: int
-               ) -> tuple[NDArray[np.complex128], tuple[TransmittedSummary, ...], str]:
+               grounded: list, rows: list[int], about: ArrayLike, method: str, chunk: int,
+               plan: Plan) -> tuple[NDArray[np.complex128], tuple[TransmittedSummary, ...], str]:
     """``(nfreq, nrows, ncases)`` the DOFs ``rows``, the summary of the forces of
     ``grounded`` for every load case (none without ``grounded``) and the solver path: one
-    solve of them all per ``chunk`` frequencies."""
+    solve of them all per ``chunk`` frequencies, on one path for the whole grid (as the
+    full result would take)."""
     if chunk < 1:
         raise AnalysisError(f"chunk must be >= 1, got {chunk}")
     loads = np.column_stack([_load(system, case) for case in cases])
@@ -519,12 +532,14 @@ def _summaries(system: System, freq: NDArray[np.float64], cases: list[dict[str, 
     resultant = np.empty((nin, nf, 6), dtype=complex)
     points = np.array([iso.force_points[1] for iso in grounded]).reshape(-1, 3)
     elements.warn_outside_tables(system.isolators, freq)  # once for the whole grid
+    if method == "auto":
+        method = solvers.choose_method(system, freq, nout=observe.shape[0], nin=nin, plan=plan)
     used = "-"
     for start in range(0, nf, chunk):
         part = slice(start, start + chunk)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", FrequencyTableWarning)
-            observed, used = solvers.solve(system, freq[part], loads, observe, method)
+            observed, used = solvers.solve(system, freq[part], loads, observe, method, plan=plan)
         receptance[part] = observed[:, :nout]
         if force_map is None:
             continue

@@ -14,9 +14,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..engine.elements import element_maps, ground_forces
+from ..engine.elements import ground_forces
+from ..engine.plan import Plan, plan_for
 from ..engine.solvers import check_static
-from ..engine.static import solve_stiffness
 from ..errors import AnalysisError
 from ..model import coerce
 from ..model.units import GRAVITY
@@ -89,8 +89,9 @@ class StaticResult:
         Total applied force and moment about the global origin.
     method : str
         How ``K u = f`` was solved: ``"dense symmetric"`` (one LAPACK
-        symmetric-indefinite solve for all load cases) or, above
-        :data:`~vibiso.engine.solvers.SPARSE_LIMIT` DOFs, ``"sparse LU"``.
+        symmetric-indefinite solve for all load cases) or ``"sparse LU"`` (one
+        factorisation of the sparse ``K``), whichever the plan estimates cheaper
+        (:meth:`~vibiso.engine.plan.Plan.solve_static`).
     """
 
     case: str
@@ -135,7 +136,8 @@ def _load_vector(system: System, acceleration: NDArray[np.float64],
 
 
 def solve_static(system: System, gravity: ArrayLike | None = None,
-                 load_cases: Sequence[LoadCase] | None = None) -> tuple[StaticResult, ...]:
+                 load_cases: Sequence[LoadCase] | None = None, *,
+                 plan: Plan | None = None) -> tuple[StaticResult, ...]:
     """Static equilibrium ``K u = f`` under gravity and each load case.
 
     Parameters
@@ -152,10 +154,11 @@ def solve_static(system: System, gravity: ArrayLike | None = None,
     -------
     tuple of StaticResult
     """
+    plan = plan_for(system, plan)
     gravity = system.gravity if gravity is None else coerce.as_vector(gravity, "gravity")
     load_cases = system.load_cases if load_cases is None else load_cases
     try:
-        check_static(system, np.zeros(1))
+        check_static(system, np.zeros(1), plan=plan)
     except AnalysisError:
         raise AnalysisError("no static equilibrium: the model has rigid-body modes "
                             "(some motion meets no spring)") from None
@@ -163,9 +166,9 @@ def solve_static(system: System, gravity: ArrayLike | None = None,
         (case.name, case.acceleration + (gravity if case.gravity else 0.0), case.loads)
         for case in load_cases]
     rhs = np.column_stack([_load_vector(system, acc, loads) for _, acc, loads in cases])
-    displacements, method = solve_stiffness(system, rhs)
+    displacements, method = plan.solve_static(rhs)
     isolators = system.isolators
-    columns, local = element_maps(system)
+    columns, local = plan.element_maps
     stiffness = np.array([iso.stiffness for iso in isolators], dtype=float).reshape(-1, 6, 6)
     # every isolator's local deflection and force on body_a (the spring resists its
     # deflection), batched over isolators: (ncases, nisolators, 6)

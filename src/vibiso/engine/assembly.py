@@ -33,7 +33,10 @@ from .elements import (
 if TYPE_CHECKING:
     from ..model.system import Isolator, System
 
-__all__ = ["Matrices", "SparseMatrices", "assemble", "scatter"]
+__all__ = ["Matrices", "SparseMatrices", "Maps", "assemble", "scatter"]
+
+#: The batched element maps ``(columns, local)`` of :func:`~vibiso.engine.elements.element_maps`.
+Maps = tuple[NDArray[np.intp], NDArray[np.float64]]
 
 
 @dataclass(frozen=True, eq=False)
@@ -133,10 +136,13 @@ class SparseMatrices:
 
 
 @overload
-def assemble(system: System, *, sparse: Literal[False] = ...) -> Matrices: ...
+def assemble(system: System, *, sparse: Literal[False] = ..., maps: Maps | None = None
+             ) -> Matrices: ...
 @overload
-def assemble(system: System, *, sparse: Literal[True]) -> SparseMatrices: ...
-def assemble(system: System, *, sparse: bool = False) -> Matrices | SparseMatrices:
+def assemble(system: System, *, sparse: Literal[True], maps: Maps | None = None
+             ) -> SparseMatrices: ...
+def assemble(system: System, *, sparse: bool = False, maps: Maps | None = None
+             ) -> Matrices | SparseMatrices:
     """Assemble the global matrices of ``system``: the one assembly.
 
     Every matrix is built from the same COO triplets: each body's mass block, and
@@ -150,6 +156,9 @@ def assemble(system: System, *, sparse: bool = False) -> Matrices | SparseMatric
     system : System
     sparse : bool
         Return :class:`SparseMatrices` (scipy CSR) instead of dense :class:`Matrices`.
+    maps : tuple of ndarray, optional
+        The system's :func:`~vibiso.engine.elements.element_maps`, if in hand (a
+        :class:`~vibiso.engine.plan.Plan` holds them).
 
     Returns
     -------
@@ -161,8 +170,10 @@ def assemble(system: System, *, sparse: bool = False) -> Matrices | SparseMatric
     mass = _build(system.ndof, np.repeat(body_dofs, 6, axis=1).ravel(),
                   np.tile(body_dofs, (1, 6)).ravel(),
                   np.array([b.mass_matrix for b in system.bodies], dtype=float).ravel(), sparse)
-    triplets = _triplets(system)
-    _, local = element_maps(system) if isolators else (None, np.zeros((0, 6, 12)))
+    if isolators and maps is None:
+        maps = element_maps(system)
+    triplets = _triplets(system, maps)
+    local = maps[1] if isolators and maps is not None else np.zeros((0, 6, 12))
     local_t = local.transpose(0, 2, 1)
 
     def total(local_matrices):
@@ -178,7 +189,7 @@ def assemble(system: System, *, sparse: bool = False) -> Matrices | SparseMatric
     else:
         structural = total(loss[:, None, None] * stiffness)
     viscous = total(damping if np.any(damping) else damping[:0])
-    tabled = tuple((iso, element_map(system, n)) for n, iso in enumerate(isolators)
+    tabled = tuple((iso, element_map(system, n, maps=maps)) for n, iso in enumerate(isolators)
                    if iso.table is not None)
     if sparse:
         return SparseMatrices(mass=mass, stiffness=static, structural=structural,
@@ -204,13 +215,13 @@ def scatter(system: System, blocks: NDArray[np.float64], *, sparse: bool = False
     return _build(system.ndof, rows, cols, blocks[keep], sparse)
 
 
-def _triplets(system: System) -> tuple[NDArray, NDArray, NDArray]:
+def _triplets(system: System, maps: Maps | None = None) -> tuple[NDArray, NDArray, NDArray]:
     """``(keep, rows, cols)``: which entries of the ``(nisolators, 12, 12)`` element
     blocks fall on a body's DOF, and their rows and columns in the global matrices."""
     if not system.isolators:
         empty = np.zeros(0, dtype=np.intp)
         return np.zeros((0, 12, 12), dtype=bool), empty, empty
-    columns, _ = element_maps(system)
+    columns, _ = element_maps(system) if maps is None else maps
     keep = (columns[:, :, None] >= 0) & (columns[:, None, :] >= 0)
     rows = np.broadcast_to(columns[:, :, None], keep.shape)[keep]
     cols = np.broadcast_to(columns[:, None, :], keep.shape)[keep]

@@ -21,12 +21,14 @@ from .elements import (
     MountTypes,
     element_dynamic_stiffness,
     element_map,
+    element_maps,
     mount_types,
     type_stiffness,
 )
 
 if TYPE_CHECKING:
     from ..model.system import System
+    from .assembly import Maps
 
 __all__ = ["CHUNK_ENTRIES", "condensable", "two_stage_plan", "mount_groups", "solve_condensed",
            "outer_positions",
@@ -69,14 +71,14 @@ def condensable(system: System) -> bool:
     return True
 
 
-def _element_blocks(system: System, omega: NDArray[np.float64]):
+def _element_blocks(system: System, omega: NDArray[np.float64], maps: Maps):
     """Per pair of bodies, the (nfreq, 6, 6) blocks of the dynamic stiffness."""
     blocks: dict[tuple[int, int], NDArray[np.complex128]] = defaultdict(
         lambda: np.zeros((len(omega), 6, 6), dtype=complex))
     for n, body in enumerate(system.bodies):
         blocks[n, n] -= omega[:, None, None] ** 2 * body.mass_matrix
     for n, iso in enumerate(system.isolators):
-        emap = element_map(system, n)
+        emap = element_map(system, n, maps=maps)
         stiffness = element_dynamic_stiffness(iso, omega)
         block = np.einsum("ai,fab,bj->fij", emap.local, stiffness, emap.local)
         bodies = [d // 6 for d in emap.dofs[::6]]
@@ -86,17 +88,14 @@ def _element_blocks(system: System, omega: NDArray[np.float64]):
     return blocks
 
 
-def two_stage_plan(system: System):
+def two_stage_plan(system: System, maps: Maps | None = None):
     """Index arrays for eliminating all intermediate masses at once, or None.
 
     Applies when every intermediate mass has exactly two isolators: one from
     an ordinary body to it (``body_b`` is the mass) and one from it to an
     ordinary body or the ground (``body_a`` is the mass), as two-stage
-    isolators are built.
+    isolators are built.  :attr:`vibiso.engine.plan.Plan.two_stage` holds it.
     """
-    cache = system.__dict__.setdefault("_solver_cache", {})
-    if "plan" in cache:
-        return cache["plan"]
     bodies, index = system.bodies, system.body_index
     inner = [n for n, b in enumerate(bodies) if b.intermediate_of is not None]
     outer = [n for n, b in enumerate(bodies) if b.intermediate_of is None]
@@ -111,17 +110,16 @@ def two_stage_plan(system: System):
         elif a in where and (b is None or b in where):
             others.append(e)
         else:
-            cache["plan"] = None
             return None
     if not inner or set(upper) != set(inner) or set(lower) != set(inner):
-        cache["plan"] = None
         return None
     isos = system.isolators
-    maps = [element_map(system, n) for n in range(len(isos))]
+    batched = element_maps(system) if maps is None else maps
+    each = [element_map(system, n, maps=batched) for n in range(len(isos))]
     g = {"au": [], "iu": [], "il": [], "bl": []}
     a_of, b_of = [], []
     for i in inner:
-        up, low = maps[upper[i]].local, maps[lower[i]].local
+        up, low = each[upper[i]].local, each[lower[i]].local
         g["au"].append(up[:, :6])
         g["iu"].append(up[:, 6:])
         g["il"].append(low[:, :6])
@@ -133,12 +131,11 @@ def two_stage_plan(system: System):
             "upper": [isos[upper[i]] for i in inner], "lower": [isos[lower[i]] for i in inner],
             "upper_types": mount_types([isos[upper[i]] for i in inner]),
             "lower_types": mount_types([isos[lower[i]] for i in inner]),
-            "others": [(isos[e], maps[e]) for e in others],
+            "others": [(isos[e], each[e]) for e in others],
             "others_types": mount_types([isos[e] for e in others]),
             "a": np.array(a_of), "b": np.array(b_of),
             **{k: np.array(v) for k, v in g.items()},
             "mass": np.array([bodies[i].mass_matrix for i in inner])}
-    cache["plan"] = plan
     return plan
 
 
@@ -154,11 +151,8 @@ def mount_groups(system: System, plan) -> dict | None:
     factor, table), intermediate mass and own-side maps are equal; a *group*
     is a type between the same two bodies.  For each group the sums
     ``sum_i A_i^T X B_i`` over its mounts are linear in ``X``: a real 36x36
-    operator, built here once.
+    operator, built here once (:attr:`vibiso.engine.plan.Plan.groups` holds it).
     """
-    cache = system.__dict__.setdefault("_solver_cache", {})
-    if "groups" in cache:
-        return cache["groups"]
     types: dict[bytes, int] = {}
     type_of = []
     for n in range(len(plan["inner"])):
@@ -186,9 +180,7 @@ def mount_groups(system: System, plan) -> dict | None:
                 groups.append({"type": t, "a": int(a_body), "b": int(b_body),
                                "aa": operator(au, au, members), "ab": operator(au, bl, members),
                                "ba": operator(bl, au, members), "bb": operator(bl, bl, members)})
-    result = {"type_of": type_of, "first": first, "groups": groups, "count": len(types)}
-    cache["groups"] = result
-    return result
+    return {"type_of": type_of, "first": first, "groups": groups, "count": len(types)}
 
 
 def _add_outer(system, plan, omega, schur) -> None:
@@ -210,11 +202,13 @@ def _add_outer(system, plan, omega, schur) -> None:
                 schur[kr, kc] += block[:, 6 * r:6 * r + 6, 6 * c:6 * c + 6]
 
 
-def outer_positions(system: System, dofs: NDArray[np.intp]) -> NDArray[np.intp] | None:
+def outer_positions(system: System, dofs: NDArray[np.intp], *,
+                    plan=None) -> NDArray[np.intp] | None:
     """The rows of the condensed (ordinary bodies') matrix of the global ``dofs``, or None
     when the condensed path cannot take a stiffness added there (no two-stage plan, or a
-    DOF of an intermediate mass)."""
-    plan = two_stage_plan(system)
+    DOF of an intermediate mass).  ``plan``: the solver plan, which holds the two-stage
+    plan."""
+    plan = two_stage_plan(system) if plan is None else plan.two_stage
     if plan is None:
         return None
     body = np.asarray(dofs) // 6
@@ -297,18 +291,21 @@ def _condensed_by_type(system, plan, groups, freq, loads, observe, added=None):
     return out
 
 
-def solve_condensed(system, freq, loads, observe, added=None):
+def solve_condensed(system, freq, loads, observe, added=None, *, plan=None):
     """The condensed solve; ``added``, ``(positions, (nfreq, k, k) matrices)`` from
     :func:`outer_positions`, is a dynamic stiffness added at ordinary bodies' DOFs (a
-    flexible foundation's, seen through the grounded isolators)."""
-    plan = two_stage_plan(system)
+    flexible foundation's, seen through the grounded isolators).  ``plan``: the solver
+    plan (:class:`vibiso.engine.plan.Plan`), which holds the two-stage plan and groups."""
+    solver_plan = plan
+    plan = two_stage_plan(system) if solver_plan is None else solver_plan.two_stage
     if plan is None:
         if added is not None:
             raise ValueError("a stiffness added to the condensed path needs a two-stage plan")
-        return _condensed_generic(system, freq, loads, observe)
+        maps = element_maps(system) if solver_plan is None else solver_plan.element_maps
+        return _condensed_generic(system, freq, loads, observe, maps)
     if not np.any(loads.reshape(*loads.shape[:-2], -1, 6, loads.shape[-1])[..., plan["inner"],
                                                                           :, :]):
-        groups = mount_groups(system, plan)
+        groups = mount_groups(system, plan) if solver_plan is None else solver_plan.groups
         if groups["count"] < len(plan["inner"]):  # worth it: some mounts are alike
             return _condensed_by_type(system, plan, groups, freq, loads, observe, added)
     inner, outer, a, b = plan["inner"], plan["outer"], plan["a"], plan["b"]
@@ -358,7 +355,7 @@ def solve_condensed(system, freq, loads, observe, added=None):
     return out
 
 
-def _condensed_generic(system, freq, loads, observe):
+def _condensed_generic(system, freq, loads, observe, maps):
     bodies = system.bodies
     inner = [n for n, b in enumerate(bodies) if b.intermediate_of is not None]
     outer = [n for n, b in enumerate(bodies) if b.intermediate_of is None]
@@ -374,7 +371,7 @@ def _condensed_generic(system, freq, loads, observe):
         part = slice(start, start + chunk)
         omega = omega_all[part]
         nf = len(omega)
-        blocks = _element_blocks(system, omega)
+        blocks = _element_blocks(system, omega, maps)
         schur = np.zeros((nf, n_out, n_out), dtype=complex)
         part_loads = loads_at(loads, part, nf)
         rhs = part_loads[:, [6 * n + d for n in outer for d in range(6)]].copy()

@@ -74,7 +74,8 @@ class ElementMap:
     local: NDArray[np.float64]
 
 
-def element_map(system: System, isolator: Isolator | int) -> ElementMap:
+def element_map(system: System, isolator: Isolator | int, *,
+                maps: tuple[NDArray[np.intp], NDArray[np.float64]] | None = None) -> ElementMap:
     """One isolator's :class:`ElementMap`, its row of :func:`element_maps` without the
     ground's columns.  ``isolator`` is one of ``system.isolators`` or its index (the
     index is the quicker: no search)."""
@@ -82,12 +83,12 @@ def element_map(system: System, isolator: Isolator | int) -> ElementMap:
         n = int(isolator)
     else:
         n = next(k for k, iso in enumerate(system.isolators) if iso is isolator)
-    columns, local = element_maps(system)
+    columns, local = element_maps(system) if maps is None else maps
     on = columns[n] >= 0
     return ElementMap(dofs=columns[n][on], local=local[n][:, on])
 
 
-def element_maps(system: System) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+def element_maps(system: System, points=None) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
     """Every isolator's deflection map, batched over the isolators: the one element map.
 
     Each body's motion is carried to the point where the isolator acts on it
@@ -105,32 +106,28 @@ def element_maps(system: System) -> tuple[NDArray[np.intp], NDArray[np.float64]]
     local : (nisolators, 6, 12) ndarray
         The local deflection ``local @ [q_a; q_b]`` (the ground's columns zero).
     """
-    cache = system.__dict__.setdefault("_solver_cache", {})  # a System is immutable
-    if "element_maps" not in cache:
-        cache["element_maps"] = _element_maps(system)
-    return cache["element_maps"]
+    return _element_maps(system, points)  # held by vibiso.engine.plan.Plan.element_maps
 
 
 def element_points(system: System) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
     """``(nisolators, 2)`` the body index of each isolator's sides (-1: the ground) and
     ``(nisolators, 2, 3)`` the points where they act (:attr:`Isolator.force_points`),
-    gathered once per system."""
-    cache = system.__dict__.setdefault("_solver_cache", {})
-    if "element_points" not in cache:
-        isolators = system.isolators
-        n = len(isolators)
-        index = system.body_index
-        bodies = np.array([[index[i.body_a], index.get(i.body_b, -1)] for i in isolators],
-                          dtype=np.intp).reshape(n, 2)
-        points = np.array([i.force_points for i in isolators], dtype=float).reshape(n, 2, 3)
-        cache["element_points"] = bodies, points
-    return cache["element_points"]
-
-
-def _element_maps(system: System) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+    held by :attr:`vibiso.engine.plan.Plan.element_points`."""
     isolators = system.isolators
     n = len(isolators)
-    bodies, points = element_points(system)
+    index = system.body_index
+    bodies = np.array([[index[i.body_a], index.get(i.body_b, -1)] for i in isolators],
+                      dtype=np.intp).reshape(n, 2)
+    # one flat list of (3,) arrays stacks far faster than a list of pairs of them
+    points = np.array([p for i in isolators for p in i.force_points],
+                      dtype=float).reshape(n, 2, 3)
+    return bodies, points
+
+
+def _element_maps(system: System, points=None) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+    isolators = system.isolators
+    n = len(isolators)
+    bodies, points = element_points(system) if points is None else points
     axes_t = np.array([i.axes for i in isolators], dtype=float).reshape(n, 3, 3) \
         .transpose(0, 2, 1)
     cogs = np.array([b.cog for b in system.bodies], dtype=float).reshape(-1, 3)
@@ -318,12 +315,13 @@ def element_rows(columns: NDArray[np.intp], blocks: NDArray[np.float64], ndof: i
                                    shape=(height * n, ndof))
 
 
-def deflection_map(system: System, isolators: tuple[Isolator, ...] | list[Isolator]
+def deflection_map(system: System, isolators: tuple[Isolator, ...] | list[Isolator], *,
+                   maps: tuple[NDArray[np.intp], NDArray[np.float64]] | None = None
                    ) -> scipy.sparse.csr_matrix:
     """``(6 nisolators, ndof)`` sparse: the local deflections ``G q`` of ``isolators``."""
     if not len(isolators):
         return scipy.sparse.csr_matrix((0, system.ndof))
-    columns, local = element_maps(system)
+    columns, local = element_maps(system) if maps is None else maps
     chosen = positions(system, isolators)
     return element_rows(columns[chosen], local[chosen], system.ndof)
 
@@ -423,7 +421,8 @@ def ground_forces(grounded: tuple[Isolator, ...] | list[Isolator], on_a: NDArray
     return np.negative(out, out=out)
 
 
-def ground_force_map(system: System, grounded: tuple[Isolator, ...] | list[Isolator]
+def ground_force_map(system: System, grounded: tuple[Isolator, ...] | list[Isolator], *,
+                     maps: tuple[NDArray[np.intp], NDArray[np.float64]] | None = None
                      ) -> GroundForceMap:
     """The :class:`GroundForceMap` of the grounded isolators ``grounded``."""
     grounded = tuple(grounded)
@@ -431,7 +430,7 @@ def ground_force_map(system: System, grounded: tuple[Isolator, ...] | list[Isola
     damped = np.array([n for n in plain if np.any(grounded[n].damping)], dtype=np.intp)
     tabled = np.array([n for n, iso in enumerate(grounded) if iso.table is not None],
                       dtype=np.intp)
-    columns, local = element_maps(system)
+    columns, local = element_maps(system) if maps is None else maps
     chosen = positions(system, grounded)
     columns, local = columns[chosen], local[chosen]
     rotations = np.array([block_rotation(iso.axes) for iso in grounded],

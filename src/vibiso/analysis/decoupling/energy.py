@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ...engine.modes import solve_modes
+from ...engine.plan import Plan, plan_for
 from ...errors import AnalysisError, did_you_mean
 from ...model.geometry import block_rotation
 from ..response import default_outputs
@@ -116,7 +117,8 @@ def _dof_index(labels: tuple[str, ...], dof: object) -> int:
 
 
 def frame_energy(system: System, modes: Modes | None = None, *, frame: str | ArrayLike = "global",
-                 torque_axis: ArrayLike | str | None = None) -> FrameEnergy:
+                 torque_axis: ArrayLike | str | None = None,
+                 plan: Plan | None = None) -> FrameEnergy:
     """The kinetic-energy distribution of ``modes`` with each body's DOFs along ``frame``.
 
     Each body that is not an intermediate mass is taken in its own frame:
@@ -141,7 +143,8 @@ def frame_energy(system: System, modes: Modes | None = None, *, frame: str | Arr
     -------
     FrameEnergy
     """
-    modes = solve_modes(system) if modes is None else modes
+    plan = plan_for(system, plan)
+    modes = solve_modes(system, plan=plan) if modes is None else modes
     if tuple(modes.dof_labels) != tuple(system.dof_labels):
         raise AnalysisError("modes: these are not the modes of this system (their DOF labels "
                             "differ); pass solve_modes(system)")
@@ -149,7 +152,7 @@ def frame_energy(system: System, modes: Modes | None = None, *, frame: str | Arr
     axes = np.empty((len(system.bodies), 3, 3))
     for n, body in enumerate(system.bodies):
         axes[n] = np.eye(3) if body.intermediate_of else frame_axes(
-            system, body.name, frame, torque_axis=torque_axis)
+            system, body.name, frame, torque_axis=torque_axis, plan=plan)
     common = dict(frequencies_hz=modes.frequencies_hz, dof_labels=modes.dof_labels,
                   body_names=modes.body_names, axes=axes, frame=name, method=modes.method)
     if name == "global":
@@ -167,7 +170,7 @@ def frame_energy(system: System, modes: Modes | None = None, *, frame: str | Arr
 def purity(system: System, modes: Modes | None = None,
            dofs: str | Sequence[str] | None = None, *,
            frame: str | ArrayLike = "global",
-           torque_axis: ArrayLike | str | None = None) -> Purity:
+           torque_axis: ArrayLike | str | None = None, plan: Plan | None = None) -> Purity:
     """The kinetic-energy purity of the modes dominated by the DOFs ``dofs``.
 
     For each DOF ``d``: ``max over modes k of E[d, k]``, where ``E`` is
@@ -193,13 +196,14 @@ def purity(system: System, modes: Modes | None = None,
     -------
     Purity
     """
-    modes = solve_modes(system) if modes is None else modes
+    plan = plan_for(system, plan)
+    modes = solve_modes(system, plan=plan) if modes is None else modes
     dofs = default_outputs(system) if dofs is None else dofs
     names = (dofs,) if isinstance(dofs, str) else tuple(dofs)
     if not names:
         raise AnalysisError('dofs: give at least one DOF label, e.g. "machine.z"')
     rows = [_dof_index(system.dof_labels, dof) for dof in names]
-    energy = frame_energy(system, modes, frame=frame, torque_axis=torque_axis)
+    energy = frame_energy(system, modes, frame=frame, torque_axis=torque_axis, plan=plan)
     if not len(modes):
         raise AnalysisError("modes: there are no modes to judge")
     table = energy.kinetic_energy[rows]

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ...engine.plan import Plan, plan_for
 from ...engine.solvers import solve
 from ...errors import AnalysisError, did_you_mean
 from ...model.foundation import POINT_DOFS, Foundation
@@ -220,7 +221,8 @@ def _measure(response: FoundationResponse, measure: str) -> NDArray[np.float64]:
 def insertion_loss(system: System, foundation: Foundation | None = None,
                    frequencies_hz: ArrayLike | None = None,
                    inputs: str | Mapping[str, complex] | None = None, *, measure: str = "power",
-                   body: str | None = None, method: str = "auto") -> InsertionLoss:
+                   body: str | None = None, method: str = "auto",
+                   plan: Plan | None = None) -> InsertionLoss:
     """Insertion loss of the mounting on a flexible foundation, dB.
 
     The reference is :func:`bolted_response`: the machine bolted directly to
@@ -239,14 +241,16 @@ def insertion_loss(system: System, foundation: Foundation | None = None,
     method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
         The solver path for the mounted machine (:func:`foundation_response`).
     """
+    plan = plan_for(system, plan)
     if measure not in _MEASURES:
         raise AnalysisError(f'unknown measure "{measure}"{did_you_mean(measure, _MEASURES)}; '
                             f"use one of {', '.join(_MEASURES)}")
     foundation = model_foundation(system, foundation)
-    frequencies_hz = (foundation_frequencies(system, foundation) if frequencies_hz is None
-                      else frequencies_hz)
+    frequencies_hz = (foundation_frequencies(system, foundation, plan=plan)
+                      if frequencies_hz is None else frequencies_hz)
     inputs = default_excitation(system, combined=True)["model loads"] if inputs is None else inputs
-    mounted = foundation_response(system, foundation, frequencies_hz, inputs, method=method)
+    mounted = foundation_response(system, foundation, frequencies_hz, inputs, method=method,
+                                  plan=plan)
     isolated = _measure(mounted, measure)
     reference = _measure(bolted_response(system, foundation, frequencies_hz, inputs, body=body),
                          measure)
@@ -259,7 +263,7 @@ def rigid_insertion_loss(system: System, frequencies_hz: ArrayLike | None = None
                          inputs: str | Mapping[str, complex] | None = None, *,
                          measure: str = "force",
                          about: ArrayLike = (0.0, 0.0, 0.0),
-                         method: str = "auto") -> InsertionLoss:
+                         method: str = "auto", plan: Plan | None = None) -> InsertionLoss:
     """Insertion loss of the mounting on a rigid foundation, in terms of force, dB.
 
     On a rigid foundation nothing moves and no power flows into it.  A
@@ -280,11 +284,13 @@ def rigid_insertion_loss(system: System, frequencies_hz: ArrayLike | None = None
     method : {"auto", "direct", "modal", "complex-modal", "condensed", "sparse"}
         The solver path of the transmitted forces.
     """
+    plan = plan_for(system, plan)
     choices = ("force", "moment", *LOAD_NAMES)
     if measure not in choices:
         raise AnalysisError(f'unknown measure "{measure}"{did_you_mean(measure, choices)}; '
                             f"use one of {', '.join(choices)}")
-    frequencies_hz = model_frequencies(system) if frequencies_hz is None else frequencies_hz
+    if frequencies_hz is None:
+        frequencies_hz = model_frequencies(system, plan=plan)
     inputs = default_excitation(system, combined=True)["model loads"] if inputs is None else inputs
     excitation = excitation_of(inputs)
     if measure in ("force", "moment"):
@@ -296,7 +302,7 @@ def rigid_insertion_loss(system: System, frequencies_hz: ArrayLike | None = None
     if reference_value == 0:
         raise AnalysisError(f'the load has no resultant {measure}: a machine bolted down passes '
                             f"none, and the insertion loss of that {measure} is undefined")
-    forces = transmitted_forces(system, frequencies_hz, excitation, method=method)
+    forces = transmitted_forces(system, frequencies_hz, excitation, method=method, plan=plan)
     isolated = forces.resultant(about)[:, rows]
     isolated_value = (np.abs(isolated) ** 2).sum(axis=1)
     reference = np.full(isolated_value.shape, reference_value)

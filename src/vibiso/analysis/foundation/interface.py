@@ -19,6 +19,7 @@ from ...model.foundation import Foundation
 from ..response import load_vector, model_frequencies
 
 if TYPE_CHECKING:
+    from ...engine.plan import Plan
     from ...model.system import Isolator, System
 
 __all__ = ["Attachments", "attachments", "excitation_of", "combined_load", "input_power",
@@ -104,13 +105,14 @@ def model_foundation(system: System, foundation: Foundation | None) -> Foundatio
     return system.foundation
 
 
-def foundation_frequencies(system: System, foundation: Foundation) -> NDArray[np.float64]:
+def foundation_frequencies(system: System, foundation: Foundation, *,
+                           plan: Plan | None = None) -> NDArray[np.float64]:
     """The default grid of a foundation analysis.
 
     :func:`~vibiso.analysis.response.model_frequencies`, kept inside a
     measured foundation's table (nothing is extrapolated), as the report does.
     """
-    freq = model_frequencies(system)
+    freq = model_frequencies(system, plan=plan)
     if foundation.frequencies_hz is not None:
         low, high = foundation.frequencies_hz[0], foundation.frequencies_hz[-1]
         inside = freq[(freq >= low) & (freq <= high)]

@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...engine.modes import DENSE_LIMIT, Modes, solve_modes
+from ...engine.plan import Plan, plan_for
 from ...model.labels import DOF_NAMES
 from .result import ShockResponse
 from .transient import shock_response
@@ -31,8 +32,8 @@ def direction_label(direction: NDArray[np.float64]) -> str:
 
 
 def run_shock_cases(system: System, *, cases: Sequence[ShockCase] | None = None,
-                    method: str = "auto",
-                    modes: Modes | None = None) -> tuple[ShockResponse, ...]:
+                    method: str = "auto", modes: Modes | None = None,
+                    plan: Plan | None = None) -> tuple[ShockResponse, ...]:
     """The response to each of ``system.shock`` (or of ``cases``), in order:
     :func:`~vibiso.analysis.shock.transient.shock_response` of each case's excitation,
     direction, ``about``, ``end_s`` and ``time_step_s``, named after the case.
@@ -52,10 +53,11 @@ def run_shock_cases(system: System, *, cases: Sequence[ShockCase] | None = None,
     -------
     tuple of ShockResponse
     """
+    plan = plan_for(system, plan)
     cases = system.shock if cases is None else tuple(cases)
     if modes is None and cases and system.ndof <= DENSE_LIMIT:
-        modes = solve_modes(system)
+        modes = solve_modes(system, plan=plan)
     return tuple(shock_response(system, case.excitation, case.direction, about=case.about,
-                                end_s=case.end_s, time_step_s=case.time_step_s,
-                                method=method, modes=modes, name=case.name)
+                                end_s=case.end_s, time_step_s=case.time_step_s, method=method,
+                                modes=modes, name=case.name, plan=plan)
                  for case in cases)
