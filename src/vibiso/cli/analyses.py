@@ -89,9 +89,11 @@ def _cmd_transmitted(args: argparse.Namespace) -> None:
     about = (0.0, 0.0, 0.0) if args.about is None else numbers(args.about, "--about", 3,
                                                                    "0,0,0.5")
     if args.summary:
+        from .. import TransmittedSummary
         from ..analysis.response import transmitted_summary
 
         summary = transmitted_summary(system, freq, excitation, about=about)
+        assert isinstance(summary, TransmittedSummary)  # one load case: one summary
         defined(summary.resultant, freq, "transmitted")
         if emit(summary, args):
             return

@@ -248,10 +248,10 @@ def point_loads(system: System, args: argparse.Namespace) -> list:
     for text in args.moment or ():
         body, moment = _parts(text, "--moment", 2, "BODY:MX,MY,MZ", "genset:800,0,0")
         if body in system.body_index:
-            point = system.body(body).cog
+            at = system.body(body).cog
         else:
-            point = np.zeros(3)  # PointLoad.vector names the unknown body
-        loads.append(_point_load(system, body, point,
+            at = np.zeros(3)  # PointLoad.vector names the unknown body
+        loads.append(_point_load(system, body, at,
                                  numbers(moment, "--moment", 3, "800,0,0"), "moment"))
     if not loads:
         raise VibisoError("give the load: --input LOAD[=AMPLITUDE], --force BODY:X,Y,Z:FX,FY,FZ "

@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import VibisoError
 from .common import add_model_argument, load_model, print_json
+
+if TYPE_CHECKING:
+    from .. import DecouplingCheck, PrincipalAxes, System, TorqueRollAxis
 
 __all__ = ["register"]
 
@@ -23,7 +27,7 @@ def _numbers(text: str, count: int, option: str, example: str) -> list[float]:
     return values
 
 
-def _frame(text: str):
+def _frame(text: str) -> str | list[list[float]]:
     if text in ("global", "principal", "tra"):
         return text
     if "," not in text:  # a misspelt name: the library's message lists the frames
@@ -32,7 +36,7 @@ def _frame(text: str):
     return [values[0:3], values[3:6], values[6:9]]
 
 
-def _torque(text: str | None):
+def _torque(text: str | None) -> str | list[float] | None:
     if text is None or text in ("x", "y", "z"):
         return text
     return _numbers(text, 3, "--torque-axis", "1,0,0, or x")
@@ -47,7 +51,9 @@ def _fmt(v) -> str:
     return "[" + ", ".join(f"{x + 0.0:.4g}" for x in np.round(np.asarray(v, float), 12)) + "]"
 
 
-def _body_report(system, name, frame, torque, tolerance):
+def _body_report(system: System, name: str, frame: str | list[list[float]],
+                 torque: str | list[float] | None, tolerance: float
+                 ) -> tuple[PrincipalAxes, TorqueRollAxis | None, DecouplingCheck]:
     from .. import check_decoupling, principal_axes, torque_roll_axis
 
     principal = principal_axes(system, name)

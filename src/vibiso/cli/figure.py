@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..errors import VibisoError, install_hint
 from ..model.labels import LOAD_NAMES
@@ -15,6 +16,10 @@ from .common import (
     within_reach,
 )
 
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
 __all__ = ["register"]
 
 
@@ -22,6 +27,15 @@ _FIGURE_FORMATS = (".png", ".svg", ".pdf")
 #: Options of `vibiso plot` that mean nothing for a --what.
 _PLOT_UNUSED = {"modes": ("input", "freq", "log", "kind", "component"),
                 "frf": ("mode", "component"), "transmitted": ("mode", "output", "kind")}
+
+
+def _own_figure(axes: Axes) -> Figure:
+    """The figure vibiso.plot made for ``axes`` (without ``ax=`` it draws in a new one)."""
+    import matplotlib.figure
+
+    figure = axes.figure
+    assert isinstance(figure, matplotlib.figure.Figure)  # not a SubFigure: see above
+    return figure
 
 
 def _cmd_plot(args: argparse.Namespace) -> None:
@@ -52,20 +66,20 @@ def _cmd_plot(args: argparse.Namespace) -> None:
         elif not 1 <= args.mode <= len(modes):
             raise VibisoError(f"--mode: the model has modes 1 to {len(modes)}, got {args.mode}")
         else:
-            fig = plot.plot_modes(modes, mode=args.mode - 1, dofs=args.output).figure
+            fig = _own_figure(plot.plot_modes(modes, mode=args.mode - 1, dofs=args.output))
     else:
         freq = (frequencies(args.freq, args.log) if args.freq
                 else default_frequencies(solve_modes(system).frequencies_hz, forcing_hz))
         within_reach(system, freq)
         inputs = args.input or [f"{first}.Fz"]
         if args.what == "frf":
-            result = frf(system, freq, inputs=inputs, outputs=args.output or [f"{first}.z"],
-                                kind=args.kind or "receptance")
-            fig = plot.plot_frf(result, forcing_hz=forcing_hz).figure
+            response = frf(system, freq, inputs=inputs, outputs=args.output or [f"{first}.z"],
+                           kind=args.kind or "receptance")
+            fig = _own_figure(plot.plot_frf(response, forcing_hz=forcing_hz))
         else:
-            result = transmitted_forces(system, freq, dict.fromkeys(inputs, 1.0))
-            fig = plot.plot_transmitted(result, component=args.component or "Fz",
-                                        forcing_hz=forcing_hz).figure
+            forces = transmitted_forces(system, freq, dict.fromkeys(inputs, 1.0))
+            fig = _own_figure(plot.plot_transmitted(forces, component=args.component or "Fz",
+                                                    forcing_hz=forcing_hz))
     try:
         fig.savefig(args.figure)
     except OSError as err:

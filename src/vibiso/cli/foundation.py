@@ -61,9 +61,9 @@ def _cmd_foundation(args: argparse.Namespace) -> None:
     if args.output:
         from ..model.labels import label_index
 
-        columns = {o: result.values[:, label_index(result.outputs, o, "output"), 0]
-                   for o in args.output}
-        print_magnitudes("f (Hz)", freq, columns, "on the flexible foundation; |output| in "
+        chosen = {o: result.values[:, label_index(result.outputs, o, "output"), 0]
+                  for o in args.output}
+        print_magnitudes("f (Hz)", freq, chosen, "on the flexible foundation; |output| in "
                          "N, N m, m, rad")
         return
     columns = {"input power (W)": result.input_power,

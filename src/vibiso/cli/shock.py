@@ -22,7 +22,7 @@ PULSE_CHOICES = ("half-sine", "haversine", "sawtooth", "trapezoid", "double-half
 _MS = 1e-3
 
 
-def _direction(text: str):
+def _direction(text: str) -> str | list[float]:
     """A name (x, -z, rx ...) or comma-separated 3 or 6 numbers."""
     if "," not in text:
         return text
@@ -35,7 +35,7 @@ def _direction(text: str):
 
 def _cases(args: argparse.Namespace, system):
     from ..io.shock_record import read_record
-    from ..model.pulses import Pulse
+    from ..model.pulses import Pulse, Record
     from ..model.shock import ShockCase
 
     pulse_options = {"peak_g": args.peak_g, "duration_ms": args.duration_ms,
@@ -55,7 +55,7 @@ def _cases(args: argparse.Namespace, system):
         if given:
             raise VibisoError(f"{', '.join(given)} describe a pulse; --record reads its "
                               "acceleration from the file")
-        excitation = read_record(args.record)
+        excitation: Pulse | Record = read_record(args.record)
         name = args.record
     else:
         for option in ("peak_g", "duration_ms"):
