@@ -26,7 +26,6 @@ from .. import (
     FrequencyResponse,
     Modes,
     TransmittedSummary,
-    __version__,
     check_forcing,
     effective_mass,
     solve_modes,
@@ -37,6 +36,7 @@ from ..analysis.response import default_frequencies, frf_and_transmitted_summary
 from ..errors import AnalysisError, ModelError
 from ..model import coerce
 from ..model.labels import DOF_NAMES, LOAD_NAMES
+from ..version import version
 from . import decoupling, foundation, shock
 from .section import Section
 
@@ -96,7 +96,7 @@ class ReportData:
     static : tuple of StaticResult, or None
     static_error : str or None
         Why there is no static result (a model with rigid-body modes).
-    forcing : list of ForcingCheck
+    forcing : tuple of ForcingCheck
     frequencies_hz : (nfreq,) ndarray
     transmitted : dict of str to TransmittedSummary
         The summed and resultant forces on the foundation for the six unit loads
@@ -124,7 +124,7 @@ class ReportData:
     strain_energy: NDArray[np.float64]
     static: tuple[StaticResult, ...] | None
     static_error: str | None
-    forcing: list[ForcingCheck]
+    forcing: tuple[ForcingCheck, ...]
     frequencies_hz: NDArray[np.float64]
     transmitted: dict[str, TransmittedSummary]
     frf: FrequencyResponse | None
@@ -177,13 +177,14 @@ def collect(system: System, *, source: str | Path | None = None,
     if frequencies_hz is not None:
         frequencies_hz = coerce.as_float_array(frequencies_hz, "frequencies_hz")
     max_modes, max_frequency_hz = _limits(system, max_modes, max_frequency_hz)
-    source_bytes = None
+    name, digest = "(in memory)", None
     if source is not None:
         try:
             source_bytes = Path(source).read_bytes()
         except (OSError, TypeError) as err:
             raise ModelError(f"cannot read the model file {str(source)!r}: "
                              f"{getattr(err, 'strerror', None) or err}", key="source") from None
+        name, digest = Path(source).name, hashlib.sha256(source_bytes).hexdigest()
     step = on_step or (lambda name: None)
     if max_modes >= system.ndof and max_frequency_hz is None:
         modes = solve_modes(system)
@@ -211,12 +212,8 @@ def collect(system: System, *, source: str | Path | None = None,
     step("frequency response")
     sections = tuple(s for s in (make(system) for make in SECTIONS) if s is not None)
     step("other analyses")
-    if source_bytes is not None:
-        name, digest = Path(source).name, hashlib.sha256(source_bytes).hexdigest()
-    else:
-        name, digest = "(in memory)", None
     return ReportData(system=system, source_name=name, source_sha256=digest,
-                      version=__version__, modes=modes, effective_mass=mass,
+                      version=version(), modes=modes, effective_mass=mass,
                       strain_energy=energy, static=static, static_error=static_error,
                       forcing=forcing, frequencies_hz=freq, transmitted=transmitted, frf=frf,
                       sections=sections, response_bodies=bodies, total_modes=system.ndof,

@@ -26,7 +26,7 @@ def section(system: System) -> Section | None:
     when there is none)."""
     from .. import check_decoupling, principal_axes
 
-    rows = []
+    rows: list[dict[str, object]] = []
     for body in system.bodies:
         if body.intermediate_of:
             continue

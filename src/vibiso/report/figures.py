@@ -4,6 +4,7 @@ engine's arrays, put in dB where the axis says so."""
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
@@ -135,7 +136,7 @@ def shape_rows(data: ReportData) -> tuple[list[str], NDArray[np.float64]]:
     labels, rows = [], []
     by_body = modes.shapes.reshape(len(system.bodies), 6, -1)
     groups = body_groups(system)
-    chosen = range(len(groups))
+    chosen: Iterable[int] = range(len(groups))
     if len(groups) > ROWS:  # those with the most kinetic energy in a mode shown, in order
         energy = group_sums(modes.body_energy, groups).max(axis=1)
         chosen = np.sort(np.argsort(-energy, kind="stable")[:ROWS])
@@ -287,6 +288,7 @@ def transmitted_figure(data: ReportData, body: str) -> Figure:
 def frf_figure(data: ReportData, body: str) -> Figure:
     """The body's six driving-point receptances in dB."""
     result = data.frf
+    assert result is not None  # there is one for every body of data.response_bodies
     traces = []
     for dof, load in zip(DOF_NAMES, LOAD_NAMES):
         output, input = f"{body}.{dof}", f"{body}.{load}"

@@ -76,7 +76,7 @@ def section(system: System) -> Section | None:
             rigid = rigid_insertion_loss(system, freq, load)
         except AnalysisError:
             rigid = None
-        else:
+        if rigid is not None:
             loss_traces.append(_curve(freq, rigid.values_db,
                                       text(f"unit {load}: on a rigid foundation (force)"),
                                       colour, dash="dash"))

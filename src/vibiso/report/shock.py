@@ -17,6 +17,7 @@ import numpy as np
 
 from .. import solve_modes
 from ..analysis.shock.case import direction_label, run_shock_cases
+from ..model.pulses import Pulse
 from ..model.units import GRAVITY
 from .section import FONT, Section, fragment, text
 from .shock_spectrum import excitation_spectrum, srs_figure
@@ -80,7 +81,8 @@ def _case(result: ShockResponse, system: System, ids: tuple[str, ...]) -> dict[s
                        "flagged": ("point", name) in flagged})
     excitation = system.shock[[c.name for c in system.shock].index(result.name)].excitation
     return {"name": result.name, "direction": direction_label(result.direction),
-            "excitation": getattr(excitation, "shape", None) or f"record {excitation.source}",
+            "excitation": (excitation.shape if isinstance(excitation, Pulse)
+                           else f"record {excitation.source}"),
             "peak_g": excitation.peak / GRAVITY, "method": result.method,
             "damping": result.damping, "steps": len(result.times_s) - 1,
             "step_ms": 1e3 * step, "end_ms": 1e3 * result.times_s[-1], "ids": ids,
