@@ -34,7 +34,7 @@ def _own_figure(axes: Axes) -> Figure:
     import matplotlib.figure
 
     figure = axes.figure
-    assert isinstance(figure, matplotlib.figure.Figure)  # not a SubFigure: see above
+    assert isinstance(figure, matplotlib.figure.Figure)  # a new figure, never a SubFigure
     return figure
 
 
