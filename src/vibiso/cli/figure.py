@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 from ..errors import VibisoError, install_hint
 from ..model.labels import LOAD_NAMES
@@ -31,11 +31,9 @@ _PLOT_UNUSED = {"modes": ("input", "freq", "log", "kind", "component"),
 
 def _own_figure(axes: Axes) -> Figure:
     """The figure vibiso.plot made for ``axes`` (without ``ax=`` it draws in a new one)."""
-    import matplotlib.figure
-
-    figure = axes.figure
-    assert isinstance(figure, matplotlib.figure.Figure)  # a new figure, never a SubFigure
-    return figure
+    # matplotlib types Axes.figure as Figure | SubFigure; a new figure is never a SubFigure,
+    # and no isinstance check here, so that a stand-in for the plot (a test's) still works
+    return cast("Figure", axes.figure)
 
 
 def _cmd_plot(args: argparse.Namespace) -> None:
