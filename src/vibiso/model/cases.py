@@ -6,9 +6,10 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ModelError
 from . import coerce
@@ -41,6 +42,11 @@ class LoadCase:
     acceleration: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
     loads: Mapping[str, float] = field(default_factory=dict)
     gravity: bool = True
+
+    if TYPE_CHECKING:
+        # What the constructor accepts; __post_init__ coerces to the stored types above.
+        def __init__(self, name: str, acceleration: ArrayLike = ...,
+                     loads: Mapping[str, float] = ..., gravity: bool = True) -> None: ...
 
     def __post_init__(self) -> None:
         try:
@@ -78,6 +84,11 @@ class Forcing:
     input: str | Mapping[str, complex]
     amplitude: float = 1.0
     band: tuple[float, float] = DEFAULT_BAND
+
+    if TYPE_CHECKING:
+        # What the constructor accepts; __post_init__ coerces to the stored types above.
+        def __init__(self, name: str, frequency_hz: float, input: str | Mapping[str, complex],
+                     amplitude: float = 1.0, band: ArrayLike = DEFAULT_BAND) -> None: ...
 
     def __post_init__(self) -> None:
         try:

@@ -121,12 +121,21 @@ class Foundation:
     """
 
     points: tuple[str, ...]
-    dofs: int | None = None
+    # None (the default) means the model's, or 3: __post_init__ always stores an int,
+    # which the checker cannot know from the default.
+    dofs: int = None  # type: ignore[assignment]
     frequencies_hz: NDArray[np.float64] | None = None
     receptance: NDArray[np.complex128] | None = None
     positions: NDArray[np.float64] | None = None
     model: FoundationModel | None = None
     source: str = ""
+
+    if TYPE_CHECKING:
+        # What the constructor accepts; __post_init__ coerces to the stored types above.
+        def __init__(self, points: str | Sequence[str], dofs: int | None = None,
+                     frequencies_hz: ArrayLike | None = None, receptance: ArrayLike | None = None,
+                     positions: ArrayLike | None = None, model: FoundationModel | None = None,
+                     source: str = "") -> None: ...
 
     def __post_init__(self) -> None:
         points = (self.points,) if isinstance(self.points, str) else tuple(self.points)

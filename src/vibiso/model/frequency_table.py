@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -60,6 +61,11 @@ class FrequencyTable:
     ratio: NDArray[np.float64]
     loss_factor: NDArray[np.float64]
     source: str = ""
+
+    if TYPE_CHECKING:
+        # What the constructor accepts; __post_init__ coerces to the stored types above.
+        def __init__(self, frequencies_hz: ArrayLike, ratio: ArrayLike, loss_factor: ArrayLike,
+                     source: str = "") -> None: ...
 
     def __post_init__(self) -> None:
         freq = coerce.as_float_array(self.frequencies_hz, "frequency_hz")

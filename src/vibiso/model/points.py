@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ModelError
 from . import coerce
@@ -49,6 +50,11 @@ class Point:
     body: str
     position: NDArray[np.float64]
     sway_space: float | NDArray[np.float64] | None = None
+
+    if TYPE_CHECKING:
+        # What the constructor accepts; __post_init__ coerces to the stored types above.
+        def __init__(self, name: str, body: str, position: ArrayLike,
+                     sway_space: ArrayLike | None = None) -> None: ...
 
     def __post_init__(self) -> None:
         try:

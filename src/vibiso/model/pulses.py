@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -118,9 +119,12 @@ class Pulse:
     @property
     def end_s(self) -> float:
         """When the pulse is over, s."""
+        # __post_init__ sets each option its shape uses, so none of these is None.
         if self.shape == "double-half-sine":
+            assert self.second_duration_s is not None
             return self.duration_s + self.second_duration_s
         if self.shape == "sawtooth":
+            assert self.fall_s is not None
             return self.duration_s + self.fall_s
         return self.duration_s
 
@@ -128,9 +132,12 @@ class Pulse:
     def breakpoints_s(self) -> tuple[float, ...]:
         """The times where the pulse has a corner (a time grid should hold them)."""
         T = self.duration_s
+        points: tuple[float, ...]
         if self.shape == "trapezoid":
+            assert self.rise_s is not None and self.fall_s is not None
             points = (0.0, self.rise_s, T - self.fall_s, T)
         elif self.shape == "sawtooth":
+            assert self.fall_s is not None
             points = (0.0, T, T + self.fall_s)
         elif self.shape == "double-half-sine":
             points = (0.0, T, self.end_s)
@@ -141,7 +148,7 @@ class Pulse:
     @property
     def peak(self) -> float:
         """The largest absolute acceleration, m/s^2."""
-        second = abs(self.second_peak_g) if self.shape == "double-half-sine" else 0.0
+        second = abs(self.second_peak_g) if self.second_peak_g is not None else 0.0
         return max(abs(self.peak_g), second) * GRAVITY
 
     def acceleration_at(self, times_s: ArrayLike) -> NDArray[np.float64]:
@@ -154,16 +161,19 @@ class Pulse:
             return A * _half_sine(t, 0.0, T) ** 2
         if self.shape == "sawtooth":
             up = np.where((t >= 0) & (t <= T), t / T, 0.0)
+            assert self.fall_s is not None
             if self.fall_s > 0:
                 down = (t > T) & (t < T + self.fall_s)
                 up = np.where(down, 1 - (t - T) / self.fall_s, up)
             return A * up
         if self.shape == "trapezoid":
             rise, fall = self.rise_s, self.fall_s
+            assert rise is not None and fall is not None
             ramp_up = np.clip(t / rise, 0.0, 1.0) if rise > 0 else (t >= 0).astype(float)
             ramp_down = np.clip((T - t) / fall, 0.0, 1.0) if fall > 0 else \
                 (t <= T).astype(float)
             return A * np.where((t >= 0) & (t <= T), np.minimum(ramp_up, ramp_down), 0.0)
+        assert self.second_peak_g is not None and self.second_duration_s is not None
         second = self.second_peak_g * GRAVITY
         return A * _half_sine(t, 0.0, T) + second * np.where(
             t > T, _half_sine(t, T, self.second_duration_s), 0.0)
@@ -194,6 +204,11 @@ class Record:
     times_s: NDArray[np.float64]
     acceleration: NDArray[np.float64]
     source: str = ""
+
+    if TYPE_CHECKING:
+        # What the constructor accepts; __post_init__ stores read-only float arrays.
+        def __init__(self, times_s: ArrayLike, acceleration: ArrayLike,
+                     source: str = "") -> None: ...
 
     def __post_init__(self) -> None:
         try:

@@ -5,6 +5,7 @@ excitation (:mod:`vibiso.model.pulses`), its direction and the run's length, for
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -78,6 +79,12 @@ class ShockCase:
     about: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
     end_s: float | None = None
     time_step_s: float | None = None
+
+    if TYPE_CHECKING:
+        # What the constructor accepts; __post_init__ coerces to the stored types above.
+        def __init__(self, name: str, excitation: Pulse | Record,
+                     direction: str | ArrayLike = "z", about: ArrayLike = ...,
+                     end_s: float | None = None, time_step_s: float | None = None) -> None: ...
 
     def __post_init__(self) -> None:
         try:

@@ -7,7 +7,7 @@ copy is ``dataclasses.replace(obj, ...)``.  Units are SI throughout.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -69,6 +69,11 @@ class RigidBody:
     inertia: NDArray[np.float64]
     cog: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
     intermediate_of: str | None = None
+
+    if TYPE_CHECKING:
+        # What the constructor accepts; __post_init__ coerces to the stored types above.
+        def __init__(self, name: str, mass: float, inertia: ArrayLike, cog: ArrayLike = ...,
+                     intermediate_of: str | None = None) -> None: ...
 
     def __post_init__(self) -> None:
         try:
@@ -208,7 +213,9 @@ class Isolator:
     point_a: NDArray[np.float64]
     stiffness: NDArray[np.float64]
     body_b: str = GROUND
-    point_b: NDArray[np.float64] | None = None
+    # None (the default) means point_a: __post_init__ always stores an array, which
+    # the checker cannot know from the default.
+    point_b: NDArray[np.float64] = None  # type: ignore[assignment]
     axes: NDArray[np.float64] = field(default_factory=lambda: DEFAULT_AXES.copy())
     loss_factor: float = 0.0
     damping: NDArray[np.float64] = field(default_factory=lambda: np.zeros(6))
@@ -218,6 +225,16 @@ class Isolator:
     formulation: str = "paper"
     elastic_centre: NDArray[np.float64] | None = None
     max_shock_deflection: float | NDArray[np.float64] | None = None
+
+    if TYPE_CHECKING:
+        # What the constructor accepts; __post_init__ coerces to the stored types above.
+        def __init__(self, name: str, body_a: str, point_a: ArrayLike, stiffness: ArrayLike,
+                     body_b: str = GROUND, point_b: ArrayLike | None = None,
+                     axes: ArrayLike = ..., loss_factor: float = 0.0, damping: ArrayLike = ...,
+                     rated_load: float | None = None, max_deflection: float | None = None,
+                     table: FrequencyTable | None = None, formulation: str = "paper",
+                     elastic_centre: ArrayLike | None = None,
+                     max_shock_deflection: ArrayLike | None = None) -> None: ...
 
     def __post_init__(self) -> None:
         from .frequency_table import FrequencyTable
@@ -344,6 +361,14 @@ class System:
     #: Position of each body in :attr:`bodies` by name.
     body_index: dict[str, int] = field(init=False, repr=False)
 
+    if TYPE_CHECKING:
+        # What the constructor accepts; __post_init__ makes the sequences tuples.
+        def __init__(self, bodies: Sequence[RigidBody], isolators: Sequence[Isolator],
+                     name: str = "", gravity: ArrayLike = ...,
+                     load_cases: Sequence[LoadCase] = (), forcing: Sequence[Forcing] = (),
+                     points: tuple[Point, ...] = (), shock: tuple[ShockCase, ...] = (),
+                     foundation: Foundation | None = None) -> None: ...
+
     def __post_init__(self) -> None:
         object.__setattr__(self, "bodies", tuple(self.bodies))
         object.__setattr__(self, "isolators", tuple(self.isolators))
@@ -381,7 +406,14 @@ class System:
         return float(sum(b.mass for b in self.bodies))
 
 
-def check_references(bodies: Sequence[str], isolators: Sequence[object]) -> None:
+class _Joint(Protocol):
+    """What :func:`check_references` reads of an isolator or a model file's entry."""
+
+    @property
+    def name(self) -> str: ...
+
+
+def check_references(bodies: Sequence[str], isolators: Sequence[_Joint]) -> None:
     """Every isolator's ``body_a`` and ``body_b`` names a body or the ground.
 
     ``isolators`` are anything with ``name``, ``body_a`` and ``body_b`` (the
@@ -428,7 +460,7 @@ def _check_scale(system: System) -> None:
 def check_inertia_force(system: System, frequency_hz: float, key: str = "frequency_hz") -> None:
     """Refuse a frequency whose inertia force (2 pi f)^2 x the largest mass or inertia
     of any body would overflow a solve (a ModelError at ``key``)."""
-    coerce.check_magnitude(angular(frequency_hz) ** 2 * largest_inertia(system),
+    coerce.check_magnitude(float(angular(frequency_hz) ** 2 * largest_inertia(system)),
                            "the inertia force (2 pi frequency_hz)^2 x the largest mass or "
                            "inertia", key)
 
