@@ -204,10 +204,12 @@ class OptimisationResult:
         if not self.parts:
             writer(path, values)
             return Path(path)
-        if study is None or not hasattr(model, "filled"):
+        from ..io.parametrised import ParametrisedModel
+        from .catalogue import part_entry
+
+        if study is None or not isinstance(model, ParametrisedModel):
             raise AnalysisError("writing the chosen catalogue parts needs the study and a "
                                 "ParametrisedModel")
-        from .catalogue import part_entry
 
         data = model.filled(values)
         chosen = {}
@@ -306,17 +308,17 @@ def _local(model: DesignModel, study: Study, goal: _Goal, method: str,
            x0: tuple[float, ...]) -> LocalSolve:
     """One local solve from ``x0`` (unit-scaled), as a task for the runner."""
     problem = _Problem(model, study, goal)
-    x0 = np.array(x0, dtype=float)
-    problem.evaluation(x0)
+    x_start = np.array(x0, dtype=float)
+    problem.evaluation(x_start)
     ncon = len(problem.constraints) + (goal.bound is not None)
     options = study.optimise
     with warnings.catch_warnings():
         # trust-constr's quasi-Newton update warns when a step leaves the gradient unchanged
         # (at convergence); that is not the user's to act on.
         warnings.filterwarnings("ignore", category=UserWarning, module=r"scipy\.optimize")
-        result = _minimise(problem, method, x0, ncon, options)
+        result = _minimise(problem, method, x_start, ncon, options)
     problem.evaluation(np.clip(result.x, 0.0, 1.0))
-    start = problem.design(x0)[0]
+    start = problem.design(x_start)[0]
     return LocalSolve(start=start, best=problem.best(), history=tuple(problem.history),
                       success=bool(result.success), message=str(result.message))
 
@@ -350,8 +352,8 @@ def _global(model: DesignModel, study: Study, goal: _Goal, x0: tuple[float, ...]
     are evaluated together on the runner (``updating="deferred"``, whichever runner, so
     that the search is the same in-process and on a cluster)."""
     problem = _Problem(model, study, goal)
-    x0 = np.array(x0, dtype=float)
-    problem.evaluation(x0)
+    x_start = np.array(x0, dtype=float)
+    problem.evaluation(x_start)
     n = len(study.variables)
     bounds = [(0.0, 1.0)] * n + [(0.0, len(c.catalogue) - 1.0) for c in study.choices]
     integrality = [False] * n + [True] * len(study.choices)
@@ -374,9 +376,9 @@ def _global(model: DesignModel, study: Study, goal: _Goal, x0: tuple[float, ...]
     result = scipy.optimize.differential_evolution(
         problem.objective, bounds, seed=np.random.default_rng(options.seed),
         maxiter=options.maxiter, tol=max(options.tolerance, 1e-8), constraints=constraints,
-        integrality=integrality, x0=x0, polish=False, updating="deferred", workers=generation)
+        integrality=integrality, x0=x_start, polish=False, updating="deferred", workers=generation)
     problem.evaluation(np.asarray(result.x, dtype=float))
-    return LocalSolve(start=problem.design(x0)[0], best=problem.best(),
+    return LocalSolve(start=problem.design(x_start)[0], best=problem.best(),
                       history=tuple(problem.history), success=bool(result.success),
                       message=str(result.message))
 

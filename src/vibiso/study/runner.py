@@ -123,6 +123,7 @@ class Runner:
             In the order of ``items``.
         """
         done = on_done or (lambda n: None)
+        out: list[Any]
         if self._client is None:
             out = []
             for item in items:
@@ -136,13 +137,13 @@ class Runner:
 
         futures = self._client.map(func, list(items), retries=self.retries, pure=False)
         index = {f.key: n for n, f in enumerate(futures)}
-        out: list[Any] = [None] * len(futures)
+        out = [None] * len(futures)
         for future in as_completed(futures):
             n = index[future.key]
             if future.status == "finished":
                 out[n] = future.result()
             else:
-                err = future.exception()
-                out[n] = on_error(items[n], f"{type(err).__name__}: {err}")
+                error = future.exception()
+                out[n] = on_error(items[n], f"{type(error).__name__}: {error}")
             done(1)
         return out

@@ -50,4 +50,4 @@ def mode_in(modes: vibiso.Modes, labels: list[str]) -> list[int]:
 
 
 def hz(omega: float) -> float:
-    return hertz(omega)
+    return float(hertz(omega))

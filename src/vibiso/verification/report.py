@@ -132,7 +132,7 @@ def markdown(outcomes: list[Outcome], cross_code_note: str) -> str:
         "and the cross-code cases below.",
         "",
     ]
-    placed = set()
+    placed: set[int] = set()
     for prefix, title, blurb in SECTIONS:
         part = [o for o in own if o.case.id.startswith(prefix + "-")]
         placed.update(id(o) for o in part)
