@@ -156,6 +156,7 @@ def _check(node: ast.expr, text: str, parameters: Mapping[str, float], names: li
 def _evaluate(node: ast.expr, values: Mapping[str, float], index: Mapping[str, int] | None):
     """The value of a checked tree: floats, or :class:`_Dual` numbers when ``index`` is given."""
     if isinstance(node, ast.Constant):
+        assert isinstance(node.value, (int, float))  # _check let only numbers through
         return float(node.value)
     if isinstance(node, ast.Name):
         value = float(values[node.id])

@@ -14,7 +14,7 @@ from numpy.typing import ArrayLike
 
 from ..errors import ModelError, install_hint
 from ..model.foundation import Foundation
-from .foundation_entries import foundation_from_entries
+from .foundation_entries import Entries, foundation_from_entries
 
 __all__ = ["read_foundation_uff", "uff_available"]
 
@@ -67,7 +67,7 @@ def read_foundation_uff(path: str | Path, nodes: Mapping[int, str], kind: str | 
     except Exception as err:  # pyuff raises bare Exceptions for bad files
         raise ModelError(f"not a readable UFF file ({err})", file=str(path)) from None
     sets = [sets] if isinstance(sets, dict) else list(sets)
-    entries = {}
+    entries: Entries = {}
     kinds = set()
     for n, dset in enumerate(s for s in sets if s.get("type") == 58):
         if dset["rsp_node"] not in nodes or dset["ref_node"] not in nodes:
@@ -86,7 +86,7 @@ def read_foundation_uff(path: str | Path, nodes: Mapping[int, str], kind: str | 
                              "mobility or accelerance; give kind", file=str(path))
         kinds.add(kind or set_kind)
         signs = []
-        key = []
+        key: list[tuple[str, int]] = []
         for node, direction in ((dset["rsp_node"], dset["rsp_dir"]),
                                 (dset["ref_node"], dset["ref_dir"])):
             if abs(direction) not in range(1, 7):
@@ -95,7 +95,8 @@ def read_foundation_uff(path: str | Path, nodes: Mapping[int, str], kind: str | 
             signs.append(np.sign(direction))
             key.append((nodes[node], abs(direction) - 1))
         freq = np.asarray(dset["x"], dtype=float)
-        entries[tuple(key)] = (freq, signs[0] * signs[1] * np.asarray(dset["data"], dtype=complex))
+        values = signs[0] * signs[1] * np.asarray(dset["data"], dtype=complex)
+        entries[key[0], key[1]] = (freq, values)
     if len(kinds) > 1:
         raise ModelError(f"the sets mix {', '.join(sorted(kinds))}", file=str(path))
     if not entries:

@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import dataclasses
 import re
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from os import PathLike
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypedDict
 
 import numpy as np
+from numpy.typing import NDArray
 from pydantic import ValidationError
 
 from ..errors import AnalysisError, ModelError, did_you_mean
@@ -26,6 +27,7 @@ from ..model.system import LOAD_NAMES, Isolator, RigidBody, System, check_refere
 from . import schema_errors
 from .schema import (
     FOUNDATION_ENTRIES,
+    BodyEntry,
     ForcingEntry,
     FrequencyTableEntry,
     IsolatorEntry,
@@ -139,11 +141,11 @@ def _build(model: ModelFile, base: Path) -> System:
     # After the bodies, whose names RigidBody has checked (non-empty, not "ground").
     _check_names(model)
     intermediates, springs = [], []
-    for n, entry in enumerate(model.isolators):
+    for n, iso_entry in enumerate(model.isolators):
         try:
-            built = _isolator(entry, base)
+            built = _isolator(iso_entry, base)
         except ModelError as err:
-            raise err.located(element=f'isolators[{n}] "{entry.name}"') from None
+            raise err.located(element=f'isolators[{n}] "{iso_entry.name}"') from None
         if isinstance(built, Isolator):
             springs.append(built)
         else:
@@ -152,20 +154,20 @@ def _build(model: ModelFile, base: Path) -> System:
             springs += [upper, lower]
     gravity = coerce.as_vector(model.gravity, "gravity")
     load_cases = []
-    for n, entry in enumerate(model.load_cases):
+    for n, case_entry in enumerate(model.load_cases):
         from ..model.cases import LoadCase
 
         try:
-            load_cases.append(LoadCase(name=entry.name, acceleration=entry.acceleration,
-                                       loads=entry.loads, gravity=entry.gravity))
+            load_cases.append(LoadCase(name=case_entry.name, acceleration=case_entry.acceleration,
+                                       loads=case_entry.loads, gravity=case_entry.gravity))
         except ModelError as err:
-            raise err.located(element=f'load_cases[{n}] "{entry.name}"') from None
+            raise err.located(element=f'load_cases[{n}] "{case_entry.name}"') from None
     forcing = []
-    for n, entry in enumerate(model.forcing):
+    for n, forcing_entry in enumerate(model.forcing):
         try:
-            forcing.append(_forcing(entry, bodies))
+            forcing.append(_forcing(forcing_entry, bodies))
         except ModelError as err:
-            raise err.located(element=f'forcing[{n}] "{entry.name}"') from None
+            raise err.located(element=f'forcing[{n}] "{forcing_entry.name}"') from None
     # DOF order: bodies in file order, then intermediate masses in isolator order.
     try:
         system = System(bodies=(*bodies, *intermediates), isolators=tuple(springs),
@@ -206,7 +208,9 @@ def _in_file_terms(err: ModelError, model: ModelFile) -> ModelError:
             return err
         entry = model.isolators[isolators[owner]]
         element = f'isolators[{isolators[owner]}] "{owner}"'
-        if part == "mass" and key == "cog" and entry.intermediate.cog is None:
+        # A System's "I1.mass" comes from a two-stage I1: its intermediate is there.
+        if part == "mass" and key == "cog" and entry.intermediate is not None \
+                and entry.intermediate.cog is None:
             key = "point_a"
             message = f"{err.message} (the intermediate mass's cog, which defaults to point_a)"
             return ModelError(message, file=err.file, element=element, key=key)
@@ -232,11 +236,14 @@ def _forcing(entry: ForcingEntry, bodies: list[RigidBody]) -> Forcing:
         order = 1.0 if entry.order is None else coerce.as_scalar(entry.order, "order",
                                                                    minimum=0.0, strict=True)
         frequency = rpm * order / 60.0
-    if (entry.input is None) == (entry.load is None):
+    if entry.load is not None and entry.input is None:
+        labels: str | Mapping[str, complex] = _point_input(entry.load, bodies)
+    elif entry.input is not None and entry.load is None:
+        labels = entry.input
+    else:
         raise ModelError("give exactly one of input (load labels at a CoG) or load (a force "
                          "or moment at a point)", key="input")
-    return Forcing(name=entry.name, frequency_hz=frequency,
-                   input=entry.input if entry.load is None else _point_input(entry.load, bodies),
+    return Forcing(name=entry.name, frequency_hz=frequency, input=labels,
                    amplitude=entry.amplitude,
                    **({} if entry.band is None else {"band": entry.band}))
 
@@ -314,6 +321,19 @@ def _table(entry: FrequencyTableEntry | None, stiffness: Any, loss_factor: float
         raise ModelError(err.message, key=f"{key}.{err.key}" if err.key else key) from None
 
 
+class _Common(TypedDict):
+    """The keys a single-stage isolator and a two-stage one's springs take alike."""
+
+    body_b: str
+    point_b: list[Any] | None
+    axes: NDArray[np.float64]
+    loss_factor: float
+    damping: NDArray[np.float64] | list[Any]
+    rated_load: float | None
+    max_deflection: float | None
+    formulation: str
+
+
 def _isolator(entry: IsolatorEntry, base: Path) -> Isolator | tuple[RigidBody, Isolator,
                                                                   Isolator]:
     orient = entry.orientation
@@ -322,11 +342,11 @@ def _isolator(entry: IsolatorEntry, base: Path) -> Isolator | tuple[RigidBody, I
                          matrix=orient.matrix) if orient else isolator_axes()
     table = _table(entry.frequency_table, entry.stiffness, entry.loss_factor,
                    "frequency_table", base)
-    common = dict(body_b=entry.body_b, point_b=entry.point_b, axes=axes,
-                  loss_factor=entry.loss_factor,
-                  damping=np.zeros(6) if entry.damping is None else entry.damping,
-                  rated_load=entry.rated_load, max_deflection=entry.max_deflection,
-                  formulation=entry.formulation)
+    common = _Common(body_b=entry.body_b, point_b=entry.point_b, axes=axes,
+                     loss_factor=entry.loss_factor,
+                     damping=np.zeros(6) if entry.damping is None else entry.damping,
+                     rated_load=entry.rated_load, max_deflection=entry.max_deflection,
+                     formulation=entry.formulation)
     if entry.intermediate is None:
         for key in ("lower_stiffness", "lower_loss_factor", "lower_damping", "lower_rated_load",
                     "lower_max_deflection", "lower_frequency_table"):
@@ -357,7 +377,9 @@ def _isolator(entry: IsolatorEntry, base: Path) -> Isolator | tuple[RigidBody, I
 
 def _check_names(model: ModelFile) -> None:
     """Duplicate and unknown names, with the indices the user wrote."""
-    for key, entries in (("bodies", model.bodies), ("isolators", model.isolators)):
+    named: tuple[tuple[str, Sequence[BodyEntry | IsolatorEntry]], ...] = (
+        ("bodies", model.bodies), ("isolators", model.isolators))
+    for key, entries in named:
         seen: dict[str, int] = {}
         for n, entry in enumerate(entries):
             if entry.name in seen:

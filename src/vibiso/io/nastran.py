@@ -69,7 +69,7 @@ _MAX_ID = 99_999_999
 
 # --------------------------------------------------------------------------- fields
 
-def _real(value: float) -> str:
+def _real(value: float | np.floating) -> str:
     """A real in at most 16 characters, with a decimal point, as precise as fits."""
     x = float(value)
     if not math.isfinite(x):
@@ -372,9 +372,9 @@ def to_bdf(system, sol: int = 103, frequencies_hz: ArrayLike | None = None,
     if any(dependents.values()):
         deck.comment()
         deck.comment("RBE2: each body's CoG carries its attachment GRIDs rigidly (123456).")
-        for k, grids in dependents.items():
+        for b, grids in dependents.items():
             if grids:
-                deck.card("RBE2", 2 * base + k + 1, k + 1, 123456, *grids)
+                deck.card("RBE2", 2 * base + b + 1, b + 1, 123456, *grids)
 
     images = [p for p in plan if p["image"]]
     if images:

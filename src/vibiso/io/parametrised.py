@@ -131,14 +131,15 @@ class ExpressionSite:
     path : tuple of str and int
         Its place in the model dict, e.g. ``("isolators", 3, "stiffness", 2)``.
     expression : Expression
-    element, key : str or None
+    element : str or None
+    key : str
         The element and key as errors name them: ``isolators[3] "I4"``, ``stiffness[2]``.
     """
 
     path: tuple[str | int, ...]
     expression: Expression
     element: str | None
-    key: str | None
+    key: str
 
 
 @dataclass(frozen=True)
@@ -381,7 +382,8 @@ def _strings(data: Mapping[str, Any]) -> list[tuple[tuple[str | int, ...], str]]
         origin = typing.get_origin(annotation)
         if origin is typing.Annotated:  # a tagged union: the branch the value's tag picks
             inner, *meta = typing.get_args(annotation)
-            tags = [m.discriminator(value) for m in meta if isinstance(m, Discriminator)]
+            tags = [m.discriminator(value) for m in meta
+                    if isinstance(m, Discriminator) and callable(m.discriminator)]
             if tags:
                 inner = next((cls for tag, cls in branches(inner) if tag == tags[0]), None)
             if inner is not None:

@@ -209,9 +209,9 @@ def _random_csv(result, outputs=None) -> tuple[list[str], list[list[str]]]:
     rows = _rows(result.outputs, outputs)
     psd = result.values[:, rows, 0]
     header = ["frequency_hz", "input_psd", *(f"{result.outputs[r]}.psd" for r in rows)]
-    rows = [[_number(f), _number(result.input_psd[n]), *map(_number, psd[n])]
-            for n, f in enumerate(result.frequencies_hz)]
-    return header, rows
+    table = [[_number(f), _number(result.input_psd[n]), *map(_number, psd[n])]
+             for n, f in enumerate(result.frequencies_hz)]
+    return header, table
 
 
 def _insertion(result) -> dict[str, Any]:

@@ -18,11 +18,14 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 from ..errors import ModelError
 
 if TYPE_CHECKING:
+    import numpy as np
+    from numpy.typing import NDArray
+
     from ..model.shock import ShockCase
     from ..model.system import System
     from .schema import ModelFile, ShockEntry
@@ -76,25 +79,28 @@ def build_shock(model: ModelFile, system: System, base: Path) -> System:
         if iso.name in clearances:
             element, key, value = clearances[iso.name]
             try:
-                iso = dataclasses.replace(iso, max_shock_deflection=value)
+                # Isolator's __post_init__ coerces the file's list; mypy checks replace's
+                # arguments against the field's stored type, not what the constructor takes.
+                iso = dataclasses.replace(
+                    iso, max_shock_deflection=cast("float | NDArray[np.float64]", value))
             except ModelError as err:
                 raise ModelError(err.message, element=element, key=key) from None
         isolators.append(iso)
     points = []
-    for n, entry in enumerate(model.points):
+    for n, point in enumerate(model.points):
         try:
-            points.append(Point(name=entry.name, body=entry.body, position=entry.position,
-                                sway_space=entry.sway_space))
+            points.append(Point(name=point.name, body=point.body, position=point.position,
+                                sway_space=point.sway_space))
         except ModelError as err:
-            raise err.located(element=f'points[{n}] "{entry.name}"') from None
+            raise err.located(element=f'points[{n}] "{point.name}"') from None
     cases = []
-    for n, entry in enumerate(model.shock):
+    for n, shock in enumerate(model.shock):
         try:
-            cases.append(_case(entry, base))
+            cases.append(_case(shock, base))
         except ModelError as err:
             # a mistake inside the record's CSV file: that file, then what is wrong there
             message = f"{err.file}: {err.message}" if err.file else err.message
-            raise ModelError(message, element=f'shock[{n}] "{entry.name}"',
+            raise ModelError(message, element=f'shock[{n}] "{shock.name}"',
                              key="record" if err.file else err.key) from None
     return dataclasses.replace(system, isolators=tuple(isolators), points=tuple(points),
                                shock=tuple(cases))
@@ -103,11 +109,12 @@ def build_shock(model: ModelFile, system: System, base: Path) -> System:
 def _case(entry: ShockEntry, base: Path) -> ShockCase:
     """The case of a ``[[shock]]`` entry, a pulse or a record (the schema has checked
     which keys each takes)."""
-    from ..model.pulses import Pulse
+    from ..model.pulses import Pulse, Record
     from ..model.shock import ShockCase
     from .schema import RecordShockEntry
     from .shock_record import read_record
 
+    excitation: Pulse | Record
     if isinstance(entry, RecordShockEntry):
         path = Path(entry.record)
         excitation = read_record(path if path.is_absolute() else base / path)

@@ -79,7 +79,7 @@ def _layout(data: Mapping[str, Any]) -> list[tuple[int, ...]]:
     """Per isolator entry of the file: ``(spring,)``, or ``(upper, lower, intermediate body)``
     for a two-stage isolator: the System's order (bodies, then intermediate masses)."""
     spring, body = 0, len(data["bodies"])
-    out = []
+    out: list[tuple[int, ...]] = []
     for entry in data.get("isolators", []):
         if entry.get("intermediate") is not None:
             out.append((spring, spring + 1, body))
@@ -97,15 +97,23 @@ def _add(t: SystemTangent, system: System, data: Mapping[str, Any],
     head = path[0]
     if head == "bodies":
         n, key, tail = path[1], path[2], path[3:]
+        assert isinstance(n, int) and isinstance(key, str)  # a list's index, a table's key
         _body(t, n, key, tail, np.asarray(data["bodies"][n]["inertia"]).shape, g, np.eye(3))
     elif head == "isolators":
-        _isolator(t, data["isolators"][path[1]], layout[path[1]], path[2], path[3:], g, where)
+        n, key = path[1], path[2]
+        assert isinstance(n, int) and isinstance(key, str)
+        _isolator(t, data["isolators"][n], layout[n], key, path[3:], g, where)
     elif head == "gravity":
-        t.gravity[:, path[1]] += g
+        axis = path[1]
+        assert isinstance(axis, int)
+        t.gravity[:, axis] += g
     elif head == "load_cases":
         case, key = path[1], path[2]
+        assert isinstance(case, int)
         if key == "acceleration":
-            t.acceleration[:, case, path[3]] += g
+            axis = path[3]
+            assert isinstance(axis, int)
+            t.acceleration[:, case, axis] += g
         elif key == "loads":
             from ..analysis.response import load_vector
 
@@ -159,6 +167,7 @@ def _isolator(t: SystemTangent, entry: Mapping[str, Any], springs: tuple[int, ..
     two_stage = len(springs) == 3
     upper = springs[0]
     lower = springs[1] if two_stage else None
+    lowers = springs[1:2]  # the lower spring of a two-stage isolator, or none
     everyone = springs[:2] if two_stage else springs
     if key in _NO_EFFECT:
         return
@@ -181,15 +190,13 @@ def _isolator(t: SystemTangent, entry: Mapping[str, Any], springs: tuple[int, ..
     elif key in ("stiffness", "damping", "lower_stiffness", "lower_damping"):
         field = key.removeprefix("lower_")
         unit = _six_unit(np.asarray(entry[key]).shape, tail)
-        targets = ([lower] if key.startswith("lower_") else
-                   [upper] + ([lower] if two_stage and entry.get(f"lower_{field}") is None
-                              else []))
+        targets = ([*lowers] if key.startswith("lower_") else
+                   [upper, *lowers] if entry.get(f"lower_{field}") is None else [upper])
         for s in targets:
             getattr(t, field)[:, s] += g[:, None, None] * unit
     elif key in ("loss_factor", "lower_loss_factor"):
-        targets = ([lower] if key == "lower_loss_factor" else
-                   [upper] + ([lower] if two_stage and entry.get("lower_loss_factor") is None
-                              else []))
+        targets = ([*lowers] if key == "lower_loss_factor" else
+                   [upper, *lowers] if entry.get("lower_loss_factor") is None else [upper])
         for s in targets:
             t.loss_factor[:, s] += g
     elif key == "orientation":

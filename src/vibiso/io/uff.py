@@ -368,17 +368,18 @@ def write_uff(system: System, path: str | PathLike, frequencies_hz: ArrayLike | 
         freq = _grid(default_frequencies(every.frequencies_hz,
                                          [f.frequency_hz for f in system.forcing], 50), False)
     for kind in kinds:
+        assert freq is not None  # the default grid above, when none was given
         if kind == "transmissibility":
-            result = acceleration_transmissibility(system, freq, method=method)
+            transmitted = acceleration_transmissibility(system, freq, method=method)
             records += [_record58(system, nodes, program, kind, output, label, freq,
-                                  result.motion(output, label, "acceleration"))
+                                  transmitted.motion(output, label, "acceleration"))
                         for output in out for label in ground]
         else:
-            result = frf(system, freq, loads, out, kind=kind, method=method)
+            response = frf(system, freq, loads, out, kind=kind, method=method)
             records += [_record58(system, nodes, program, kind, output, label, freq,
-                                  result.values[:, o, i])
-                        for o, output in enumerate(result.outputs)
-                        for i, label in enumerate(result.inputs)]
+                                  response.values[:, o, i])
+                        for o, output in enumerate(response.outputs)
+                        for i, label in enumerate(response.inputs)]
     _write(pyuff, records, target)
 
 
