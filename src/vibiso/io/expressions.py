@@ -169,7 +169,8 @@ def _evaluate(node: ast.expr, values: Mapping[str, float], index: Mapping[str, i
         operand = _evaluate(node.operand, values, index)
         return -operand if isinstance(node.op, ast.USub) else operand
     if isinstance(node, ast.Call):
-        f, df = FUNCTIONS[node.func.id]  # type: ignore[attr-defined]
+        assert isinstance(node.func, ast.Name)  # _check let only named functions through
+        f, df = FUNCTIONS[node.func.id]
         arg = _evaluate(node.args[0], values, index)
         if isinstance(arg, _Dual):
             return _Dual(f(arg.value), df(arg.value) * arg.grad)
