@@ -156,6 +156,7 @@ def _check(node: ast.expr, text: str, parameters: Mapping[str, float], names: li
 def _evaluate(node: ast.expr, values: Mapping[str, float], index: Mapping[str, int] | None):
     """The value of a checked tree: floats, or :class:`_Dual` numbers when ``index`` is given."""
     if isinstance(node, ast.Constant):
+        assert isinstance(node.value, (int, float))  # _check let only numbers through
         return float(node.value)
     if isinstance(node, ast.Name):
         value = float(values[node.id])
@@ -168,7 +169,8 @@ def _evaluate(node: ast.expr, values: Mapping[str, float], index: Mapping[str, i
         operand = _evaluate(node.operand, values, index)
         return -operand if isinstance(node.op, ast.USub) else operand
     if isinstance(node, ast.Call):
-        f, df = FUNCTIONS[node.func.id]  # type: ignore[attr-defined]
+        assert isinstance(node.func, ast.Name)  # _check let only named functions through
+        f, df = FUNCTIONS[node.func.id]
         arg = _evaluate(node.args[0], values, index)
         if isinstance(arg, _Dual):
             return _Dual(f(arg.value), df(arg.value) * arg.grad)
