@@ -87,10 +87,14 @@ def models():
 def test_every_analysis_runs_with_the_system_alone(models, path, analysis):
     system, document = models[path.name]
     table = ANALYSES[analysis]
-    if table is not None and not document.get(table):
-        brackets = "[[shock]]" if table == "shock" else f"[{table}]"
-        pytest.skip(f"{path.name} has no {brackets} table: {analysis} needs it")
+    if table == "foundation" and not document.get(table):  # nothing to couple to: said so
+        with pytest.raises(vibiso.AnalysisError, match=r"the model has no \[foundation\]"):
+            getattr(vibiso, analysis)(system)
+        return
     result = getattr(vibiso, analysis)(system)
+    if table == "shock" and not document.get(table):  # no case: no run
+        assert result == ()
+        return
     assert result is not None
     if table == "shock":
         assert len(result) == len(document["shock"])

@@ -205,7 +205,7 @@ def test_the_report_section_draws_the_apis_numbers(deck):
     from vibiso.report.foundation import _grid, section
 
     system, foundation = deck
-    part = section(system)
+    part = section(system, vibiso.Plan(system))
     assert part.id == "foundation" and part.title == "Flexible foundation"
     freq = _grid(system, foundation)
     power = part.figures["foundation-power"]["data"][0]

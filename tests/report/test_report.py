@@ -155,12 +155,12 @@ def test_an_analysis_section_reaches_the_page_with_its_figure(monkeypatch, two_s
     from vibiso.report import data as report_data
     from vibiso.report.section import Section
 
-    def extra(system):
+    def extra(system, plan):
         return Section(id="extra", title="Extra <check>", html="<p>body &amp; more</p>"
                        '<div class="figure" id="fig-extra"></div>',
                        figures={"fig-extra": {"data": [{"x": [1, 2], "y": [3, 4]}], "layout": {}}})
 
-    monkeypatch.setattr(report_data, "SECTIONS", (extra, lambda system: None))
+    monkeypatch.setattr(report_data, "SECTIONS", (extra, lambda system, plan: None))
     page = render_report(collect(two_stage))
     assert '<section id="extra">' in page and page.count("<section") == 7
     assert '<a href="#extra">Extra &lt;check&gt;</a>' in page

@@ -36,7 +36,7 @@ def test_listed_and_absent_without_cases():
 def test_section_shows_the_results_and_flags_the_exceedances():
     system = _system()
     result = vibiso.run_shock_cases(system)[0]
-    part = section(system)
+    part = section(system, vibiso.Plan(system))
     assert part.id == "shock"
     flagged = part.html.count('class="flagged"')
     # one row per exceedance, one per isolator exceeding it, none for the point

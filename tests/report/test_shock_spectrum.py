@@ -24,7 +24,7 @@ def test_each_case_has_its_srs_with_the_modes_marked():
     record = Record(times_s=t, acceleration=100.0 * np.sin(60 * t) * np.exp(-t / 0.005))
     system = dataclasses.replace(base, shock=(ShockCase("drop", pulse, "z", end_s=0.3),
                                               ShockCase("measured", record, "y", end_s=0.3)))
-    part = section(system)
+    part = section(system, vibiso.Plan(system))
     figure = part.figures["shock-0-srs"]
     expected = shock_response_spectrum(pulse)
     curve, marks = figure["data"]

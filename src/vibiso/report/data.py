@@ -25,6 +25,7 @@ from .. import (
     ForcingCheck,
     FrequencyResponse,
     Modes,
+    Plan,
     TransmittedSummary,
     check_forcing,
     effective_mass,
@@ -48,9 +49,10 @@ __all__ = ["ReportData", "collect", "STEPS", "SECTIONS", "DETAIL_DOF", "RESPONSE
            "default_max_modes", "SOLVE_ENTRIES", "response_bodies", "STRUTS"]
 
 #: The functions that give the sections analyses add, in page order: each
-#: ``section(system) -> Section | None`` (vibiso.report.section).
-SECTIONS: tuple[Callable[[System], Section | None], ...] = (foundation.section, shock.section,
-                                                            decoupling.section)
+#: ``section(system, plan) -> Section | None`` (vibiso.report.section), sharing the
+#: report's one solver plan.
+SECTIONS: tuple[Callable[[System, Plan], Section | None], ...] = (
+    foundation.section, shock.section, decoupling.section)
 
 #: Names of the steps :func:`collect` reports through ``on_step``.
 STEPS = ("modes", "static", "forcing", "frequency response", "other analyses")
@@ -186,31 +188,32 @@ def collect(system: System, *, source: str | Path | None = None,
                              f"{getattr(err, 'strerror', None) or err}", key="source") from None
         name, digest = Path(source).name, hashlib.sha256(source_bytes).hexdigest()
     step = on_step or (lambda name: None)
+    plan = Plan(system)  # one plan for every analysis of the page
     if max_modes >= system.ndof and max_frequency_hz is None:
-        modes = solve_modes(system)
+        modes = solve_modes(system, plan=plan)
     else:
-        modes = solve_modes(system, n=max_modes, fmax=max_frequency_hz)
+        modes = solve_modes(system, n=max_modes, fmax=max_frequency_hz, plan=plan)
     if not len(modes):
         raise AnalysisError(f"no mode is at or below max_frequency_hz = {max_frequency_hz:g} "
                             "Hz; give a higher one")
-    mass = effective_mass(system, modes)
+    mass = effective_mass(system, modes, plan=plan)
     energy = strain_energy(system, modes)
     step("modes")
     try:
-        static, static_error = solve_static(system), None
+        static, static_error = solve_static(system, plan=plan), None
     except AnalysisError as err:
         static, static_error = None, str(err)
     step("static")
-    forcing = check_forcing(system)
+    forcing = check_forcing(system, plan=plan)
     step("forcing")
     if frequencies_hz is None:
         frequencies_hz = default_frequencies(modes.frequencies_hz,
                                              [c.forcing.frequency_hz for c in forcing])
     freq = np.asarray(frequencies_hz, dtype=float)
     bodies = response_bodies(system)
-    frf, transmitted = _responses(system, freq, bodies)
+    frf, transmitted = _responses(system, freq, bodies, plan)
     step("frequency response")
-    sections = tuple(s for s in (make(system) for make in SECTIONS) if s is not None)
+    sections = tuple(s for s in (make(system, plan) for make in SECTIONS) if s is not None)
     step("other analyses")
     return ReportData(system=system, source_name=name, source_sha256=digest,
                       version=version(), modes=modes, effective_mass=mass,
@@ -247,7 +250,7 @@ def response_bodies(system: System) -> tuple[str, ...]:
     return tuple(b.name for b in ordinary)
 
 
-def _responses(system: System, freq: NDArray[np.float64], bodies: tuple[str, ...]
+def _responses(system: System, freq: NDArray[np.float64], bodies: tuple[str, ...], plan: Plan
                ) -> tuple[FrequencyResponse | None, dict[str, TransmittedSummary]]:
     """The receptances and the summed forces on the foundation for every unit load of
     ``bodies``: all loads in one solve that observes the bodies' DOFs and the grounded
@@ -261,7 +264,8 @@ def _responses(system: System, freq: NDArray[np.float64], bodies: tuple[str, ...
     grounded = sum(iso.grounded for iso in system.isolators)
     # the DOFs, and up to two six-row blocks per isolator (stiffness, damping), per load
     chunk = max(1, SOLVE_ENTRIES // ((len(outputs) + 12 * grounded) * len(inputs)))
-    frf, summaries = frf_and_transmitted_summary(system, freq, inputs, outputs, chunk=chunk)
+    frf, summaries = frf_and_transmitted_summary(system, freq, inputs, outputs, chunk=chunk,
+                                                 plan=plan)
     return frf, dict(zip(inputs, summaries))
 
 

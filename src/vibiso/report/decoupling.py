@@ -11,6 +11,7 @@ from ..errors import AnalysisError
 from .section import Section, fragment
 
 if TYPE_CHECKING:
+    from .. import Plan
     from ..model.system import System
 
 __all__ = ["section"]
@@ -21,7 +22,7 @@ def _vector(values) -> str:
         + "]"
 
 
-def section(system: System) -> Section | None:
+def section(system: System, plan: Plan) -> Section | None:
     """The decoupling section, for every body that is not an intermediate mass (None
     when there is none)."""
     from .. import check_decoupling, principal_axes
@@ -30,9 +31,9 @@ def section(system: System) -> Section | None:
     for body in system.bodies:
         if body.intermediate_of:
             continue
-        principal = principal_axes(system, body.name)
+        principal = principal_axes(system, body.name, plan=plan)
         try:
-            check = check_decoupling(system, body.name)
+            check = check_decoupling(system, body.name, plan=plan)
         except AnalysisError as err:
             rows.append({"name": body.name, "error": str(err)})
             continue

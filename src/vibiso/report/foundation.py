@@ -15,13 +15,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .. import solve_modes
 from ..analysis.foundation import foundation_response, insertion_loss, rigid_insertion_loss
-from ..analysis.response import default_frequencies
+from ..analysis.foundation.interface import foundation_frequencies
 from ..errors import AnalysisError
 from .section import Section, fragment, text
 
 if TYPE_CHECKING:
+    from .. import Plan
     from ..model.system import System
 
 __all__ = ["section", "text", "POINTS_PER_DECADE"]
@@ -31,14 +31,9 @@ POINTS_PER_DECADE = 50
 _COLOURS = ("#3b6ea5", "#c0504d", "#4f9a4f", "#8064a2", "#e08a2c", "#4bacc6")
 
 
-def _grid(system: System, foundation) -> np.ndarray:
-    modes = solve_modes(system)
-    freq = default_frequencies(modes.frequencies_hz, [f.frequency_hz for f in system.forcing],
-                               POINTS_PER_DECADE)
-    if foundation.frequencies_hz is not None:  # a measured table: nothing is extrapolated
-        low, high = foundation.frequencies_hz[0], foundation.frequencies_hz[-1]
-        inside = freq[(freq >= low) & (freq <= high)]
-        freq = inside if inside.size >= 2 else foundation.frequencies_hz
+def _grid(system: System, foundation, plan: Plan) -> np.ndarray:
+    freq = foundation_frequencies(system, foundation, points_per_decade=POINTS_PER_DECADE,
+                                  plan=plan)
     return freq[freq > 0]
 
 
@@ -50,30 +45,30 @@ def _curve(x: np.ndarray, y, name: str, colour: str, dash: str = "solid",
             **({"xaxis": f"x{axis}", "yaxis": f"y{axis}"} if axis else {})}
 
 
-def section(system: System) -> Section | None:
+def section(system: System, plan: Plan) -> Section | None:
     """The flexible foundation's section, or None when the model file has no ``[foundation]``."""
     foundation = system.foundation
     if foundation is None or not any(iso.grounded for iso in system.isolators):
         return None
-    freq = _grid(system, foundation)
+    freq = _grid(system, foundation, plan)
     bodies = [b.name for b in system.bodies if b.intermediate_of is None]
     power_traces, loss_traces, rows, notes = [], [], [], []
     for n, body in enumerate(bodies):
         load, colour = f"{body}.Fz", _COLOURS[n % len(_COLOURS)]
-        mounted = foundation_response(system, foundation, freq, load)
+        mounted = foundation_response(system, foundation, freq, load, plan=plan)
         power_traces.append(_curve(freq, mounted.total_power, text(f"unit {load}"), colour))
         measure = "power"
         try:
-            flexible = insertion_loss(system, foundation, freq, load, measure=measure)
+            flexible = insertion_loss(system, foundation, freq, load, measure=measure, plan=plan)
         except AnalysisError:  # a foundation without loss takes no power: compare velocity
             measure = "velocity"
-            flexible = insertion_loss(system, foundation, freq, load, measure=measure)
+            flexible = insertion_loss(system, foundation, freq, load, measure=measure, plan=plan)
             notes.append(f"The foundation absorbs no power under {load} (it has no loss): its "
                          "insertion loss compares the velocity at the points.")
         loss_traces.append(_curve(freq, flexible.values_db,
                                   text(f"unit {load}: on this foundation ({measure})"), colour))
         try:
-            rigid = rigid_insertion_loss(system, freq, load)
+            rigid = rigid_insertion_loss(system, freq, load, plan=plan)
         except AnalysisError:
             rigid = None
         if rigid is not None:
@@ -85,10 +80,10 @@ def section(system: System) -> Section | None:
                      "peak_power": float(mounted.total_power[peak]),
                      "peak_hz": float(freq[peak]),
                      "flexible": _at_forcing(system, lambda f, m, load=load: insertion_loss(
-                         system, foundation, f, load, measure=m), measure),
+                         system, foundation, f, load, measure=m, plan=plan), measure),
                      "rigid": None if rigid is None else _at_forcing(
-                         system, lambda f, m, load=load: rigid_insertion_loss(system, f, load,
-                                                                              measure=m),
+                         system, lambda f, m, load=load: rigid_insertion_loss(
+                             system, f, load, measure=m, plan=plan),
                          "force")})
     layout = {"font": {"size": 12}, "margin": {"l": 60, "r": 20, "t": 50, "b": 50},
               "height": 440, "xaxis": {"type": "log", "title": {"text": "frequency (Hz)"}},

@@ -23,6 +23,7 @@ from .section import FONT, Section, fragment, text
 from .shock_spectrum import excitation_spectrum, srs_figure
 
 if TYPE_CHECKING:
+    from .. import Plan
     from ..analysis.shock.result import ShockResponse
     from ..model.system import System
 
@@ -31,13 +32,14 @@ __all__ = ["section", "MAX_POINTS"]
 #: Samples per curve drawn (a longer history is drawn at every k-th step).
 MAX_POINTS = 2000
 
-def section(system: System) -> Section | None:
+def section(system: System, plan: Plan) -> Section | None:
     """The shock section, or None when the model has no ``[[shock]]`` cases."""
     if not system.shock:
         return None
-    modes = solve_modes(system)  # the SRS figures' markers, and, when complete, every
+    modes = solve_modes(system, plan=plan)  # the SRS figures' markers, and, when complete, every
     # case's basis (a large model's lowest modes are not: its basis depends on each pulse)
-    results = run_shock_cases(system, modes=modes if len(modes) == system.ndof else None)
+    results = run_shock_cases(system, modes=modes if len(modes) == system.ndof else None,
+                              plan=plan)
     modes_hz = modes.frequencies_hz
     cases, figures = [], {}
     for n, result in enumerate(results):

@@ -106,13 +106,14 @@ def model_foundation(system: System, foundation: Foundation | None) -> Foundatio
 
 
 def foundation_frequencies(system: System, foundation: Foundation, *,
+                           points_per_decade: int = 200,
                            plan: Plan | None = None) -> NDArray[np.float64]:
     """The default grid of a foundation analysis.
 
     :func:`~vibiso.analysis.response.model_frequencies`, kept inside a
-    measured foundation's table (nothing is extrapolated), as the report does.
+    measured foundation's table (nothing is extrapolated).
     """
-    freq = model_frequencies(system, plan=plan)
+    freq = model_frequencies(system, points_per_decade=points_per_decade, plan=plan)
     if foundation.frequencies_hz is not None:
         low, high = foundation.frequencies_hz[0], foundation.frequencies_hz[-1]
         inside = freq[(freq >= low) & (freq <= high)]
