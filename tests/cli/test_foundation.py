@@ -207,7 +207,7 @@ def test_the_report_section_draws_the_apis_numbers(deck):
     system, foundation = deck
     part = section(system, vibiso.Plan(system))
     assert part.id == "foundation" and part.title == "Flexible foundation"
-    freq = _grid(system, foundation)
+    freq = _grid(system, foundation, vibiso.Plan(system))
     power = part.figures["foundation-power"]["data"][0]
     assert power["x"] == freq.tolist()
     assert power["y"] == vibiso.foundation_response(system, foundation, freq,
@@ -226,10 +226,13 @@ def test_the_section_is_only_for_a_model_file_with_a_foundation(deck, tmp_path):
     from vibiso.report.foundation import section
 
     system, _ = deck
-    assert section(vibiso.load(SINGLE)) is None
-    assert section(replace(system, foundation=None)) is None   # a System without one
+    single = vibiso.load(SINGLE)
+    assert section(single, vibiso.Plan(single)) is None
+    bare = replace(system, foundation=None)
+    assert section(bare, vibiso.Plan(bare)) is None   # a System without one
     lossless = _with_foundation(tmp_path, 'type = "springs"\nstiffness = [1e8, 1e8, 1e8]\n')
-    part = section(vibiso.load(lossless))
+    lossless_system = vibiso.load(lossless)
+    part = section(lossless_system, vibiso.Plan(lossless_system))
     assert "absorbs no power under machine.Fz" in part.html
     assert "(velocity)" in part.figures["foundation-loss"]["data"][0]["name"]
 

@@ -28,15 +28,16 @@ __all__ = ["register"]
 
 
 def _cmd_modes(args: argparse.Namespace) -> None:
-    from .. import solve_modes
+    from .. import Plan, solve_modes
 
     system = load_model(args)
-    modes = solve_modes(system)
+    plan = Plan(system)  # one plan for the command's analyses
+    modes = solve_modes(system, plan=plan)
     if args.effective_mass:
         from .. import effective_mass
 
         about = None if args.about is None else numbers(args.about, "--about", 3, "0,0,0.5")
-        mass = effective_mass(system, modes, about=about)
+        mass = effective_mass(system, modes, about=about, plan=plan)
         if emit(mass, args, indent=1):
             return
         print(f"effective mass, % of the total, about [{', '.join(f'{v:g}' for v in mass.about)}]")
@@ -59,13 +60,14 @@ def _cmd_modes(args: argparse.Namespace) -> None:
 
 
 def _cmd_frf(args: argparse.Namespace) -> None:
-    from .. import frf
+    from .. import Plan, frf
 
     freq = frequencies(args.freq, args.log)
     system = load_model(args)
     within_reach(system, freq)
+    plan = Plan(system)  # every chunk of the sweep shares its factorisations and modes
     result = sweep(lambda f: frf(system, f, inputs=args.input, outputs=args.output,
-                                         kind=args.kind), freq, "frf")
+                                 kind=args.kind, plan=plan), freq, "frf")
     defined(result.values, freq, "frf")
     if emit(result, args):
         return
@@ -80,19 +82,20 @@ def _cmd_frf(args: argparse.Namespace) -> None:
 
 
 def _cmd_transmitted(args: argparse.Namespace) -> None:
-    from .. import transmitted_forces
+    from .. import Plan, transmitted_forces
 
     freq = frequencies(args.freq, args.log)
     excitation = load_case(args.input)
     system = load_model(args)
     within_reach(system, freq)
+    plan = Plan(system)  # every chunk of the sweep shares its factorisations and modes
     about = (0.0, 0.0, 0.0) if args.about is None else numbers(args.about, "--about", 3,
                                                                    "0,0,0.5")
     if args.summary:
         from .. import TransmittedSummary
         from ..analysis.response import transmitted_summary
 
-        summary = transmitted_summary(system, freq, excitation, about=about)
+        summary = transmitted_summary(system, freq, excitation, about=about, plan=plan)
         assert isinstance(summary, TransmittedSummary)  # one load case: one summary
         defined(summary.resultant, freq, "transmitted")
         if emit(summary, args):
@@ -108,7 +111,8 @@ def _cmd_transmitted(args: argparse.Namespace) -> None:
         return
     if args.about is not None:
         raise VibisoError("--about goes with --summary (the resultant's reference point)")
-    result = sweep(lambda f: transmitted_forces(system, f, excitation), freq, "transmitted")
+    result = sweep(lambda f: transmitted_forces(system, f, excitation, plan=plan), freq,
+                   "transmitted")
     defined(result.values, freq, "transmitted")
     if emit(result, args):
         return

@@ -11,7 +11,7 @@ from ..errors import VibisoError
 from .common import add_model_argument, load_model, print_json
 
 if TYPE_CHECKING:
-    from .. import DecouplingCheck, PrincipalAxes, System, TorqueRollAxis
+    from .. import DecouplingCheck, Plan, PrincipalAxes, System, TorqueRollAxis
 
 __all__ = ["register"]
 
@@ -52,27 +52,29 @@ def _fmt(v) -> str:
 
 
 def _body_report(system: System, name: str, frame: str | list[list[float]],
-                 torque: str | list[float] | None, tolerance: float
+                 torque: str | list[float] | None, tolerance: float, plan: Plan
                  ) -> tuple[PrincipalAxes, TorqueRollAxis | None, DecouplingCheck]:
     from .. import check_decoupling, principal_axes, torque_roll_axis
 
-    principal = principal_axes(system, name)
-    tra = None if torque is None else torque_roll_axis(system, torque, name)
-    check = check_decoupling(system, name, frame=frame, torque_axis=torque, tolerance=tolerance)
+    principal = principal_axes(system, name, plan=plan)
+    tra = None if torque is None else torque_roll_axis(system, torque, name, plan=plan)
+    check = check_decoupling(system, name, frame=frame, torque_axis=torque, tolerance=tolerance,
+                             plan=plan)
     return principal, tra, check
 
 
 def _cmd_decoupling(args: argparse.Namespace) -> None:
-    from .. import frame_energy, solve_modes
+    from .. import Plan, frame_energy, solve_modes
 
     system = load_model(args)
+    plan = Plan(system)  # one plan for the command's analyses
     frame, torque = _frame(args.frame), _torque(args.torque_axis)
     names = [args.body] if args.body else [b.name for b in system.bodies
                                            if not b.intermediate_of]
-    reports = [(name, *_body_report(system, name, frame, torque, args.tolerance))
+    reports = [(name, *_body_report(system, name, frame, torque, args.tolerance, plan))
                for name in names]
-    modes = solve_modes(system)
-    energy = frame_energy(system, modes, frame=frame, torque_axis=torque)
+    modes = solve_modes(system, plan=plan)
+    energy = frame_energy(system, modes, frame=frame, torque_axis=torque, plan=plan)
     if args.json:
         print_json({
             "frame": energy.frame,

@@ -37,7 +37,7 @@ def _own_figure(axes: Axes) -> Figure:
 
 
 def _cmd_plot(args: argparse.Namespace) -> None:
-    from .. import frf, solve_modes, transmitted_forces
+    from .. import Plan, frf, solve_modes, transmitted_forces
 
     suffix = Path(args.figure).suffix.lower()
     if suffix not in _FIGURE_FORMATS:
@@ -52,13 +52,14 @@ def _cmd_plot(args: argparse.Namespace) -> None:
     except ImportError:
         raise VibisoError(f'vibiso plot needs matplotlib: {install_hint("plot")}') from None
     from .. import plot
-    from ..analysis.response import default_frequencies
+    from ..analysis.response import model_frequencies
 
     system = load_model(args)
+    plan = Plan(system)  # one plan for the command's analyses
     first = system.bodies[0].name
     forcing_hz = [f.frequency_hz for f in system.forcing]
     if args.what == "modes":
-        modes = solve_modes(system)
+        modes = solve_modes(system, plan=plan)
         if args.mode is None:
             fig = plot.plot_mode_grid(modes, dofs=args.output)
         elif not 1 <= args.mode <= len(modes):
@@ -67,15 +68,15 @@ def _cmd_plot(args: argparse.Namespace) -> None:
             fig = _own_figure(plot.plot_modes(modes, mode=args.mode - 1, dofs=args.output))
     else:
         freq = (frequencies(args.freq, args.log) if args.freq
-                else default_frequencies(solve_modes(system).frequencies_hz, forcing_hz))
+                else model_frequencies(system, plan=plan))
         within_reach(system, freq)
         inputs = args.input or [f"{first}.Fz"]
         if args.what == "frf":
             response = frf(system, freq, inputs=inputs, outputs=args.output or [f"{first}.z"],
-                           kind=args.kind or "receptance")
+                           kind=args.kind or "receptance", plan=plan)
             fig = _own_figure(plot.plot_frf(response, forcing_hz=forcing_hz))
         else:
-            forces = transmitted_forces(system, freq, dict.fromkeys(inputs, 1.0))
+            forces = transmitted_forces(system, freq, dict.fromkeys(inputs, 1.0), plan=plan)
             fig = _own_figure(plot.plot_transmitted(forces, component=args.component or "Fz",
                                                     forcing_hz=forcing_hz))
     try:

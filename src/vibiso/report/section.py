@@ -2,7 +2,7 @@
 
 An analysis beyond the built-in ones (a shock check, a design study, a base-motion
 case) adds its section as one module in ``report/`` with a function
-``section(system: System) -> Section | None`` (None when the model file defines
+``section(system: System, plan: Plan) -> Section | None`` (None when the model file defines
 nothing for it), listed in :data:`vibiso.report.data.SECTIONS`. The function computes
 through the public API, renders its body with :func:`fragment` from a template
 ``<name>.html.j2`` beside it, and returns its figures as plotly figure dicts

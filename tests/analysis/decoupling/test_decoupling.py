@@ -720,7 +720,7 @@ def test_report_section_for_each_main_body():
 
     genset = vibiso.load(Path(__file__).resolve().parents[3] / "examples"
                          / "genset_on_raft.toml")
-    result = section(genset)
+    result = section(genset, vibiso.Plan(genset))
     assert result.id == "decoupling" and result.figures == {}
     assert "<td class=\"text\">genset</td>" in result.html
     assert "<td>[0, 0, 0.25]</td><td>0.65</td><td class=\"text\">yes</td>" in result.html
@@ -730,7 +730,7 @@ def test_report_section_for_each_main_body():
     bare = System(bodies=(body,), isolators=tuple(
         Isolator(f"i{n}", "b", point, [1e5, 0, 0, 0, 0, 0])
         for n, point in enumerate([[1, 0, 0], [-1, 1, 0], [-1, -1, 0]])))
-    assert "no stiffness along" in section(bare).html
+    assert "no stiffness along" in section(bare, vibiso.Plan(bare)).html
 
 
 def test_report_page_has_the_section():
