@@ -84,6 +84,7 @@ class Matrices:
         if not self.tabled:
             return out
         for iso, emap in self.tabled:
+            assert iso.table is not None  # tabled holds the isolators with a table
             ratio, _ = iso.table.at([frequency_hz], iso.name)
             # the table's congruence scaling without its loss: real, symmetric
             scale = complex_scaling(ratio, np.zeros_like(ratio), np.ones(1))[0].real

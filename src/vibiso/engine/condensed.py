@@ -116,7 +116,7 @@ def two_stage_plan(system: System, maps: Maps | None = None):
     isos = system.isolators
     batched = element_maps(system) if maps is None else maps
     each = [element_map(system, n, maps=batched) for n in range(len(isos))]
-    g = {"au": [], "iu": [], "il": [], "bl": []}
+    g: dict[str, list[NDArray[np.float64]]] = {"au": [], "iu": [], "il": [], "bl": []}
     a_of, b_of = [], []
     for i in inner:
         up, low = each[upper[i]].local, each[lower[i]].local
@@ -154,7 +154,7 @@ def mount_groups(system: System, plan) -> dict | None:
     operator, built here once (:attr:`vibiso.engine.plan.Plan.groups` holds it).
     """
     types: dict[bytes, int] = {}
-    type_of = []
+    kinds: list[int] = []
     for n in range(len(plan["inner"])):
         up, low = plan["upper"][n], plan["lower"][n]
         key = b"".join([up.stiffness.tobytes(), low.stiffness.tobytes(), up.damping.tobytes(),
@@ -162,8 +162,8 @@ def mount_groups(system: System, plan) -> dict | None:
                                                          id(up.table), id(low.table)]).tobytes(),
                         plan["mass"][n].tobytes(), plan["iu"][n].tobytes(),
                         plan["il"][n].tobytes()])
-        type_of.append(types.setdefault(key, len(types)))
-    type_of = np.array(type_of)
+        kinds.append(types.setdefault(key, len(types)))
+    type_of = np.array(kinds)
     first = {t: int(np.flatnonzero(type_of == t)[0]) for t in range(len(types))}
 
     def operator(left, right, members):

@@ -87,7 +87,7 @@ def describe_mode(system: System | Sequence[tuple[str, str | None]],
         key = "intermediate" if intermediate_of else name
         groups.setdefault(key, []).append(n)
     shares = {key: float(body_energy[members].sum()) for key, members in groups.items()}
-    ranked = sorted(shares, key=shares.get, reverse=True)
+    ranked = sorted(shares, key=shares.__getitem__, reverse=True)
     bodies = [key for key in ranked if key != "intermediate"]
     if bodies and bodies[0] != ranked[0] and shares[bodies[0]] >= LEAD_SHARE:
         ranked.remove(bodies[0])
@@ -100,7 +100,8 @@ def describe_mode(system: System | Sequence[tuple[str, str | None]],
         energy = body_energy[members]
         moving_members = [n for n, e in zip(members, energy) if e >= MEMBER_SHARE * energy.max()]
         text = _directions(per_direction[moving_members].sum(axis=0), leading)
-        moving = [named[n][1] for n in moving_members]
+        # an intermediate mass's intermediate_of is its isolator's name, never None
+        moving = [m for n in moving_members if (m := named[n][1]) is not None]
         if len(moving) == len(members):
             return f"{text} of {'intermediate masses' if leading else 'all intermediate masses'}"
         if len(moving) == 1:

@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 import scipy.sparse
@@ -48,6 +48,7 @@ from ..model.geometry import block_rotation, point_transfer, skew
 from ..model.units import hertz
 
 if TYPE_CHECKING:
+    from ..model.frequency_table import FrequencyTable
     from ..model.system import Isolator, System
 
 __all__ = ["ElementMap", "MountTypes", "element_map", "element_maps",
@@ -161,8 +162,9 @@ def ground_map(isolator: Isolator) -> NDArray[np.float64]:
 
 # --- the element's complex stiffness -------------------------------------------
 
-def complex_stiffness(stiffness: NDArray, loss: NDArray, damping: NDArray,
-                      omega: NDArray[np.float64]) -> NDArray[np.complex128]:
+def complex_stiffness(stiffness: NDArray | float, loss: NDArray | float,
+                      damping: NDArray | float,
+                      omega: NDArray[np.float64] | float) -> NDArray[np.complex128]:
     """``(nfreq, n, n)`` ``stiffness + i sign(w) loss + i w damping``: the one formula.
 
     For one element ``loss`` is ``eta K`` (``K (1 + i eta sign(w)) + i w C``); for
@@ -171,8 +173,9 @@ def complex_stiffness(stiffness: NDArray, loss: NDArray, damping: NDArray,
     scalar ``omega`` the result is ``(n, n)``, and the operands may be sparse.
     """
     w = np.asarray(omega, dtype=float)
-    if w.ndim == 1 and all(isinstance(x, np.ndarray) and x.ndim == 1 and x.dtype.kind == "f"
-                           for x in (stiffness, loss, damping)):
+    if w.ndim == 1 and isinstance(stiffness, np.ndarray) and isinstance(loss, np.ndarray) \
+            and isinstance(damping, np.ndarray) \
+            and all(x.ndim == 1 and x.dtype.kind == "f" for x in (stiffness, loss, damping)):
         # diagonal (modal) operands: the same numbers, written into one array instead of
         # summing four complex temporaries (the real part is the stiffness exactly)
         out = np.empty((len(w), 1, len(stiffness)), dtype=complex)
@@ -180,12 +183,14 @@ def complex_stiffness(stiffness: NDArray, loss: NDArray, damping: NDArray,
         np.multiply(np.sign(w)[:, None, None], loss, out=out.imag)
         out.imag += w[:, None, None] * damping
         return out
-    w = float(w) if w.ndim == 0 else w[:, None, None]
-    return stiffness + 1j * np.sign(w) * loss + 1j * w * damping
+    ws = float(w) if w.ndim == 0 else w[:, None, None]
+    # a cast: the operands may be scipy sparse matrices, which have no types
+    return cast("NDArray[np.complex128]", stiffness + 1j * np.sign(ws) * loss + 1j * ws * damping)
 
 
-def _table_scaling(isolator: Isolator, omega: NDArray[np.float64]) -> NDArray[np.complex128]:
-    ratio, loss = isolator.table.at(hertz(omega), isolator.name, warn=False)
+def _table_scaling(table: FrequencyTable, name: str,
+                   omega: NDArray[np.float64]) -> NDArray[np.complex128]:
+    ratio, loss = table.at(hertz(omega), name, warn=False)
     return complex_scaling(ratio, loss, omega)
 
 
@@ -199,7 +204,7 @@ def element_stiffness(iso: Isolator, omega: NDArray[np.float64]) -> NDArray[np.c
     w = np.asarray(omega, dtype=float)
     if iso.table is None:
         return complex_stiffness(iso.stiffness, iso.loss_factor * iso.stiffness, 0.0, w)
-    return iso.stiffness * _table_scaling(iso, w)
+    return iso.stiffness * _table_scaling(iso.table, iso.name, w)
 
 
 def element_dynamic_stiffness(iso: Isolator, omega: NDArray[np.float64]
@@ -231,7 +236,7 @@ def mount_types(isolators: tuple[Isolator, ...] | list[Isolator]) -> MountTypes:
     """Group ``isolators`` by mount type, so each type's stiffness is evaluated once."""
     keys: dict[bytes, int] = {}
     type_of = np.empty(len(isolators), dtype=np.intp)
-    representatives = []
+    representatives: list[Isolator] = []
     for n, iso in enumerate(isolators):
         key = b"".join([iso.stiffness.tobytes(), iso.damping.tobytes(),
                         np.array([iso.loss_factor, id(iso.table) if iso.table is not None
@@ -262,7 +267,7 @@ def type_stiffness(representatives: tuple[Isolator, ...],
                                        iso.damping, w)
         else:
             if id(iso.table) not in scalings:
-                scalings[id(iso.table)] = _table_scaling(iso, w)
+                scalings[id(iso.table)] = _table_scaling(iso.table, iso.name, w)
             out[t] = iso.stiffness * scalings[id(iso.table)] + 1j * w[:, None, None] * iso.damping
     return out
 

@@ -135,10 +135,11 @@ def _check_count(n: object, ndof: int) -> int | None:
         return None
     if isinstance(n, bool) or not isinstance(n, numbers.Integral):
         raise AnalysisError(f"n must be a whole number of modes, 1 to {ndof}, got {n!r}")
-    if not 1 <= n <= ndof:
+    count = int(n)
+    if not 1 <= count <= ndof:
         raise AnalysisError(f"n must be 1 to {ndof} (the model's number of DOFs), got {n}; "
                             "leave n out for all of them")
-    return int(n)
+    return count
 
 
 def _check_frequency(value: object, key: str) -> float | None:
@@ -411,7 +412,7 @@ def effective_mass(system: System, modes: Modes | None = None, *,
     mats = plan.matrices
     bodies = system.bodies
     if about is None:
-        about = sum(b.mass * b.cog for b in bodies) / system.total_mass
+        about = np.asarray(sum(b.mass * b.cog for b in bodies) / system.total_mass)
     about = np.asarray(about, dtype=float)
     influence = np.vstack([point_transfer(b.cog - about) for b in bodies])
     participation = modes.shapes.T @ mats.mass @ influence

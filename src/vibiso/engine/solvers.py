@@ -54,13 +54,13 @@ own entries.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TypeGuard
 
 import numpy as np
 import scipy.linalg
 import scipy.sparse
 import scipy.sparse.linalg
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import AnalysisError
 from ..model.units import angular, hertz
@@ -116,7 +116,7 @@ def choose_method(system: System, frequencies_hz: NDArray[np.float64] | None = N
     nfreq = None if frequencies_hz is None else len(frequencies_hz)
     costs = plan.costs(nfreq, nout, nin)
     skipped = []
-    for path in sorted(costs, key=costs.get):
+    for path in sorted(costs, key=costs.__getitem__):
         if path in ("modal", "complex-modal"):
             if _beyond_modal_limit(plan, frequencies_hz):
                 skipped.append(f"{path}: would lose digits at the highest frequency")
@@ -128,7 +128,7 @@ def choose_method(system: System, frequencies_hz: NDArray[np.float64] | None = N
             if basis is None:
                 skipped.append(f"{path}: no such basis for this damping")
                 continue
-        estimate = ", ".join(f"{p} {costs[p]:.2g}" for p in sorted(costs, key=costs.get))
+        estimate = ", ".join(f"{p} {costs[p]:.2g}" for p in sorted(costs, key=costs.__getitem__))
         reason = f"auto chose {path!r} by estimated cost ({estimate} flop-equivalents)"
         if skipped:
             reason += "; skipped " + "; ".join(skipped)
@@ -200,8 +200,14 @@ def check_resonance(system: System, freq: NDArray[np.float64], *,
             "(a loss factor) or leave out that frequency")
 
 
-def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np.complex128],
-          observe: NDArray[np.float64], method: str = "auto",
+def _is_sparse(a: object) -> TypeGuard[scipy.sparse.sparray | scipy.sparse.spmatrix]:
+    """``scipy.sparse.issparse``, told to the checker (scipy has no types)."""
+    return scipy.sparse.issparse(a)
+
+
+def solve(system: System, frequencies_hz: NDArray[np.float64], loads: ArrayLike,
+          observe: ArrayLike | scipy.sparse.sparray | scipy.sparse.spmatrix,
+          method: str = "auto",
           added: tuple[NDArray[np.intp], NDArray[np.complex128]] | None = None, *,
           plan: Plan | None = None) -> tuple[NDArray, str]:
     """Outputs ``observe @ q`` of the response ``q`` to each load column.
@@ -244,7 +250,7 @@ def solve(system: System, frequencies_hz: NDArray[np.float64], loads: NDArray[np
                             f"{loads.shape}")
     if not np.all(np.isfinite(loads)):
         raise AnalysisError("the loads must be finite (a load amplitude is NaN or infinite)")
-    if not scipy.sparse.issparse(observe):
+    if not _is_sparse(observe):
         observe = np.asarray(observe, dtype=float)
     elif system.ndof <= SPARSE_LIMIT:  # small: a dense real product is faster
         observe = observe.toarray()

@@ -228,7 +228,8 @@ def dynamic_action(system: System, tangent: SystemTangent, omega: NDArray[np.flo
                    + np.einsum("nji,nfjk,pfnk->pfni", local, z, dd))  # (npar, nfreq, niso, 12)
     keep = columns >= 0
     for p in range(npar):
-        np.add.at(out[:, :, p], (slice(None), columns[keep]), per_element[p][:, keep])
+        # transposed, to index the first axis: out[:, columns, p] += per_element[p]
+        np.add.at(out[:, :, p].T, columns[keep], per_element[p][:, keep].T)
     return out
 
 
