@@ -59,6 +59,10 @@ class BaseMotion:
     acceleration: NDArray[np.complex128] | None = None
     about: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
     points: Mapping[str, NDArray[np.complex128]] | None = None
+    if TYPE_CHECKING:
+        # What the constructor accepts; __post_init__ coerces to the stored types above.
+        def __init__(self, acceleration: ArrayLike | None = None, about: ArrayLike = ...,
+                     points: Mapping[str, ArrayLike] | None = None) -> None: ...
 
     def __post_init__(self) -> None:
         try:
@@ -95,6 +99,7 @@ class BaseMotion:
         if self.acceleration is not None:
             return np.array([point_transfer(iso.point_b - self.about) @ self.acceleration
                              for iso in grounded])
+        assert self.points is not None  # one of the two (__post_init__)
         names = [iso.name for iso in grounded]
         for name in self.points:
             if name not in names:

@@ -128,7 +128,7 @@ class PointLoad:
         """``(6,)`` the equivalent force and moment at the point ``cog``."""
         unit = point_transfer(self.point - np.asarray(cog, dtype=float)).T
         columns = slice(0, 3) if self.kind == "force" else slice(3, 6)
-        return self.amplitude * (unit[:, columns] @ self.direction)
+        return np.asarray(self.amplitude * (unit[:, columns] @ self.direction), dtype=complex)
 
     def vector(self, system: System) -> NDArray[np.complex128]:
         """``(ndof,)`` its generalised load at the body's CoG."""
@@ -282,6 +282,7 @@ class EngineOrder:
             if arr.ndim == 1:
                 columns.append(np.broadcast_to(arr, (len(speeds), 3)))
             else:
+                assert self.speeds_rpm is not None  # a table comes with its speeds
                 columns.append(np.column_stack([np.interp(speeds, self.speeds_rpm, arr[:, j])
                                                 for j in range(3)]))
         return np.hstack(columns) * np.exp(1j * np.radians(self.phase_deg))

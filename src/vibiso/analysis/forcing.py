@@ -104,7 +104,8 @@ def check_forcing(system: System, forcing: Forcing | Sequence[Forcing] | None = 
 
 def _check_one(system: System, forcing: Forcing, modes: Modes, plan: Plan) -> ForcingCheck:
     excitation = forcing.excitation
-    load = sum(amp * load_vector(system, label) for label, amp in excitation.items())
+    load = np.asarray(sum(amp * load_vector(system, label) for label, amp in excitation.items()),
+                      dtype=complex)
     freq = modes.frequencies_hz
     ratio = np.divide(forcing.frequency_hz, freq, out=np.full(len(freq), np.inf),
                       where=freq > 0)

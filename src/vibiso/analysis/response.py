@@ -477,8 +477,10 @@ def transmitted_summary(system: System, frequencies_hz: ArrayLike | None = None,
     inputs = _default_load_case(system) if inputs is None else inputs
     if frequencies_hz is None:
         frequencies_hz = model_frequencies(system, plan=plan)
-    several = not isinstance(inputs, (str, Mapping))
-    cases = [_excitation(case) for case in (_inputs(inputs) if several else [inputs])]
+    if isinstance(inputs, (str, Mapping)):
+        several, cases = False, [_excitation(inputs)]
+    else:
+        several, cases = True, [_excitation(case) for case in _inputs(inputs)]
     _check_method(method)
     grounded = _grounded(system, isolators)
     freq = frequency_grid(frequencies_hz)

@@ -162,9 +162,9 @@ def solve_static(system: System, gravity: ArrayLike | None = None,
     except AnalysisError:
         raise AnalysisError("no static equilibrium: the model has rigid-body modes "
                             "(some motion meets no spring)") from None
-    cases = [("gravity", gravity, {})] + [
-        (case.name, case.acceleration + (gravity if case.gravity else 0.0), case.loads)
-        for case in load_cases]
+    cases: list[tuple[str, NDArray[np.float64], Mapping[str, float]]] = [("gravity", gravity, {})]
+    cases += [(case.name, case.acceleration + (gravity if case.gravity else 0.0), case.loads)
+              for case in load_cases]
     rhs = np.column_stack([_load_vector(system, acc, loads) for _, acc, loads in cases])
     displacements, method = plan.solve_static(rhs)
     isolators = system.isolators
@@ -189,7 +189,7 @@ def solve_static(system: System, gravity: ArrayLike | None = None,
                           axial_load=float(force[0]),
                           flags=_flags(iso, force[0], local_deflection))
             for iso, force, local_deflection in zip(isolators, forces[n], deflections[n]))
-        applied = load_resultant(system, rhs[:, n])
+        applied = np.asarray(load_resultant(system, rhs[:, n]), dtype=float)  # real loads
         results.append(StaticResult(case=name, displacements=displacements[:, n],
                                     dof_labels=system.dof_labels, isolators=per_isolator,
                                     ground_reaction=reactions[n], applied=applied,

@@ -307,6 +307,7 @@ def _evaluate(system: System, study: Study, full: dict[str, float],
     if objective.transmitted is not None:
         terms["transmitted"] = float(sum(transmissibility.values()))
     if objective.deflection:
+        assert deflection is not None  # objective.deflection needs the static solve above
         terms["deflection"] = 1e3 * float(deflection)
     total = float(sum(objective.weights.get(name, 1.0) * value for name, value in terms.items()))
     return Evaluation(values=full, parts=parts, frequencies_hz=freq, purity=pure,

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import partial
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -153,10 +154,11 @@ def frame_energy(system: System, modes: Modes | None = None, *, frame: str | Arr
     for n, body in enumerate(system.bodies):
         axes[n] = np.eye(3) if body.intermediate_of else frame_axes(
             system, body.name, frame, torque_axis=torque_axis, plan=plan)
-    common = dict(frequencies_hz=modes.frequencies_hz, dof_labels=modes.dof_labels,
-                  body_names=modes.body_names, axes=axes, frame=name, method=modes.method)
+    result = partial(FrameEnergy, frequencies_hz=modes.frequencies_hz,
+                     dof_labels=modes.dof_labels, body_names=modes.body_names, axes=axes,
+                     frame=name, method=modes.method)
     if name == "global":
-        return FrameEnergy(kinetic_energy=modes.kinetic_energy.copy(), **common)
+        return result(kinetic_energy=modes.kinetic_energy.copy())
     # M is block-diagonal, one body's mass_matrix per block (engine/assembly.py)
     energy = np.empty_like(modes.shapes)
     for n, body in enumerate(system.bodies):
@@ -164,7 +166,7 @@ def frame_energy(system: System, modes: Modes | None = None, *, frame: str | Arr
         turn = block_rotation(axes[n]).T
         shape = modes.shapes[block]
         energy[block] = (turn @ shape) * (turn @ (body.mass_matrix @ shape))
-    return FrameEnergy(kinetic_energy=energy, **common)
+    return result(kinetic_energy=energy)
 
 
 def purity(system: System, modes: Modes | None = None,

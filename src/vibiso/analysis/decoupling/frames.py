@@ -119,7 +119,7 @@ def rigid_matrices(system: System, body: str | None, *, plan: Plan | None = None
     """
     mats = plan_for(system, plan).matrices
     if body is None:
-        about = sum(b.mass * b.cog for b in system.bodies) / system.total_mass
+        about = np.asarray(sum(b.mass * b.cog for b in system.bodies) / system.total_mass)
         rigid = np.vstack([point_transfer(b.cog - about) for b in system.bodies])
         return (SYSTEM, about, rigid.T @ mats.mass @ rigid, rigid.T @ mats.stiffness @ rigid)
     if not isinstance(body, str) or body not in system.body_index:
@@ -234,7 +234,7 @@ def torque_roll_axis(system: System, torque_axis: ArrayLike | str,
     plan = plan_for(system, plan)
     t = _direction(torque_axis, "torque_axis")
     name, cog, mass, _ = rigid_matrices(system, body, plan=plan)
-    roll = np.linalg.solve(mass[3:, 3:], t)
+    roll = np.asarray(np.linalg.solve(mass[3:, 3:], t), dtype=float)
     roll /= np.linalg.norm(roll)
     angle = float(np.degrees(np.arccos(np.clip(roll @ t, -1.0, 1.0))))
     up = np.array([0.0, 0.0, 1.0]) if abs(roll[2]) < np.cos(np.radians(25.0)) \

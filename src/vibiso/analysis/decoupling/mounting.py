@@ -210,7 +210,7 @@ def elastic_centre(system: System, body: str | None = None, *,
         raise AnalysisError(f'the isolators on {name!r} give no stiffness along '
                             f"[{weak[0]:.3g}, {weak[1]:.3g}, {weak[2]:.3g}] (a rigid-body "
                             "motion), so its elastic centre is undefined")
-    lever = np.linalg.solve(ktt.T, krt.T).T  # P = Krt Ktt^-1
+    lever = np.asarray(np.linalg.solve(ktt.T, krt.T).T, dtype=float)  # P = Krt Ktt^-1
     centre = _vector(lever)
     residual = (lever + lever.T) / 2
     rotational = krr - lever @ ktr

@@ -57,6 +57,8 @@ def receptance_model(foundation: Foundation) -> FoundationModel:
     :class:`~.measured.MeasuredReceptance`."""
     if foundation.model is not None:
         return foundation.model
+    # without a model a Foundation holds its table (Foundation.__post_init__)
+    assert foundation.frequencies_hz is not None and foundation.receptance is not None
     return MeasuredReceptance(foundation.frequencies_hz, foundation.receptance,
                               foundation.dofs, foundation.source)
 
@@ -79,7 +81,7 @@ def dynamic_stiffness_at(foundation: Foundation,
     """``(nfreq, n, n)`` ``Z_f = R_f^-1``; an error where the receptance is singular."""
     r = receptance_at(foundation, frequencies_hz)
     try:
-        return np.linalg.inv(r)
+        return np.asarray(np.linalg.inv(r), dtype=complex)
     except np.linalg.LinAlgError:
         raise AnalysisError("the foundation's receptance is singular (a rigid direction): "
                             "it has no dynamic stiffness") from None

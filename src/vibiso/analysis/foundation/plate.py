@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.special
@@ -82,6 +83,11 @@ class InfinitePlate:
     normal: NDArray[np.float64]
     positions: NDArray[np.float64] | None
     npoints: int
+    if TYPE_CHECKING:
+        # What the constructor accepts; __post_init__ coerces to the stored types above.
+        def __init__(self, thickness: float, youngs_modulus: float, density: float,
+                     poisson_ratio: float, normal: ArrayLike, positions: ArrayLike | None,
+                     npoints: int) -> None: ...
 
     def __post_init__(self) -> None:
         normal = coerce.as_vector(self.normal, "normal")
@@ -127,7 +133,7 @@ class InfinitePlate:
             kr = np.maximum(k[:, None, None] * r[None], 1e-300)
             green = scipy.special.hankel2(0, kr) - 2j / np.pi * scipy.special.k0(kr)
             transfer = point[:, None, None] * np.where(r[None] == 0, 1.0, green)
-        return np.kron(transfer, np.outer(self.normal, self.normal))
+        return np.asarray(np.kron(transfer, np.outer(self.normal, self.normal)), dtype=complex)
 
 
 def plate_foundation(points: Sequence[str], thickness: float, youngs_modulus: float,

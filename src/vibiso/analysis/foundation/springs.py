@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -34,6 +35,9 @@ class Springs:
     stiffness: NDArray[np.float64]
     loss_factor: float
     npoints: int
+    if TYPE_CHECKING:
+        # What the constructor accepts; __post_init__ coerces to the stored types above.
+        def __init__(self, stiffness: ArrayLike, loss_factor: float, npoints: int) -> None: ...
 
     def __post_init__(self) -> None:
         k = coerce.as_float_array(self.stiffness, "stiffness")

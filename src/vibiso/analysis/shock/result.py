@@ -168,7 +168,9 @@ class ShockResponse:
         k = self._dof(output)
         if kind == "absolute":
             return self.absolute_displacement[:, k]
-        return arrays[kind][:, k]
+        history = arrays[kind]
+        assert history is not None  # only "absolute" is None, computed above
+        return history[:, k]
 
     def point(self, name: str) -> NDArray[np.float64]:
         """``(ntimes, 3)`` the named point's displacement relative to the foundation."""
@@ -231,7 +233,8 @@ class ShockResponse:
                 axes, total = AXES_GLOBAL, "|xyz|"
             limits = np.asarray(limit, dtype=float)
             if limits.ndim == 0:
-                histories, labels, limits = [np.linalg.norm(motion, axis=1)], [total], [limits]
+                histories, labels, limits = ([np.linalg.norm(motion, axis=1)], [total],
+                                             np.atleast_1d(limits))
             else:
                 histories, labels = list(np.abs(motion).T), list(axes)
             for history, label, lim in zip(histories, labels, limits):

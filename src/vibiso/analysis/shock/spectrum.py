@@ -398,7 +398,7 @@ def _exceeded(kind: str, name: str, peaks: NDArray[np.float64],
         return [Exceedance(kind, name, "|" + "".join(axes) + "|", total, float(limit),
                            math.nan)] if total > limit else []
     return [Exceedance(kind, name, axis, float(peak), float(lim), math.nan)
-            for axis, peak, lim in zip(axes, peaks, limit) if peak > lim]
+            for axis, peak, lim in zip(axes, peaks, np.asarray(limit)) if peak > lim]
 
 
 def response_spectrum_check(system: System, spectra: DesignSpectrum | Sequence[DesignSpectrum],
