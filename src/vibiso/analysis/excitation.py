@@ -107,6 +107,10 @@ class PointLoad:
     kind: str = "force"
     amplitude: complex = 1.0 + 0j
 
+    if TYPE_CHECKING:
+        def __init__(self, body: str, point: ArrayLike, direction: ArrayLike,
+                     kind: str = "force", amplitude: complex = 1.0 + 0j) -> None: ...
+
     def __post_init__(self) -> None:
         try:
             if not isinstance(self.body, str) or not self.body:
