@@ -160,3 +160,20 @@ def test_a_sparse_model_gets_a_sparse_lu_by_cost():
     assert "eigen" not in plan.__dict__ and plan.eigen_solutions == 0
     direct = vibiso.frf(system, freq, ["B0.Fz"], ["B0.z", "B59.x"], method="direct", plan=plan)
     np.testing.assert_allclose(sparse.values, direct.values, rtol=1e-9)
+
+
+def test_every_public_analysis_of_a_system_takes_a_plan():
+    """Every public function of a System (but the assembly, which the plan holds) takes
+    ``plan=`` as a keyword, so that a caller can share one plan across analyses."""
+    import inspect
+
+    missing = []
+    for name in vibiso.__all__:
+        value = getattr(vibiso, name)
+        if not inspect.isfunction(value) or name == "assemble":
+            continue
+        params = inspect.signature(value).parameters
+        if next(iter(params), None) == "system" and (
+                "plan" not in params or params["plan"].kind is not inspect.Parameter.KEYWORD_ONLY):
+            missing.append(name)
+    assert not missing, missing

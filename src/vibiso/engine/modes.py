@@ -33,7 +33,6 @@ from ..model.labels import DOF_NAMES
 from ..model.units import hertz
 from .describe import describe_mode
 from .eigen import SPREAD_LIMIT, Eigenpairs, solve_eigenpairs
-from .elements import element_maps
 from .plan import Plan, plan_for
 from .rigid import (
     LDL_OPTIONS,
@@ -421,16 +420,18 @@ def effective_mass(system: System, modes: Modes | None = None, *,
                          method=modes.method)
 
 
-def strain_energy(system: System, modes: Modes | None = None) -> NDArray[np.float64]:
+def strain_energy(system: System, modes: Modes | None = None, *,
+                  plan: Plan | None = None) -> NDArray[np.float64]:
     """``(nisolators, nmodes)`` share of each mode's strain energy in each isolator.
 
     Each column sums to 1 for a mode with non-zero frequency (the isolators'
     energies ``d^T K_e d / 2`` add up to the mode's ``omega^2 / 2``); a
     rigid-body mode's column is zero.  ``modes`` default to ``solve_modes(system)``.
     """
-    modes = solve_modes(system) if modes is None else modes
+    plan = plan_for(system, plan)
+    modes = solve_modes(system, plan=plan) if modes is None else modes
     energy = np.empty((len(system.isolators), len(modes)))
-    columns, local = element_maps(system)
+    columns, local = plan.element_maps
     for n, iso in enumerate(system.isolators):
         on = columns[n] >= 0
         d = local[n][:, on] @ modes.shapes[columns[n][on]]

@@ -197,7 +197,7 @@ def collect(system: System, *, source: str | Path | None = None,
         raise AnalysisError(f"no mode is at or below max_frequency_hz = {max_frequency_hz:g} "
                             "Hz; give a higher one")
     mass = effective_mass(system, modes, plan=plan)
-    energy = strain_energy(system, modes)
+    energy = strain_energy(system, modes, plan=plan)
     step("modes")
     try:
         static, static_error = solve_static(system, plan=plan), None
