@@ -30,7 +30,8 @@ def _system():
 
 def test_listed_and_absent_without_cases():
     assert section in SECTIONS
-    assert section(vibiso.load("examples/paper_rafted.toml")) is None
+    rafted = vibiso.load("examples/paper_rafted.toml")
+    assert section(rafted, vibiso.Plan(rafted)) is None
 
 
 def test_section_shows_the_results_and_flags_the_exceedances():

@@ -80,7 +80,7 @@ class Plan:
     matrices : Matrices
         The assembled dense matrices (:func:`~vibiso.engine.assembly.assemble`).
     sparse : SparseMatrices
-        The same as scipy CSR (:func:`~vibiso.engine.assembly.sparse_matrices`).
+        The same as scipy CSR (:func:`~vibiso.engine.assembly.assemble` with ``sparse=True``).
     element_maps, element_points : tuple of ndarray
         The batched element maps and isolator points (:mod:`vibiso.engine.elements`).
     mount_types : MountTypes
