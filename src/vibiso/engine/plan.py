@@ -63,6 +63,12 @@ SPARSE_MAX_DENSITY = 0.2
 #: eigen-solution, so a short grid is costed as part of a longer one.  It also keeps the
 #: path, and so the last bit of every number, the same however a sweep is chunked.
 DEFAULT_NFREQ = 200
+#: The sparse path's work per isolator with a frequency table and per frequency, in
+#: flop-equivalents: it rebuilds ``Z(w)`` one frequency at a time, updating each tabled
+#: isolator's block (the dense paths batch it over the grid, the condensed path over a
+#: mount type). Measured on P3 (100 lower mounts): about 0.1 ms each, 1e6 flops at the
+#: dense paths' rate.
+SPARSE_TABLED = 1e6
 #: A complex flop is about four real ones.
 _COMPLEX = 4.0
 
@@ -261,21 +267,22 @@ class Plan:
 
         A dense eigen-solution is ~10 n^3 (plus ~4 n^3 for the modal damping), a dense
         solve per frequency ~n^3/3 + n^2 nin, a sparse LU per frequency ~fill^2 / n
-        (:attr:`sparse_fill`), modal superposition ~nfreq nmodes (nout + 1) nin once the
+        (:attr:`sparse_fill`) and :data:`SPARSE_TABLED` per tabled isolator, modal
+        superposition ~nfreq nmodes (nout + 1) nin once the
         eigen-solution is in hand, the condensed path ~12 6x6 products per intermediate
         mass and a dense solve of the ordinary bodies per frequency.
         """
         system = self.system
         n = system.ndof
         nf = DEFAULT_NFREQ if nfreq is None else max(int(nfreq), DEFAULT_NFREQ)
-        tabled = any(iso.table is not None for iso in system.isolators)
         out: dict[str, float] = {}
         # every path ends with the outputs, nout x nin at each frequency from n (or nmodes)
         # values: the same work whichever path, so it does not tilt the choice
         output = 2.0 * nf * n * nout * nin
         out["direct"] = nf * _COMPLEX * (n**3 / 3 + n**2 * nin) + output
-        out["sparse"] = nf * self._sparse_solve_cost(nin) + output
-        if not tabled:
+        ntabled = sum(iso.table is not None for iso in system.isolators)
+        out["sparse"] = nf * (self._sparse_solve_cost(nin) + SPARSE_TABLED * ntabled) + output
+        if not ntabled:
             eigen = 0.0 if self.has_eigenpairs(reference_hz) else 10.0 * n**3
             basis = 0.0 if "modal_basis" in self.__dict__ else 4.0 * n**3
             # the modal weights of each load, the products with the outputs, and the
