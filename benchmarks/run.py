@@ -228,13 +228,14 @@ def work_large(quick: bool, step: str) -> None:
         _emit(case="large static", seconds=t, peak_mb=_peak_mb())
     elif step == "frf":
         f = [5.0, 12.0]
+        plan = vibiso.Plan(system)  # the second call reuses what the first computed
         start = time.perf_counter()
-        result = vibiso.frf(system, f[:1], inputs=["B0_0.Fz"], outputs=["B0_0.z"])
+        result = vibiso.frf(system, f[:1], inputs=["B0_0.Fz"], outputs=["B0_0.z"], plan=plan)
         first = time.perf_counter() - start
         _emit(case="large frf", seconds=first, frequencies=1, method=result.method,
               peak_mb=_peak_mb())
         start = time.perf_counter()
-        result = vibiso.frf(system, f, inputs=["B0_0.Fz"], outputs=["B0_0.z"])
+        result = vibiso.frf(system, f, inputs=["B0_0.Fz"], outputs=["B0_0.z"], plan=plan)
         _emit(case="large frf", seconds=first, frequencies=1, method=result.method,
               second_call_per_frequency=(time.perf_counter() - start) / len(f),
               peak_mb=_peak_mb())
@@ -249,9 +250,9 @@ def work_chain(quick: bool) -> None:
     4-frequency frf by vibiso (a new plan each call: assembly and the method choice
     included) against a sparse LU of the same matrices, assembled beforehand."""
     import scipy.sparse.linalg
-    from _compat import SPLU_OPTIONS
 
     import models
+    from vibiso.engine.plan import SPLU_OPTIONS
 
     system = models.chain()
     freq = [2.0, 5.0, 11.0, 23.0]

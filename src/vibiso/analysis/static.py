@@ -182,13 +182,15 @@ def solve_static(system: System, gravity: ArrayLike | None = None,
                               forces[:, grounded][..., None])[..., 0]
     reactions = on_ground.sum(axis=1)
     reactions[:, 3:] += np.cross(arms[None], on_ground[:, :, :3]).sum(axis=1)
+    translations = np.linalg.norm(deflections[..., :3], axis=-1)  # (ncases, nisolators)
     results = []
     for n, (name, _, _) in enumerate(cases):
         per_isolator = tuple(
             IsolatorLoads(name=iso.name, forces=force, deflection=local_deflection,
                           axial_load=float(force[0]),
-                          flags=_flags(iso, force[0], local_deflection))
-            for iso, force, local_deflection in zip(isolators, forces[n], deflections[n]))
+                          flags=_flags(iso, float(force[0]), float(translation)))
+            for iso, force, local_deflection, translation
+            in zip(isolators, forces[n], deflections[n], translations[n]))
         applied = np.asarray(load_resultant(system, rhs[:, n]), dtype=float)  # real loads
         results.append(StaticResult(case=name, displacements=displacements[:, n],
                                     dof_labels=system.dof_labels, isolators=per_isolator,
@@ -197,13 +199,14 @@ def solve_static(system: System, gravity: ArrayLike | None = None,
     return tuple(results)
 
 
-def _flags(iso: Isolator, axial: float, local: NDArray[np.float64]) -> tuple[str, ...]:
+def _flags(iso: Isolator, axial: float, deflection: float) -> tuple[str, ...]:
+    """What is wrong with an isolator's static load: ``axial`` its p force (N) and
+    ``deflection`` the magnitude of its translation (m)."""
     flags = []
     if axial < 0:
         flags.append(f"in tension along p ({axial:.4g} N)")
     if iso.rated_load is not None and axial > iso.rated_load:
         flags.append(f"overloaded: {axial:.4g} N > rated {iso.rated_load:.4g} N")
-    deflection = float(np.linalg.norm(local[:3]))
     if iso.max_deflection is not None and deflection > iso.max_deflection:
         flags.append(f"deflects {deflection * 1e3:.3g} mm > limit "
                      f"{iso.max_deflection * 1e3:.3g} mm")

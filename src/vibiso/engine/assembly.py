@@ -200,19 +200,20 @@ def assemble(system: System, *, sparse: bool = False, maps: Maps | None = None
 
 
 def scatter(system: System, blocks: NDArray[np.float64], *, sparse: bool = False,
-            triplets: tuple[NDArray, NDArray, NDArray] | None = None):
+            triplets: tuple[NDArray, NDArray, NDArray] | None = None,
+            maps: Maps | None = None):
     """``(ndof, ndof)`` the element matrices ``blocks`` ``(nisolators, 12, 12)``, in the
     columns of :func:`~vibiso.engine.elements.element_maps` (the ground's dropped),
     summed in isolator order: an ndarray, or scipy CSR with ``sparse``.
 
     The assembly's one scatter: :func:`assemble` sums ``G^T K G`` with it, the rigid-body
     search its direction matrix and the tangent its derivatives.  ``triplets`` are
-    ``_triplets(system)``, when already known.
+    ``_triplets(system)``, when already known; ``maps`` the element maps they come from.
     """
     if not len(blocks):  # no element (or, for the zero damping, none asked for)
         empty = np.zeros(0, dtype=np.intp)
         return _build(system.ndof, empty, empty, np.zeros(0), sparse)
-    keep, rows, cols = _triplets(system) if triplets is None else triplets
+    keep, rows, cols = _triplets(system, maps) if triplets is None else triplets
     return _build(system.ndof, rows, cols, blocks[keep], sparse)
 
 

@@ -342,7 +342,7 @@ def rigid_motions(system: System, *, maps=None, points=None) -> RigidMotions:
     unscale = np.tile(_unscale(scale), 2)
     dimensionless = local * unscale[None, None, :]
     blocks = dimensionless.transpose(0, 2, 1) @ directions @ dimensionless  # (n, 12, 12)
-    matrix = scatter(system, blocks, sparse=ndof > DENSE_GROUP_DOFS)
+    matrix = scatter(system, blocks, sparse=ndof > DENSE_GROUP_DOFS, maps=(columns, local))
     root_rows = None
     basis_parts, groups = [], []
     element_group = labels[bodies[:, 0]] if len(bodies) else np.zeros(0, dtype=np.intp)
