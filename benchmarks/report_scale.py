@@ -71,8 +71,7 @@ def work_analyses(lower_mounts: int) -> None:
 
     import models
     import vibiso
-    from vibiso.analysis.response import default_frequencies, transmitted_summary
-    from vibiso.engine.modes import strain_energy
+    from vibiso.analysis.response import default_frequencies
     from vibiso.report.data import default_max_modes, response_bodies
 
     system = models.p3(lower_mounts)
@@ -81,18 +80,20 @@ def work_analyses(lower_mounts: int) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", vibiso.FrequencyTableWarning)
         start = time.perf_counter()
-        modes = vibiso.solve_modes(system, n=default_max_modes(system))
-        vibiso.effective_mass(system, modes)
-        strain_energy(system, modes)
-        vibiso.solve_static(system)
-        forcing = vibiso.check_forcing(system)
+        plan = vibiso.Plan(system)  # one plan, as the report holds one
+        modes = vibiso.solve_modes(system, n=default_max_modes(system), plan=plan)
+        vibiso.effective_mass(system, modes, plan=plan)
+        vibiso.strain_energy(system, modes, plan=plan)
+        vibiso.solve_static(system, plan=plan)
+        forcing = vibiso.check_forcing(system, plan=plan)
         freq = default_frequencies(modes.frequencies_hz, [c.forcing.frequency_hz
                                                           for c in forcing])
         bodies = response_bodies(system)
         loads = [f"{b}.{n}" for b in bodies for n in loads_of]
-        vibiso.frf(system, freq, loads, [f"{b}.{d}" for b in bodies for d in dofs_of])
+        vibiso.frf(system, freq, loads, [f"{b}.{d}" for b in bodies for d in dofs_of],
+                   plan=plan)
         for load in loads:
-            transmitted_summary(system, freq, load)
+            vibiso.transmitted_summary(system, freq, load, plan=plan)
         seconds = time.perf_counter() - start
     _emit(case=f"report {lower_mounts} analyses", ndof=system.ndof, seconds=seconds,
           modes=len(modes), loads=len(loads), frequencies=int(np.size(freq)),
