@@ -25,20 +25,9 @@ def _study(path="two_stage_optimise.toml"):
     return read_study(EXAMPLES / "studies" / path)
 
 
-def _warm(*systems):
-    """Fill the ``cached_property`` values model/system.py still has (``dof_labels``,
-    ``body_index``; the model helper's branch removes them), so that what is compared
-    is what the analyses and their plans leave behind."""
-    for system in systems:
-        for name, value in vars(type(system)).items():
-            if isinstance(value, cached_property):
-                getattr(system, name)
-
-
 def test_a_system_pickles_to_the_same_bytes_after_every_analysis():
     system = vibiso.load(EXAMPLES / "paper_two_stage.toml")
     shocked = vibiso.load(EXAMPLES / "genset_on_raft.toml")
-    _warm(system, shocked)
     before = pickle.dumps(system), pickle.dumps(shocked)
     vibiso.solve_modes(system)
     vibiso.frf(system, FREQ, ["machine.Fz"], ["machine.z"])
@@ -57,7 +46,6 @@ def test_a_system_pickles_to_the_same_bytes_after_every_analysis():
 def test_a_study_evaluation_leaves_its_model_as_it_was():
     model = vibiso.ParametrisedModel.read(EXAMPLES / "studies" / "two_stage.toml")
     system = model.system()
-    _warm(system)
     before = pickle.dumps(model), pickle.dumps(system)
     study = _study()
     evaluation = vibiso.evaluate(model, study)
@@ -65,13 +53,12 @@ def test_a_study_evaluation_leaves_its_model_as_it_was():
     assert (pickle.dumps(model), pickle.dumps(system)) == before
 
 
-def test_system_holds_no_cached_property_but_what_the_model_helper_removes():
-    """Item 3: no derived value is kept on a System.  ``dof_labels`` and ``body_index``
-    are still ``cached_property`` on model/system.py (the model helper's file, which
-    removes them); this test lists what is left so that the merge shows it."""
+def test_system_holds_no_cached_property():
+    """Item 3: no derived value is computed into a System after it is built (its labels
+    and body index are set once, in ``__post_init__``)."""
     cached = {name for name, value in vars(vibiso.System).items()
               if isinstance(value, cached_property)}
-    assert cached <= {"dof_labels", "body_index"}
+    assert cached == set()
 
 
 def test_a_plan_of_another_system_is_refused():
