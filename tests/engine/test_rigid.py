@@ -16,7 +16,7 @@ import scipy.linalg
 
 import vibiso
 from vibiso.engine import rigid
-from vibiso.engine.modes import solve_eigenpairs
+from vibiso.engine.eigen import solve_eigenpairs
 from vibiso.engine.rigid import (
     has_rigid_body_modes,
     rigid_body_modes,

@@ -8,7 +8,7 @@ The rigid-body modes are not found from the eigenvalues: they are the motions
 that meet no stiffness (:mod:`vibiso.engine.rigid`), removed exactly before
 the elastic modes are solved for.  A dense eigen-solution loses relative
 accuracy in a low mode as ``eps w_max^2 / w^2``; when the eigenvalues spread
-over more than :data:`SPREAD_LIMIT` (a light intermediate mass, stiffnesses
+over more than :data:`~vibiso.engine.eigen.SPREAD_LIMIT` (a light intermediate mass, stiffnesses
 from 1 to 1e12 N/m), the elastic modes come instead from the singular values
 of the stiffness square root (:func:`vibiso.engine.rigid.stiffness_root`),
 accurate to ``eps w_max / w``.
@@ -32,7 +32,7 @@ from ..model.geometry import point_transfer
 from ..model.labels import DOF_NAMES
 from ..model.units import hertz
 from .describe import describe_mode
-from .eigen import SPREAD_LIMIT, Eigenpairs, solve_eigenpairs
+from .eigen import Eigenpairs
 from .plan import Plan, plan_for
 from .rigid import (
     LDL_OPTIONS,
@@ -42,9 +42,8 @@ from .rigid import (
 if TYPE_CHECKING:
     from ..model.system import System
 
-__all__ = ["Modes", "Eigenpairs", "solve_modes", "solve_eigenpairs", "SPREAD_LIMIT",
-           "DENSE_LIMIT", "SPARSE_DEFAULT_MODES", "EffectiveMass", "effective_mass",
-           "strain_energy"]
+__all__ = ["Modes", "solve_modes", "DENSE_LIMIT", "SPARSE_DEFAULT_MODES", "EffectiveMass",
+           "effective_mass", "strain_energy"]
 
 
 

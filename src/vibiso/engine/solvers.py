@@ -78,8 +78,8 @@ from .plan import SPLU_OPTIONS, Plan, plan_for
 if TYPE_CHECKING:
     from ..model.system import System
 
-__all__ = ["METHODS", "CHUNK_ENTRIES", "SPARSE_LIMIT", "SPLU_OPTIONS", "choose_method", "solve",
-           "check_static", "check_resonance", "sparse_stiffness"]
+__all__ = ["METHODS", "CHUNK_ENTRIES", "SPARSE_LIMIT", "choose_method", "solve",
+           "check_static", "check_resonance"]
 
 METHODS = ("auto", "direct", "modal", "complex-modal", "condensed", "sparse")
 #: Above this many DOFs, ``"auto"`` uses the sparse LU unless the model condenses.
@@ -400,11 +400,6 @@ def _direct(plan, freq, loads, observe):
         q = np.linalg.solve(z, loads_at(loads, part, len(z)))
         out[part] = observe_outputs(observe, q)
     return out
-
-
-def sparse_stiffness(system: System, *, plan: Plan | None = None) -> scipy.sparse.csr_matrix:
-    """The static stiffness as a sparse matrix (held by the plan)."""
-    return plan_for(system, plan).sparse.stiffness
 
 
 def _sparse(plan, freq, loads, observe):
